@@ -49,7 +49,7 @@ def build_parser() -> argparse.ArgumentParser:
         try:
             module = commands.load(name)
         except ModuleNotFoundError as exc:  # a command not built yet
-            if exc.name == f"cli.commands.{name}":
+            if exc.name == f"cli.commands.{name.replace('-', '_')}":
                 continue
             raise
         p = sub.add_parser(

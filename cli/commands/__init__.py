@@ -10,9 +10,10 @@ import importlib
 __all__ = ["COMMANDS", "load"]
 
 # The order is the order of ``dsmt-grasp --help``.
-COMMANDS = ("simulate", "decide", "stream", "fuse", "check", "render", "test", "export", "bench")
+COMMANDS = ("simulate", "decide", "stream", "fuse", "check", "render", "test", "export", "run",
+            "statespace", "new-net", "sense", "match", "study", "calibrate", "bench")
 
 
 def load(name: str):
-    """Import the command module ``name``."""
-    return importlib.import_module(f"{__name__}.{name}")
+    """Import the command module of ``name`` (``new-net`` lives in ``new_net``)."""
+    return importlib.import_module(f"{__name__}.{name.replace('-', '_')}")
