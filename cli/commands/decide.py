@@ -19,7 +19,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from cli.massio import read_mass_arg
+from cli.io.masses import read_mass_arg
 from cli.argtypes import flag_type, number_flag, parse_truths
 from cli.errors import EXIT_OK, EXIT_PARTIAL, CliError, UsageError
 from cli.params import add_run_arguments, pipeline_from_args
@@ -112,7 +112,7 @@ def decide_file(pipeline: Any, source: str, target: str, dwell: int = 1,
                 previous: str | None = None, tolerance: float = 1e-6) -> int:
     """Decide every frame of ``source`` into ``target`` (one result per row, in order);
     exit status 1 when some rows were bad, :class:`CliError` (2) for an unreadable file."""
-    from cli import frames_io
+    from cli.io import frames as frames_io
 
     seq = pipeline.sequence(dwell=dwell, previous=previous)
     name = "--input " + ("<stdin>" if source == "-" else source)  # in messages
@@ -174,7 +174,7 @@ def _write_rows(pipeline: Any, rows: Any, target: str, records: list | None,
     it, renamed when all rows are written); an input without a single frame is an error."""
     import contextlib
 
-    from cli import frames_io
+    from cli.io import frames as frames_io
     from cli.atomic import atomic_open
 
     bad = False

@@ -23,7 +23,7 @@ from typing import Any
 from cli import argtypes
 from cli.argtypes import number_flag
 from cli.errors import EXIT_OK, CliError, UsageError
-from cli.massio import mass_from_arg
+from cli.io.masses import mass_from_arg
 from cli.params import NEUTRO_PARAMS, collect, parse_reliability, validate
 from dsmt import (RULES, DsmtError, Frame, Mass, combine, discount, models_for, neutrosophy,
                   obs_elements, target_elements)

@@ -33,7 +33,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace, stdin: io.BufferedIOBase | None = None,
         stdout: io.TextIOBase | None = None) -> int:
-    from cli import frames_io
+    from cli.io import frames as frames_io
 
     pipeline = pipeline_from_args(args)
     sequence = pipeline.sequence(dwell=args.dwell)

@@ -189,7 +189,7 @@ def test_a_csv_header_naming_a_column_twice_is_refused(capsys, tmp_path) -> None
 
 
 def test_a_bad_input_file_is_a_cli_error_with_exit_status_2() -> None:
-    from cli import frames_io
+    from cli.io import frames as frames_io
     from cli.errors import CliError
 
     with pytest.raises(CliError) as info:

@@ -5,7 +5,7 @@ import json
 import pytest
 
 from cli.main import main
-from cli.massio import read_mass_arg
+from cli.io.masses import read_mass_arg
 from cli.errors import CliError
 
 

@@ -72,7 +72,7 @@ def test_masses_lines(monkeypatch, capsys) -> None:
 
 
 def test_a_huge_line_is_answered_once(monkeypatch, capsys) -> None:
-    from cli import frames_io
+    from cli.io import frames as frames_io
 
     monkeypatch.setattr(frames_io, "MAX_LINE_BYTES", 64)
     huge = {"observers": [[0.1, 0.2, 0.9]] * 40}

@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 import cli.atomic
-from cli import frames_io
+from cli.io import frames as frames_io
 from cli.main import main
 
 LINE = b'{"t": 0, "observers": [[0.9, 0.1, 0.2], [0.8, 0.2, 0.1]]}\n'
