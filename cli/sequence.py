@@ -6,8 +6,10 @@ the current decision only after it has been the outcome for N consecutive frames
 delays the first decision); any other outcome (``hold``) breaks a run of equal outcomes.
 ``dwell = 1`` is the paper's behaviour.
 
-The state is an immutable value and :func:`advance` a pure function, so the single-frame,
-stream and batch paths share one definition.
+The state is an immutable value and :func:`advance` a pure function: it is the definition.
+:func:`advance_codes` is the same semantics over whole columns of outcome codes (numpy, no
+per-frame Python), with restarts (a new object) and the state carried from one block of a
+long log to the next; the tests check it equals :func:`advance` frame by frame.
 
 >>> state = SequenceState()
 >>> decisions = []
@@ -25,7 +27,8 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["SequenceState", "Sequence", "LabelColumn", "advance", "decisions", "check_dwell", "forward_fill"]
+__all__ = ["SequenceState", "Sequence", "LabelColumn", "advance", "advance_codes", "decisions",
+           "check_dwell", "forward_fill"]
 
 
 @dataclass(frozen=True)
@@ -116,26 +119,84 @@ class LabelColumn(SequenceABC):
         return f"LabelColumn({len(self)} frames over {self.labels!r})"
 
 
+def advance_codes(codes: np.ndarray, dwell: int = 1, state: SequenceState | None = None,
+                  restart: np.ndarray | None = None, fresh: SequenceState | None = None,
+                  ) -> tuple[np.ndarray, SequenceState]:
+    """:func:`advance` over a column: ``codes[i]`` is frame i's outcome as a shape code
+    (``1, 2, ...``) or ``0`` for an outcome that is not a shape (``hold``).
+
+    Returns the decision code after each frame (``0`` undecided) and the state after the last
+    one; the state's ``decision`` and ``candidate`` are codes too (``None`` for 0). Frame i
+    with ``restart[i]`` starts a new sequence from ``fresh`` (default undecided) before it is
+    pushed; the first frame continues from ``state``.
+
+    How: a decision changes only where a run of equal shape outcomes reaches ``dwell`` frames
+    (a run is cut by any other outcome and by a restart). While a shape is the candidate, the
+    previous frames had that outcome, so the candidate's count is the position in its run;
+    the run that continues the carried candidate adds the carried count. A run of the shape
+    already decided "confirms" it again, which changes nothing. The decisions are then a
+    forward fill of the confirmations, starting each sequence from its start decision.
+
+    >>> advance_codes(np.array([0, 2, 0, 1, 1]), dwell=2)[0].tolist()
+    [0, 0, 0, 0, 1]
+    >>> out, end = advance_codes(np.array([3, 3, 1]), dwell=2, restart=np.array([0, 0, 1], bool))
+    >>> out.tolist(), end
+    ([0, 3, 0], SequenceState(decision=None, candidate=1, run=1))
+    """
+    dwell = check_dwell(dwell)
+    state = state or SequenceState()
+    fresh = fresh or SequenceState()
+    codes = np.asarray(codes, dtype=np.int64)
+    n = len(codes)
+    if n == 0:
+        return np.zeros(0, dtype=np.int64), state
+    seg = np.zeros(n, dtype=bool) if restart is None else np.asarray(restart, dtype=bool).copy()
+    if seg[0]:
+        state = fresh
+    seg[0] = True
+    run_start = seg.copy()
+    run_start[1:] |= codes[1:] != codes[:-1]
+    firsts = np.flatnonzero(run_start)
+    run_id = np.cumsum(run_start) - 1
+    count = np.arange(1, n + 1) - firsts[run_id]
+    if state.candidate and codes[0] == state.candidate:  # the carried candidate's run goes on
+        count[:firsts[1] if len(firsts) > 1 else n] += state.run
+    event = (codes > 0) & (count == dwell)
+    value = np.where(event, codes, -1)
+    base = np.full(n, fresh.decision or 0, dtype=np.int64)
+    base[0] = state.decision or 0
+    starts = seg & ~event
+    value[starts] = base[starts]
+    where = np.where(value >= 0, np.arange(n), 0)
+    np.maximum.accumulate(where, out=where)
+    out = value[where]
+    last, decision, run = int(codes[-1]), int(out[-1]), int(count[-1])
+    if last == 0 or last == decision or run >= dwell:
+        end = SequenceState(decision or None)
+    else:
+        end = SequenceState(decision or None, last, run)
+    return out, end
+
+
 def forward_fill(outcomes: np.ndarray, shape: np.ndarray, labels: SequenceABC[str],
                  dwell: int = 1, start: str | None = None) -> SequenceABC[str | None]:
     """:func:`decisions` over arrays: ``outcomes`` indexes ``labels``; ``shape[i]`` says
-    whether ``labels[i]`` is a shape. With ``dwell = 1`` it is a forward fill of the shape
-    outcomes (numpy, a :class:`LabelColumn`); otherwise the frames go through
-    :func:`advance` one by one.
+    whether ``labels[i]`` is a shape. Returns a :class:`LabelColumn` (:func:`advance_codes`).
 
     >>> list(forward_fill(np.array([0, 2, 0, 1]), np.array([False, True, True]), ("hold", "Sp", "Cy")))
     [None, 'Cy', 'Cy', 'Sp']
     """
     outcomes = np.asarray(outcomes)
-    if dwell != 1:
-        shapes = {x for x, s in zip(labels, shape.tolist()) if s}
-        named = np.array(labels, dtype=object)[outcomes].tolist()
-        return decisions(named, shapes.__contains__, dwell, SequenceState(start))
-    n = len(outcomes)
-    last = np.where(shape[outcomes], np.arange(n), -1)
-    np.maximum.accumulate(last, out=last)
-    code = np.where(last < 0, len(labels), outcomes[np.maximum(last, 0)])
-    return LabelColumn(code, list(labels) + [start])
+    shape = np.asarray(shape, dtype=bool)
+    # shape code of each label: its index + 1, or 0; the start decision gets its own code
+    table = np.where(shape, np.arange(1, len(labels) + 1), 0)
+    names: list[Any] = [None, *labels]
+    first = SequenceState()
+    if start is not None:
+        names.append(start)
+        first = SequenceState(len(names) - 1)
+    codes, _ = advance_codes(table[outcomes], dwell, first, fresh=first)
+    return LabelColumn(codes, names)
 
 
 class Sequence:

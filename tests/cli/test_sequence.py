@@ -100,3 +100,46 @@ def test_push_masses_and_a_previous_start(pipeline: Pipeline) -> None:
     seq = pipeline.sequence(previous="Pa")
     assert seq.push_masses({"Sp|Pa|Cy": 1.0}).decision == "Pa"
     assert seq.push_masses({"Cy": 1.0}).decision == "Cy"
+
+
+# -- the column form (SPEC section 12) equals the definition frame by frame -------------------
+import numpy as np  # noqa: E402
+
+from cli.sequence import advance_codes, forward_fill  # noqa: E402
+
+_LABELS = ["hold", "Sp", "Pa", "Cy"]
+
+
+def _by_advance(codes, dwell, restarts, start):
+    state, out = start, []
+    for code, restart in zip(codes, restarts):
+        if restart:
+            state = SequenceState()
+        state = advance(state, code, code != 0, dwell)
+        out.append(state.decision or 0)
+    return out, state
+
+
+@given(st.lists(st.tuples(st.integers(0, 3), st.booleans()), max_size=60), st.integers(1, 4),
+       st.lists(st.integers(1, 20), min_size=1, max_size=8))
+def test_advance_codes_in_blocks_equals_advance_frame_by_frame(frames, dwell, cuts) -> None:
+    codes = [c for c, _ in frames]
+    restarts = [r and i % 3 == 0 for i, (_, r) in enumerate(frames)]
+    expected, end = _by_advance(codes, dwell, restarts, SequenceState())
+    got, state, at = [], SequenceState(), 0
+    for size in cuts * 10:  # the blocks of a long log, the state carried between them
+        if at >= len(codes):
+            break
+        part, state = advance_codes(np.array(codes[at:at + size]), dwell, state,
+                                    np.array(restarts[at:at + size], bool))
+        got += part.tolist()
+        at += size
+    assert got == expected
+    assert state == (end if codes else SequenceState())
+
+
+@given(outcomes, st.integers(1, 4), st.sampled_from([None, "Pa"]))
+def test_forward_fill_equals_decisions(sequence, dwell, start) -> None:
+    codes = np.array([_LABELS.index(o) for o in sequence], dtype=int)
+    got = forward_fill(codes, np.array([False, True, True, True]), _LABELS, dwell, start)
+    assert list(got) == decisions(sequence, shape, dwell, SequenceState(start))
