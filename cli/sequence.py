@@ -213,6 +213,8 @@ class Sequence:
         self._start = SequenceState(previous)
         self._state = self._start
         self.t: float | None = None
+        #: The ``object`` value of the last frame (a change starts a new sequence, SPEC 12).
+        self.obj: Any = None
 
     @property
     def state(self) -> SequenceState:

@@ -3,11 +3,14 @@
 Input frames
     *JSON Lines*, one object per physical line: ``{"t": 0.5, "observers": [[sp, pa, cy],
     {"Sp": .., "Pa": .., "Cy": ..}, null]}``; ``{"t": .., "masses": {ELEMENT: mass}}`` gives
-    fused masses directly; ``{"reset": true}`` starts a new object. *CSV* with a header naming
-    ``t`` (optional) and ``obsK.Sp``, ``obsK.Pa``, ``obsK.Cy`` per observer K, as in
-    ``timeline.csv`` (other columns are ignored; a column read twice is refused); an observer
-    whose three cells are empty (or ``null``) is missing, an empty (or ``null``) ``t`` is no
-    time; ``nan``/``inf`` in any cell is a bad row.
+    fused masses directly; ``{"reset": true}`` starts a new object, and so does a change of
+    an optional ``"object"`` value. *CSV* with a header naming ``t`` (optional) and
+    ``obsK.ID`` for each hypothesis ID of the frame per observer K (``obsK.Sp``, ``obsK.Pa``,
+    ``obsK.Cy``), as in ``timeline.csv`` (an ``object`` column is read too, other columns are
+    ignored; a column read twice is refused); an observer whose cells are all empty (or
+    ``null``) is missing, an empty (or ``null``) ``t`` is no time; ``nan``/``inf`` in any cell
+    is a bad row. Hostile values are that row's error: an integer too large for a float, a
+    mass key nested too deeply, a lone surrogate (shown escaped in the message).
 Line numbers
     are 1-based physical lines (a CSV header is line 1). A line that cannot be read (a blank
     one too) becomes a :class:`FrameRecord` with ``error`` set, never an exception: the run
@@ -37,6 +40,9 @@ __all__ = [
     "MAX_LINE_BYTES",
     "FrameRecord",
     "FramesFormatError",
+    "CsvLayout",
+    "csv_layout",
+    "csv_record",
     "physical_lines",
     "parse_json_frame",
     "read_jsonl",
@@ -57,11 +63,18 @@ __all__ = [
 MAX_LINE_BYTES = 32 * 1024 * 1024
 
 _BOM = b"\xef\xbb\xbf"
-_KEYS = ("t", "observers", "masses", "reset")
-_OBS_COLUMN = re.compile(r"^obs([1-9][0-9]*)\.(Sp|Pa|Cy)$")
+_KEYS = ("t", "observers", "masses", "reset", "object")
 _MISSING_CELLS = {"", "null"}
 _HYPOTHESES = ("Sp", "Pa", "Cy")
-_NOT_A_TRUTH = "a number in [0, 1]; leave all three cells empty for a missing observer"
+_COUNT_WORDS = ("no", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine")
+
+
+def _not_a_truth(hypotheses: Sequence[str]) -> str:
+    n = len(hypotheses)
+    return (f"a number in [0, 1]; leave all {_COUNT_WORDS[n] if n < 10 else n} cells empty "
+            "for a missing observer")
+#: The deepest parentheses a mass key may nest (deeper is a bad row, not a recursion).
+MAX_KEY_DEPTH = 64
 
 
 class FramesFormatError(CliError, ValueError):
@@ -83,6 +96,7 @@ class FrameRecord:
     masses: Mapping[str, Any] | None = None
     reset: bool = False
     error: str | None = None
+    obj: Any = None
 
 
 # -- physical lines -------------------------------------------------------------------------
@@ -140,6 +154,9 @@ def _refuse_non_finite(value: Any, what: str, expected: str = "a finite number")
     """Raise naming ``what`` when ``value`` is (or holds) a JSON ``NaN``/``Infinity``."""
     if isinstance(value, _NonFinite):
         raise ValueError(f"{what}: {value.name} is not a number; expected {expected}")
+    if isinstance(value, int) and not isinstance(value, bool) and abs(value) > _FLOAT_MAX:
+        raise ValueError(f"{what}: an integer of {len(str(abs(value)))} digits is too large "
+                         f"for a number; expected {expected}")
     if isinstance(value, list):
         for index, item in enumerate(value, 1):
             _refuse_non_finite(item, f"{what}, item {index}", expected)
@@ -148,12 +165,15 @@ def _refuse_non_finite(value: Any, what: str, expected: str = "a finite number")
             _refuse_non_finite(item, f"{what}, {key}", expected)
 
 
-def _check_observers(observers: list[Any]) -> None:
-    """Name the observer and hypothesis of a ``NaN``/``Infinity`` truth."""
+_FLOAT_MAX = 1.7976931348623157e308
+
+
+def _check_observers(observers: list[Any], hypotheses: Sequence[str] = _HYPOTHESES) -> None:
+    """Name the observer and hypothesis of a ``NaN``/``Infinity`` (or huge) truth."""
     for k, item in enumerate(observers, 1):
         if isinstance(item, list):
             for index, value in enumerate(item):
-                name = _HYPOTHESES[index] if index < len(_HYPOTHESES) else f"value {index + 1}"
+                name = hypotheses[index] if index < len(hypotheses) else f"value {index + 1}"
                 _refuse_non_finite(value, f"observer {k}, {name}", "a finite number in [0, 1]")
         else:
             _refuse_non_finite(item, f"observer {k}", "a finite number in [0, 1]")
@@ -169,7 +189,7 @@ def _finite(value: Any, what: str) -> float:
     return number
 
 
-def parse_json_frame(text: str, line: int) -> FrameRecord:
+def parse_json_frame(text: str, line: int, hypotheses: Sequence[str] = _HYPOTHESES) -> FrameRecord:
     """Parse one JSON Lines frame (the ``stream`` line format); errors go into the record.
 
     >>> parse_json_frame('{"t": 1, "observers": [[0.9, 0.1, 0.2], null]}', 3).observers
@@ -178,12 +198,14 @@ def parse_json_frame(text: str, line: int) -> FrameRecord:
     'blank line; expected a JSON object such as {"t": 0.0, "observers": [[0.9, 0.1, 0.2]]}'
     """
     try:
-        return _parse_json_frame(text, line)
-    except (ValueError, TypeError, RecursionError) as exc:
+        return _parse_json_frame(text, line, hypotheses)
+    except RecursionError:
+        return FrameRecord(line, error="the JSON nests too deeply; expected a flat frame object")
+    except (ValueError, TypeError, OverflowError) as exc:
         return FrameRecord(line, error=_one_line(str(exc)))
 
 
-def _parse_json_frame(text: str, line: int) -> FrameRecord:
+def _parse_json_frame(text: str, line: int, hypotheses: Sequence[str]) -> FrameRecord:
     if not text.strip():
         raise ValueError('blank line; expected a JSON object such as '
                          '{"t": 0.0, "observers": [[0.9, 0.1, 0.2]]}')
@@ -197,6 +219,10 @@ def _parse_json_frame(text: str, line: int) -> FrameRecord:
     if unknown:
         raise ValueError(f"unknown key {unknown[0]!r}; expected: {', '.join(_KEYS)}")
     t = None if doc.get("t") is None else _finite(doc["t"], "t")
+    obj = doc.get("object")
+    if isinstance(obj, (list, dict)):
+        raise ValueError('"object" must be a string or a number (it names the object a '
+                         'sequence of frames looks at)')
     if "reset" in doc:
         if doc["reset"] is not True or set(doc) - {"reset", "t"}:
             raise ValueError('a reset line is {"reset": true} (optionally with "t")')
@@ -209,22 +235,117 @@ def _parse_json_frame(text: str, line: int) -> FrameRecord:
         if not isinstance(masses, dict):
             raise ValueError('"masses" must be an object {ELEMENT: mass}')
         _refuse_non_finite(masses, "masses", "a finite number in [0, 1]")
-        return FrameRecord(line, t=t, masses=masses)
+        for key in masses:
+            _check_key_depth(key)
+        return FrameRecord(line, t=t, masses=masses, obj=obj)
     observers = doc["observers"]
     if not isinstance(observers, list):
         raise ValueError('"observers" must be a list with one entry per observer')
-    _check_observers(observers)
-    return FrameRecord(line, t=t, observers=tuple(observers))
+    _check_observers(observers, hypotheses)
+    return FrameRecord(line, t=t, observers=tuple(observers), obj=obj)
 
 
-def read_jsonl(stream: BinaryIO) -> Iterator[FrameRecord]:
+def _check_key_depth(key: str) -> None:
+    """Refuse a mass key whose parentheses nest deeper than :data:`MAX_KEY_DEPTH`."""
+    if key.count("(") <= MAX_KEY_DEPTH:
+        return
+    depth = deepest = 0
+    for char in key:
+        depth += (char == "(") - (char == ")")
+        deepest = max(deepest, depth)
+    if deepest > MAX_KEY_DEPTH:
+        raise ValueError(f"masses: an element key nests {deepest} parentheses deep; expected "
+                         f"at most {MAX_KEY_DEPTH} (an expression such as Sp|(Pa&Cy))")
+
+
+def read_jsonl(stream: BinaryIO, hypotheses: Sequence[str] = _HYPOTHESES) -> Iterator[FrameRecord]:
     """The frames of a JSON Lines stream, one record per physical line."""
     for number, text, error in physical_lines(stream):
-        yield FrameRecord(number, error=error) if error else parse_json_frame(text or "", number)
+        yield (FrameRecord(number, error=error) if error
+               else parse_json_frame(text or "", number, hypotheses))
 
 
 # -- CSV ------------------------------------------------------------------------------------
-def read_csv(stream: BinaryIO, name: str = "<input>") -> Iterator[FrameRecord]:
+@dataclass(frozen=True)
+class CsvLayout:
+    """Where a CSV's cells are: the header, each observer's cells (one per hypothesis, in
+    frame order), the ``t`` and ``object`` cells (or ``None``) and the blank-line message."""
+
+    header: tuple[str, ...]
+    observers: tuple[tuple[int, ...], ...]
+    t_index: int | None
+    obj_index: int | None
+    hypotheses: tuple[str, ...]
+    blank_error: str
+
+
+def csv_layout(header: Sequence[str], name: str, line: int = 1,
+               hypotheses: Sequence[str] = _HYPOTHESES) -> CsvLayout:
+    """The :class:`CsvLayout` of a header (cells already stripped); columns ``obsK.ID`` with
+    the frame's hypothesis ids. Raises :class:`FramesFormatError` for a header without a
+    complete observer, or naming a column it reads twice.
+
+    >>> csv_layout(["t", "obs1.Sp", "obs1.Pa", "obs1.Cy"], "f.csv").observers
+    ((1, 2, 3),)
+    """
+    header = list(header)
+    hypotheses = tuple(hypotheses)
+    pattern = re.compile(r"^obs([1-9][0-9]*)\.(" + "|".join(map(re.escape, hypotheses)) + r")$")
+    found: dict[int, dict[str, int]] = {}
+    for index, column in enumerate(header):
+        match = pattern.match(column)
+        if (match or column in ("t", "object")) and column in header[:index]:
+            raise FramesFormatError(f"{name}:{line}: the CSV header names column {column} twice "
+                                    f"(cells {header.index(column) + 1} and {index + 1}); "
+                                    "expected each column once")
+        if match:
+            found.setdefault(int(match.group(1)), {})[match.group(2)] = index
+    example = ",".join(f"obs1.{h}" for h in hypotheses)
+    if not found:
+        raise FramesFormatError(f"{name}:{line}: the CSV header names no observer; expected columns "
+                                f"t,{example},obs2.{hypotheses[0]},... (as in timeline.csv)")
+    expected = list(range(1, max(found) + 1))
+    for k in expected:
+        missing = [h for h in hypotheses if h not in found.get(k, {})]
+        if missing:
+            raise FramesFormatError(f"{name}:{line}: the CSV header has no column "
+                                    f"obs{k}.{missing[0]}; each observer needs "
+                                    + ", ".join(f"obsK.{h}" for h in hypotheses))
+    blank_error = (f"blank line; expected a row of {len(header)} cells under the header "
+                   f"{','.join(header[:4])}{',...' if len(header) > 4 else ''}")
+    return CsvLayout(tuple(header), tuple(tuple(found[k][h] for h in hypotheses) for k in expected),
+                     header.index("t") if "t" in header else None,
+                     header.index("object") if "object" in header else None,
+                     hypotheses, blank_error)
+
+
+def csv_header(lines: Iterator[tuple[int, str | None, str | None]], name: str,
+               hypotheses: Sequence[str] = _HYPOTHESES) -> tuple[CsvLayout, list[int]]:
+    """Read physical lines up to the header (the first non-blank line): its layout and the
+    numbers of the blank lines before it. A lone CR (old Mac line ends) is named as such."""
+    blank: list[int] = []
+    for number, text, error in lines:
+        if error:
+            raise FramesFormatError(f"{name}:{number}: {error}")
+        if text is not None and text.strip():
+            if "\r" in text:
+                raise FramesFormatError(
+                    f"{name}:{number}: the lines end with a lone CR (carriage return, the old "
+                    "Mac convention), so the whole file reads as one line; expected LF or "
+                    "CRLF line ends")
+            try:
+                cells = next(csv.reader([text]))
+            except csv.Error as exc:
+                raise FramesFormatError(f"{name}:{number}: the CSV header cannot be read: "
+                                        f"{exc}") from None
+            return csv_layout([cell.strip() for cell in cells], name, number, hypotheses), blank
+        blank.append(number)
+    raise FramesFormatError(f"{name}: empty CSV; expected a header t,"
+                            + ",".join(f"obs1.{h}" for h in hypotheses) + ",...")
+
+
+def read_csv(stream: BinaryIO, name: str = "<input>",
+             hypotheses: Sequence[str] = _HYPOTHESES) -> Iterator[FrameRecord]:
     """The frames of a CSV stream: the header is the first non-blank line; every other line,
     a blank one too, is answered (blank lines with an error record).
 
@@ -232,58 +353,23 @@ def read_csv(stream: BinaryIO, name: str = "<input>") -> Iterator[FrameRecord]:
     a column it reads twice.
     """
     lines = physical_lines(stream)
-    header: list[str] | None = None
-    header_line = 1
-    blank: list[int] = []
-    for number, text, error in lines:
-        if error:
-            raise FramesFormatError(f"{name}:{number}: {error}")
-        if text is not None and text.strip():
-            header = [cell.strip() for cell in next(csv.reader([text]))]
-            header_line = number
-            break
-        blank.append(number)
-    if header is None:
-        raise FramesFormatError(f"{name}: empty CSV; expected a header t,obs1.Sp,obs1.Pa,obs1.Cy,...")
-    columns = _observer_columns(header, name, header_line)
-    t_index = header.index("t") if "t" in header else None
-    blank_error = (f"blank line; expected a row of {len(header)} cells under the header "
-                   f"{','.join(header[:4])}{',...' if len(header) > 4 else ''}")
+    layout, blank = csv_header(lines, name, hypotheses)
     for number in blank:  # blank lines before the header
-        yield FrameRecord(number, error=blank_error)
+        yield FrameRecord(number, error=layout.blank_error)
     for number, text, error in lines:
-        if error:
-            yield FrameRecord(number, error=error)
-            continue
-        if text is None or not text.strip():
-            yield FrameRecord(number, error=blank_error)
-            continue
-        try:
-            yield _csv_frame(next(csv.reader([text])), header, columns, t_index, number)
-        except (ValueError, csv.Error) as exc:
-            yield FrameRecord(number, error=_one_line(str(exc)))
+        yield csv_record(layout, number, text, error)
 
 
-def _observer_columns(header: list[str], name: str, line: int = 1) -> list[tuple[int, int, int]]:
-    found: dict[int, dict[str, int]] = {}
-    for index, column in enumerate(header):
-        match = _OBS_COLUMN.match(column)
-        if (match or column == "t") and column in header[:index]:
-            raise FramesFormatError(f"{name}:{line}: the CSV header names column {column} twice "
-                                    f"(cells {header.index(column) + 1} and {index + 1}); "
-                                    "expected each column once")
-        if match:
-            found.setdefault(int(match.group(1)), {})[match.group(2)] = index
-    if not found:
-        raise FramesFormatError(f"{name}:{line}: the CSV header names no observer; expected columns "
-                                "t,obs1.Sp,obs1.Pa,obs1.Cy,obs2.Sp,... (as in timeline.csv)")
-    expected = list(range(1, max(found) + 1))
-    for k in expected:
-        missing = [h for h in _HYPOTHESES if h not in found.get(k, {})]
-        if missing:
-            raise FramesFormatError(f"{name}:{line}: the CSV header has no column "
-                                    f"obs{k}.{missing[0]}; each observer needs obsK.Sp, obsK.Pa, obsK.Cy")
-    return [tuple(found[k][h] for h in _HYPOTHESES) for k in expected]  # type: ignore[misc]
+def csv_record(layout: CsvLayout, number: int, text: str | None, error: str | None = None) -> FrameRecord:
+    """The record of one physical CSV line under ``layout`` (an error record when it is bad)."""
+    if error:
+        return FrameRecord(number, error=error)
+    if text is None or not text.strip():
+        return FrameRecord(number, error=layout.blank_error)
+    try:
+        return _csv_frame(next(csv.reader([text])), layout, number)
+    except (ValueError, csv.Error) as exc:
+        return FrameRecord(number, error=_one_line(str(exc)))
 
 
 def _cell_number(cell: str, column: str, expected: str) -> float:
@@ -297,25 +383,29 @@ def _cell_number(cell: str, column: str, expected: str) -> float:
     return number
 
 
-def _csv_frame(cells: list[str], header: list[str], columns: list[tuple[int, int, int]],
-               t_index: int | None, number: int) -> FrameRecord:
+def _csv_frame(cells: list[str], layout: CsvLayout, number: int) -> FrameRecord:
+    header = layout.header
     if len(cells) != len(header):
         raise ValueError(f"row has {len(cells)} cells; the header has {len(header)}")
     t = None
+    t_index = layout.t_index
     if t_index is not None and cells[t_index].strip().lower() not in _MISSING_CELLS:
         t = _cell_number(cells[t_index].strip(), "t", "a finite number; leave the cell empty for no time")
     observers: list[Any] = []
-    for k, indices in enumerate(columns, 1):
+    for k, indices in enumerate(layout.observers, 1):
         raw = [cells[i].strip() for i in indices]
         empty = [c.lower() in _MISSING_CELLS for c in raw]
         if all(empty):
             observers.append(None)
         elif any(empty):
-            raise ValueError(f"observer {k} is partly empty; give all of obs{k}.Sp, obs{k}.Pa, "
-                             f"obs{k}.Cy or none (a missing observer)")
+            raise ValueError(f"observer {k} is partly empty; give all of "
+                             + ", ".join(f"obs{k}.{h}" for h in layout.hypotheses)
+                             + " or none (a missing observer)")
         else:
-            observers.append([_cell_number(c, header[i], _NOT_A_TRUTH) for c, i in zip(raw, indices)])
-    return FrameRecord(number, t=t, observers=tuple(observers))
+            expected = _not_a_truth(layout.hypotheses)
+            observers.append([_cell_number(c, header[i], expected) for c, i in zip(raw, indices)])
+    obj = cells[layout.obj_index] if layout.obj_index is not None else None
+    return FrameRecord(number, t=t, observers=tuple(observers), obj=obj)
 
 
 # -- format ---------------------------------------------------------------------------------
@@ -330,13 +420,14 @@ def detect_format(name: str, head: bytes = b"") -> str:
     return "jsonl" if stripped[:1] in (b"{", b"") else "csv"
 
 
-def read_frames(stream: BinaryIO, name: str = "<input>", fmt: str | None = None) -> Iterator[FrameRecord]:
+def read_frames(stream: BinaryIO, name: str = "<input>", fmt: str | None = None,
+                hypotheses: Sequence[str] = _HYPOTHESES) -> Iterator[FrameRecord]:
     """The frames of ``stream`` in format ``fmt`` (default: detected from name and content)."""
     if fmt is None:
         peek = getattr(stream, "peek", None)
         head = peek(64) if peek is not None else b""
         fmt = detect_format(name, head)
-    return read_csv(stream, name) if fmt == "csv" else read_jsonl(stream)
+    return read_csv(stream, name, hypotheses) if fmt == "csv" else read_jsonl(stream, hypotheses)
 
 
 # -- results --------------------------------------------------------------------------------
@@ -407,7 +498,9 @@ def _cell(value: Any) -> str:
 
 
 def _one_line(text: str) -> str:
-    return " ".join(str(text).split()) or "error"
+    """One line of printable text: whitespace runs to one space, lone surrogates escaped."""
+    text = str(text).encode("utf-8", "backslashreplace").decode("utf-8")
+    return " ".join(text.split()) or "error"
 
 
 def answer_all(sequence: Any, records: Iterable[FrameRecord], tolerance: float = 1e-6,
@@ -440,18 +533,32 @@ def answer_all(sequence: Any, records: Iterable[FrameRecord], tolerance: float =
 def answer(sequence: Any, record: FrameRecord, tolerance: float = 1e-6) -> dict[str, Any]:
     """The output object for one input record, pushed through ``sequence`` (a
     :class:`cli.sequence.Sequence`): a result, an error (state unchanged) or a reset."""
-    from petri import RunError
-
     if record.error is not None:
         return error_row(record.line, record.error)
     if record.reset:
         sequence.reset()
         return reset_row(record.line)
     try:
-        if record.masses is not None:
-            decision = sequence.push_masses(record.masses, t=record.t, tolerance=tolerance)
-        else:
-            decision = sequence.push(record.observers, t=record.t)
-    except (ValueError, RunError) as exc:
+        decision = decide_record(sequence.pipeline, record, tolerance)
+    except ValueError as exc:
         return error_row(record.line, str(exc))
-    return result_row(record.line, record.t, decision)
+    if record.obj is not None:
+        if sequence.obj is not None and record.obj != sequence.obj:
+            sequence.reset()
+        sequence.obj = record.obj
+    return result_row(record.line, record.t, sequence.push_decision(decision, record.t))
+
+
+def decide_record(pipeline: Any, record: FrameRecord, tolerance: float = 1e-6) -> Any:
+    """The memoryless decision of one observer or masses record on the single-frame path;
+    any problem with the frame is a ``ValueError`` with a one-line message."""
+    from petri import RunError
+
+    try:
+        if record.masses is not None:
+            return pipeline.decide_masses(record.masses, tolerance=tolerance)
+        return pipeline.decide(record.observers)
+    except RunError as exc:
+        raise ValueError(str(exc)) from None
+    except (OverflowError, RecursionError) as exc:
+        raise ValueError(f"cannot decide this frame: {type(exc).__name__}: {exc}") from None
