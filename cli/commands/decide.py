@@ -6,16 +6,17 @@ A thin layer over :class:`cli.pipeline.Pipeline`:
   decides one frame from observer truths;
 * ``--masses FILE|JSON`` decides from fused masses given directly (a plain mapping, or an
   object with a ``fused`` or ``masses`` mapping such as ``fuse --json`` prints);
-* ``--input FILE --output FILE`` decides every frame of a CSV or JSON Lines file in order,
-  with the sequence semantics of SPEC section 5 (``--dwell``, ``--previous`` as the start);
-  a bad row is answered with an error row and the run goes on (exit status 1).
+* ``--input FILE --output FILE`` decides every frame of a CSV, JSON Lines or Parquet file in
+  order, with the sequence semantics of SPEC section 5 (``--dwell``, ``--previous`` as the
+  start), columnar and block by block (:mod:`cli.io.logs`); a bad row is answered with an
+  error row and the run goes on (exit status 1). ``--input GLOB --output DIR`` decides each
+  matching file into DIR, on Dask with ``--dask [ADDRESS]`` (SPEC section 12).
 """
 from __future__ import annotations
 
 import argparse
 import json
 import os
-import sys
 from pathlib import Path
 from typing import Any
 
@@ -31,7 +32,9 @@ HELP = "decide the grasp from observer truths, fused masses, or a file of frames
 EXAMPLE = ("  dsmt-grasp decide --obs 0.9,0.1,0.2 --obs 0.8,0.2,0.1\n"
            "  dsmt-grasp decide --json --obs 0.5008,0.5024,0.4984 --obs 0.4968,0.4952,0.504 --previous Cy\n"
            "  dsmt-grasp decide --masses '{\"Sp\": 0.6, \"Sp|Pa\": 0.4}' --trace trace.svg\n"
-           "  dsmt-grasp decide --input simulation/timeline.csv --output decisions.jsonl --dwell 3")
+           "  dsmt-grasp decide --input simulation/timeline.csv --output decisions.jsonl --dwell 3\n"
+           "  dsmt-grasp decide --input log.parquet --output decisions.parquet --columns masses\n"
+           "  dsmt-grasp decide --input 'logs/*.csv' --output out/ --format parquet --dask")
 
 
 
@@ -51,9 +54,21 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     source.add_argument("--masses", metavar="FILE|JSON",
                         help="fused masses: a JSON/YAML file ('-' = stdin) or inline JSON {ELEMENT: mass}")
     source.add_argument("--input", metavar="FILE",
-                        help="frames, one per row: CSV (t,obs1.Sp,obs1.Pa,obs1.Cy,...) or JSON Lines; '-' = stdin")
+                        help="frames, one per row: CSV (t,obs1.Sp,obs1.Pa,obs1.Cy,...), JSON Lines or Parquet; "
+                             "'-' = stdin; a glob ('logs/*.csv') or a Parquet dataset folder decides each file")
     parser.add_argument("--output", metavar="FILE", default="-",
-                        help="with --input: where results go ('-' = stdout, default); .csv writes CSV, else JSON Lines")
+                        help="with --input: where results go ('-' = stdout, default); .csv writes CSV, "
+                             ".parquet Parquet, else JSON Lines; with a glob, a folder")
+    logs = parser.add_argument_group("logs (--input)")
+    logs.add_argument("--columns", choices=("decision", "masses", "all"), default=None,
+                      help="CSV/Parquet output columns: decision (default: line,t,outcome,decision,"
+                           "shape,grasp,family,step,error), masses (adds the masses), all (adds the "
+                           "truths, fired, reset)")
+    logs.add_argument("--format", choices=("csv", "jsonl", "parquet"), default=None,
+                      help="with a glob: the outputs' format (default: each input's)")
+    logs.add_argument("--dask", metavar="ADDRESS", nargs="?", const="", default=None,
+                      help="with a glob: decide the files on Dask, on a local cluster, or on the "
+                           "scheduler at ADDRESS (tcp://host:8786)")
     parser.add_argument("--previous", metavar="SHAPE", choices=None, default=None,
                         help="the decision in force before (Sp, Pa or Cy): kept when the gate holds")
     parser.add_argument("--json", action="store_true", help="print the result as JSON (SPEC section 7 keys)")
@@ -83,10 +98,16 @@ def run(args: argparse.Namespace) -> int:
                          "'-' is not taken, stdout carries the decision")
     if args.dwell is None:
         args.dwell = 1
+    _check_log_flags(args)
+    from cli.io.logs import is_glob
+
+    if args.input is not None and (is_glob(args.input) or os.path.isdir(args.input)):
+        return _decide_many(args)
     pipeline = pipeline_from_args(args)
     if args.input is not None:
         return decide_file(pipeline, args.input, args.output, dwell=args.dwell,
-                           previous=args.previous, tolerance=args.tolerance)
+                           previous=args.previous, tolerance=args.tolerance,
+                           columns=args.columns or "decision")
     want_trace = bool(args.trace)
     if args.obs is not None:
         decision = pipeline.decide(args.obs, previous=args.previous, trace=want_trace)
@@ -108,99 +129,48 @@ def run(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-def decide_file(pipeline: Any, source: str, target: str, dwell: int = 1,
-                previous: str | None = None, tolerance: float = 1e-6) -> int:
-    """Decide every frame of ``source`` into ``target`` (one result per row, in order);
-    exit status 1 when some rows were bad, :class:`CliError` (2) for an unreadable file."""
-    from cli.io import frames as frames_io
+def _check_log_flags(args: argparse.Namespace) -> None:
+    """--columns, --format and --dask go with --input (--format and --dask with a glob)."""
+    from cli.io.logs import is_glob, output_format
 
-    seq = pipeline.sequence(dwell=dwell, previous=previous)
-    name = "--input " + ("<stdin>" if source == "-" else source)  # in messages
-    try:
-        stream = sys.stdin.buffer if source == "-" else open(source, "rb")
-    except OSError as exc:
-        raise CliError(f"{name}: cannot read: {exc.strerror or exc}") from None
-    try:  # a bad file raises frames_io.FramesFormatError (a CliError, exit status 2)
-        records = frames_io.read_frames(stream, name)
-        as_csv = target.lower().endswith(".csv")
-        if as_csv:  # the observer columns need the largest observer count first
-            records = list(records)
-        else:
-            records = _first_checked(records)
-        rows = _with_progress(frames_io.answer_all(seq, records, tolerance=tolerance), stream)
-        bad = _write_rows(pipeline, rows, target, records if as_csv else None, name)
-    finally:
-        if stream is not sys.stdin.buffer:
-            stream.close()
+    many = args.input is not None and (is_glob(args.input) or os.path.isdir(args.input))
+    if args.input is None and (args.columns or args.format or args.dask is not None):
+        raise UsageError("decide: --columns, --format and --dask go with --input")
+    if not many and (args.format or args.dask is not None):
+        raise UsageError("decide: --format and --dask go with a glob or folder --input "
+                         "(e.g. --input 'logs/*.csv' --output out/); one file's format is its "
+                         "--output extension")
+    if args.columns and not many and output_format(args.output) == "jsonl":
+        raise UsageError("decide: --columns applies to CSV and Parquet output; JSON Lines "
+                         "keeps the full result (SPEC section 7)")
+
+
+def decide_file(pipeline: Any, source: str, target: str, dwell: int = 1,
+                previous: str | None = None, tolerance: float = 1e-6,
+                columns: str = "decision", fmt: str | None = None) -> int:
+    """Decide every frame of ``source`` into ``target`` (one result per row, in order, on the
+    columnar path of :mod:`cli.io.logs`); exit status 1 when some rows were bad,
+    :class:`CliError` (2) for an unreadable file."""
+    from cli.io.logs import LogOptions, decide_log
+
+    options = LogOptions(dwell=dwell, previous=previous, tolerance=tolerance, columns=columns)
+    _, bad = decide_log(pipeline, source, target, options, fmt=fmt)
     return EXIT_PARTIAL if bad else EXIT_OK
 
 
-def _with_progress(rows: Any, stream: Any) -> Any:
-    """``rows`` as they come, with a progress bar by bytes read when stderr is a terminal
-    and the input is a file of known size (long logs)."""
-    from cli.progress import Progress
+def _decide_many(args: argparse.Namespace) -> int:
+    """``--input GLOB --output DIR``: one output per input file, here or on Dask."""
+    from cli.io.logs import LogOptions, decide_logs
 
-    try:
-        size = os.fstat(stream.fileno()).st_size if stream is not sys.stdin.buffer else 0
-    except (OSError, ValueError, AttributeError):
-        size = 0
-    bar = Progress(size, "decide", percent=True)
-    if not size or not bar.enabled:
-        yield from rows
-        return
-    count = 0
-    try:
-        for count, row in enumerate(rows, 1):
-            if count % 4096 == 0:
-                bar.advance(f"{count} frames", steps=stream.tell() - bar.done)
-            yield row
-        bar.advance(f"{count} frames", steps=size)
-    finally:
-        bar.close()
-
-
-def _first_checked(records: Any) -> Any:
-    """Pull the first record now, so a bad file header fails before any output is made."""
-    import itertools
-
-    iterator = iter(records)
-    first = list(itertools.islice(iterator, 1))
-    return itertools.chain(first, iterator)
-
-
-def _write_rows(pipeline: Any, rows: Any, target: str, records: list | None,
-                source: str = "--input <input>") -> bool:
-    """Write every row to ``target`` (``-`` = stdout, else atomically: a temporary file beside
-    it, renamed when all rows are written); an input without a single frame is an error."""
-    import contextlib
-
-    from cli.io import frames as frames_io
-    from cli.atomic import atomic_open
-
-    bad = False
-    count = 0
-    try:
-        opened = (contextlib.nullcontext(sys.stdout) if target == "-"
-                  else atomic_open(target, "w", encoding="utf-8", newline=""))
-        with opened as out:
-            if records is not None:
-                width = max((len(r.observers) for r in records if r.observers), default=0)
-                writer: Any = frames_io.CsvWriter(out, width, pipeline.observer_elements,
-                                                  pipeline.fused_elements)
-            else:
-                writer = frames_io.JsonlWriter(out)
-            for row in rows:
-                count += 1
-                bad = bad or "error" in row
-                writer.write(row)
-            if count == 0:
-                raise CliError(f"{source}: empty file; expected one frame per line "
-                               "(CSV with a header t,obs1.Sp,obs1.Pa,obs1.Cy,... or JSON Lines)")
-    except BrokenPipeError:
-        raise
-    except OSError as exc:
-        raise CliError(f"--output {target}: cannot write: {exc.strerror or exc}") from None
-    return bad
+    if args.output == "-":
+        raise UsageError("decide: with a glob, --output names a folder for one output per input")
+    options = LogOptions(dwell=args.dwell, previous=args.previous, tolerance=args.tolerance,
+                         columns=args.columns or "decision")
+    run_options = {k: v for k, v in vars(args).items()
+                   if isinstance(v, (str, int, float, bool, tuple, list, type(None)))}
+    _, bad = decide_logs(run_options, args.input, args.output, options, fmt=args.format,
+                         dask=args.dask is not None, address=args.dask or None)
+    return EXIT_PARTIAL if bad else EXIT_OK
 
 
 def read_masses(text: str) -> dict[str, Any]:

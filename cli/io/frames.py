@@ -3,8 +3,7 @@
 Input frames
     *JSON Lines*, one object per physical line: ``{"t": 0.5, "observers": [[sp, pa, cy],
     {"Sp": .., "Pa": .., "Cy": ..}, null]}``; ``{"t": .., "masses": {ELEMENT: mass}}`` gives
-    fused masses directly; ``{"reset": true}`` starts a new object, and so does a change of
-    an optional ``"object"`` value. *CSV* with a header naming ``t`` (optional) and
+    fused masses directly; ``{"reset": true}`` starts a new object. *CSV* with a header naming ``t`` (optional) and
     ``obsK.ID`` for each hypothesis ID of the frame per observer K (``obsK.Sp``, ``obsK.Pa``,
     ``obsK.Cy``), as in ``timeline.csv`` (an ``object`` column is read too, other columns are
     ignored; a column read twice is refused); an observer whose cells are all empty (or
@@ -19,17 +18,16 @@ Line numbers
     UTF-8 byte-order mark and CRLF endings are accepted, and a last line without a newline
     is still read.
 Results
-    :class:`JsonlWriter` writes one JSON object per line, flushed per line; :class:`CsvWriter`
-    writes one row per result with the columns of :func:`csv_columns`.
+    :class:`JsonlWriter` writes one JSON object per line, flushed per line (``stream``);
+    ``decide --input`` writes whole blocks with :mod:`cli.io.writers`.
 """
 from __future__ import annotations
 
 import csv
-import itertools
 import json
 import math
 import re
-from collections.abc import Iterable, Iterator, Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from typing import IO, Any, BinaryIO
 
@@ -52,18 +50,16 @@ __all__ = [
     "result_row",
     "error_row",
     "reset_row",
-    "csv_columns",
     "JsonlWriter",
-    "CsvWriter",
     "answer",
-    "answer_all",
+    "decide_record",
 ]
 
 #: The longest physical line read (bytes); a longer one is skipped with an error answer.
 MAX_LINE_BYTES = 32 * 1024 * 1024
 
 _BOM = b"\xef\xbb\xbf"
-_KEYS = ("t", "observers", "masses", "reset", "object")
+_KEYS = ("t", "observers", "masses", "reset")
 _MISSING_CELLS = {"", "null"}
 _HYPOTHESES = ("Sp", "Pa", "Cy")
 _COUNT_WORDS = ("no", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine")
@@ -219,10 +215,6 @@ def _parse_json_frame(text: str, line: int, hypotheses: Sequence[str]) -> FrameR
     if unknown:
         raise ValueError(f"unknown key {unknown[0]!r}; expected: {', '.join(_KEYS)}")
     t = None if doc.get("t") is None else _finite(doc["t"], "t")
-    obj = doc.get("object")
-    if isinstance(obj, (list, dict)):
-        raise ValueError('"object" must be a string or a number (it names the object a '
-                         'sequence of frames looks at)')
     if "reset" in doc:
         if doc["reset"] is not True or set(doc) - {"reset", "t"}:
             raise ValueError('a reset line is {"reset": true} (optionally with "t")')
@@ -237,12 +229,12 @@ def _parse_json_frame(text: str, line: int, hypotheses: Sequence[str]) -> FrameR
         _refuse_non_finite(masses, "masses", "a finite number in [0, 1]")
         for key in masses:
             _check_key_depth(key)
-        return FrameRecord(line, t=t, masses=masses, obj=obj)
+        return FrameRecord(line, t=t, masses=masses)
     observers = doc["observers"]
     if not isinstance(observers, list):
         raise ValueError('"observers" must be a list with one entry per observer')
     _check_observers(observers, hypotheses)
-    return FrameRecord(line, t=t, observers=tuple(observers), obj=obj)
+    return FrameRecord(line, t=t, observers=tuple(observers))
 
 
 def _check_key_depth(key: str) -> None:
@@ -457,77 +449,10 @@ class JsonlWriter:
         self.stream.flush()
 
 
-def csv_columns(observers: int, observer_elements: Sequence[str], fused_elements: Sequence[str]) -> list[str]:
-    """The result columns: ``line, t, outcome, decision, shape, grasp, family, step, fired``,
-    ``mK.<element>`` per observer, ``m.<element>`` fused, then ``reset`` and ``error``."""
-    head = ["line", "t", "outcome", "decision", "shape", "grasp", "family", "step", "fired"]
-    obs = [f"m{k}.{e}" for k in range(1, observers + 1) for e in observer_elements]
-    return head + obs + [f"m.{e}" for e in fused_elements] + ["reset", "error"]
-
-
-class CsvWriter:
-    """Writes result objects (from :func:`result_row`, :func:`error_row`, :func:`reset_row`)
-    as CSV rows; missing values are empty cells, ``fired`` paths are joined by spaces."""
-
-    def __init__(self, stream: IO[str], observers: int, observer_elements: Sequence[str],
-                 fused_elements: Sequence[str]) -> None:
-        self.columns = csv_columns(observers, observer_elements, fused_elements)
-        self._writer = csv.writer(stream, lineterminator="\n")
-        self._writer.writerow(self.columns)
-        self.stream = stream
-
-    def write(self, row: Mapping[str, Any]) -> None:
-        flat: dict[str, Any] = {"line": row.get("line"), "t": row.get("t"),
-                                "error": row.get("error"), "reset": 1 if row.get("reset") else None}
-        if "outcome" in row:
-            grasp = row.get("grasp") or {}
-            flat.update(outcome=row["outcome"], decision=row["decision"], shape=row["shape"],
-                        grasp=grasp.get("type"), family=grasp.get("family"), step=row["step"],
-                        fired=" ".join(row["fired"]))
-            for k, masses in enumerate(row.get("observers") or (), 1):
-                for element, value in (masses or {}).items():
-                    flat[f"m{k}.{element}"] = value
-            for element, value in (row.get("fused") or {}).items():
-                flat[f"m.{element}"] = value
-        self._writer.writerow(["" if flat.get(c) is None else _cell(flat[c]) for c in self.columns])
-        self.stream.flush()
-
-
-def _cell(value: Any) -> str:
-    return repr(value) if isinstance(value, float) else str(value)
-
-
 def _one_line(text: str) -> str:
     """One line of printable text: whitespace runs to one space, lone surrogates escaped."""
     text = str(text).encode("utf-8", "backslashreplace").decode("utf-8")
     return " ".join(text.split()) or "error"
-
-
-def answer_all(sequence: Any, records: Iterable[FrameRecord], tolerance: float = 1e-6,
-               block: int = 4096) -> Iterator[dict[str, Any]]:
-    """:func:`answer` for every record, in order, deciding the observer frames of each block
-    of ``block`` records at once (``Pipeline.decide_frames``, the batch path) and then
-    applying the sequence semantics frame by frame. A block with a frame the batch refuses
-    is answered record by record, so each error lands on its own row."""
-    from petri import RunError
-
-    iterator = iter(records)
-    while True:
-        chunk = list(itertools.islice(iterator, block))
-        if not chunk:
-            return
-        frames = [r for r in chunk if r.observers is not None and r.error is None and not r.reset]
-        try:
-            decided = sequence.pipeline.decide_frames([r.observers for r in frames])
-        except (ValueError, RunError):
-            decided = [None] * len(frames)
-        ready = {id(r): d for r, d in zip(frames, decided)}
-        for record in chunk:
-            decision = ready.get(id(record))
-            if decision is None:
-                yield answer(sequence, record, tolerance)
-            else:
-                yield result_row(record.line, record.t, sequence.push_decision(decision, record.t))
 
 
 def answer(sequence: Any, record: FrameRecord, tolerance: float = 1e-6) -> dict[str, Any]:

@@ -149,7 +149,8 @@ def test_input_jsonl_to_csv_output_with_dwell(capsys, tmp_path) -> None:
     source, target = tmp_path / "frames.jsonl", tmp_path / "out.csv"
     lines = [{"t": i / 100, "observers": [[0.1, 0.2, 0.9]]} for i in range(3)]
     source.write_text("\n".join(json.dumps(x) for x in lines) + "\nnot json\n")
-    status, _, _ = run(capsys, "decide", "--input", str(source), "--output", str(target), "--dwell", "2")
+    status, _, _ = run(capsys, "decide", "--input", str(source), "--output", str(target), "--dwell", "2",
+                       "--columns", "masses")
     rows = list(csv.DictReader(io.StringIO(target.read_text())))
     assert status == 1
     assert [r["decision"] for r in rows] == ["", "Cy", "Cy", ""] and rows[3]["error"]

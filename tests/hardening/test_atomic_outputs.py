@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 import cli.atomic
-from cli.io import frames as frames_io
+from cli.io.writers import JsonlBlockWriter
 from cli.main import main
 
 LINE = b'{"t": 0, "observers": [[0.9, 0.1, 0.2], [0.8, 0.2, 0.1]]}\n'
@@ -67,18 +67,17 @@ def test_an_interrupted_write_leaves_the_old_file_and_no_temporary(argv, target,
 def test_decide_output_interrupted_midway_leaves_no_file(tmp_path, monkeypatch):
     (tmp_path / "in.jsonl").write_bytes(LINE * 50)
     target = tmp_path / "out.jsonl"
-    real = frames_io.JsonlWriter.write
+    real = JsonlBlockWriter.write
     count = {"rows": 0}
 
-    def write(self, row):
-        count["rows"] += 1
-        if count["rows"] == 20:
-            raise Interrupted()
-        real(self, row)
+    def write(self, block):  # the first block is written, then the run is stopped
+        real(self, block)
+        count["rows"] += len(block)
+        raise Interrupted()
 
-    monkeypatch.setattr(frames_io.JsonlWriter, "write", write)
+    monkeypatch.setattr(JsonlBlockWriter, "write", write)
     status = run(["decide", "--input", str(tmp_path / "in.jsonl"), "--output", str(target)], monkeypatch)
-    assert status == 130 and count["rows"] == 20
+    assert status == 130 and count["rows"] == 50
     assert not target.exists() and leftovers(tmp_path) == []
 
 
