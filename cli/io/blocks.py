@@ -102,7 +102,8 @@ def _column(array: Any) -> tuple[np.ndarray, np.ndarray]:
         array = array.combine_chunks()
     if not pa.types.is_float64(array.type):
         array = pc.cast(array, pa.float64())
-    nulls = array.is_null().to_numpy(zero_copy_only=False)
+    nulls = (np.zeros(len(array), dtype=bool) if array.null_count == 0
+             else array.is_null().to_numpy(zero_copy_only=False))
     return np.array(array.to_numpy(zero_copy_only=False), dtype=np.float64), nulls
 
 
@@ -114,20 +115,28 @@ def _block_of_columns(first: int, count: int, layout: CsvLayout, columns: dict[i
     width = len(layout.observers)
     truths = np.empty((count, width, n))
     nulls = np.empty((count, width, n), dtype=bool)
+    clean = True  # no null and every value in [0, 1]: nothing to check row by row
     for k, indices in enumerate(layout.observers):
         for j, index in enumerate(indices):
-            truths[:, k, j], nulls[:, k, j] = _column(columns[index])
-    missing = nulls.all(axis=2)
-    with np.errstate(invalid="ignore"):
-        inside = (truths >= 0.0) & (truths <= 1.0)
-    bad = ((nulls.any(axis=2) & ~missing) | (~missing & ~inside.all(axis=2))).any(axis=1)
+            values, null = _column(columns[index])
+            truths[:, k, j], nulls[:, k, j] = values, null
+            clean = clean and count > 0 and not null.any() and 0.0 <= values.min() \
+                and values.max() <= 1.0
+    if clean:
+        bad = np.zeros(count, dtype=bool)
+    else:
+        missing = nulls.all(axis=2)
+        with np.errstate(invalid="ignore"):
+            inside = (truths >= 0.0) & (truths <= 1.0)
+        bad = ((nulls.any(axis=2) & ~missing) | (~missing & ~inside.all(axis=2))).any(axis=1)
+        truths[missing] = np.nan
     if layout.t_index is not None:
         t, t_null = _column(columns[layout.t_index])
-        bad |= ~t_null & ~np.isfinite(t)
-        t[t_null] = np.nan
+        if not np.isfinite(t.sum()) or t_null.any():
+            bad |= ~t_null & ~np.isfinite(t)
+            t[t_null] = np.nan
     else:
         t = np.full(count, np.nan)
-    truths[missing] = np.nan
     if also_bad is not None:
         bad |= also_bad
     obj = None
@@ -209,8 +218,13 @@ def _csv_piece(chunk: bytes, first: int, count: int, layout: CsvLayout) -> Frame
             table = _arrow_csv(chunk, layout)
             if table.num_rows == count:
                 columns = {int(c[1:]): table.column(c) for c in table.column_names}
-                return _block_of_columns(first, count, layout, columns,
-                                         _LineRecords(chunk, first, layout), _empty_lines(chunk, count))
+                lines = _LineRecords(chunk, first, layout)
+                block = _block_of_columns(first, count, layout, columns, lines)
+                # pyarrow reads an empty line as a row of nulls: such rows are read again
+                empty = np.isnan(block.truths).all(axis=(1, 2)) & np.isnan(block.t)
+                for i in np.flatnonzero(empty).tolist():
+                    block.records.setdefault(i, lines(i))
+                return block
         except (pa.ArrowInvalid, UnicodeDecodeError):
             pass
     if count <= _SMALL:
@@ -222,21 +236,6 @@ def _csv_piece(chunk: bytes, first: int, count: int, layout: CsvLayout) -> Frame
     lines = head.count(b"\n")
     return FrameBlock.concat([_csv_piece(head, first, lines, layout),
                               _csv_piece(chunk[middle + 1:], first + lines, count - lines, layout)])
-
-
-def _empty_lines(chunk: bytes, count: int) -> np.ndarray | None:
-    """Which lines of ``chunk`` are empty (pyarrow reads them as rows of nulls; they are
-    blank lines, each a bad row), or None when there is none."""
-    if not (b"\n\n" in chunk or b"\n\r\n" in chunk or chunk.startswith((b"\n", b"\r\n"))):
-        return None
-    ends = np.flatnonzero(np.frombuffer(chunk, dtype=np.uint8) == 10)
-    if len(ends) < count:
-        ends = np.append(ends, len(chunk))
-    starts = np.concatenate([[0], ends[:-1] + 1])
-    lengths = ends - starts
-    view = np.frombuffer(chunk, dtype=np.uint8)
-    cr = (lengths == 1) & (view[np.minimum(starts, len(chunk) - 1)] == 13)
-    return (lengths == 0) | cr
 
 
 def _arrow_csv(chunk: bytes, layout: CsvLayout) -> Any:

@@ -118,25 +118,32 @@ class BlockDecider:
         if reliability is not None and len(reliability) != width:
             for i in range(count):  # every row reports the mismatch, as one by one
                 records.setdefault(i, _record_of(block, i))
-        batch = np.array([i for i in range(count) if i not in records], dtype=np.int64) \
-            if records else np.arange(count)
+        plain = np.ones(count, dtype=bool)
+        plain[list(records)] = False
+        batch = np.flatnonzero(plain)
         kind = np.zeros(count, dtype=np.int8)
         outcome = np.zeros(count, dtype=np.int64)
         step = np.zeros(count, dtype=np.int64)
         fired = np.zeros(count, dtype=np.int64)
         wide = max([width] + [len(r.observers) for r in records.values() if r.observers is not None])
-        observers = np.full((count, wide, self._n_obs), np.nan)
         truths = block.truths
         if wide > width:
             truths = np.full((count, wide, n), np.nan)
             truths[:, :width] = block.truths
-        fused = np.zeros((count, len(self._fused_index)))
+        if records:
+            observers = np.full((count, wide, self._n_obs), np.nan)
+            fused = np.zeros((count, len(self._fused_index)))
         widths = np.full(count, width, dtype=np.int64)
         t = block.t.copy()
         errors: dict[int, str] = {}
-        if len(batch):
-            results = self.pipeline.run_frames(block.truths[batch] if records else block.truths,
-                                               dwell=1)
+        if len(batch) == count and wide == width:  # all rows on the batch path: no copies
+            results = self.pipeline.run_frames(block.truths, dwell=1)
+            outcome = _codes(results.outcome, self.outcomes)
+            step = _codes(results.step, self.stages)
+            fired = _codes(results.fired, self.paths)
+            observers, fused = results.observers, results.fused
+        elif len(batch):
+            results = self.pipeline.run_frames(block.truths[batch], dwell=1)
             outcome[batch] = _codes(results.outcome, self.outcomes)
             step[batch] = _codes(results.step, self.stages)
             fired[batch] = _codes(results.fired, self.paths)

@@ -170,11 +170,14 @@ def _write(decider: BlockDecider, blocks: Iterator[FrameBlock], target: str, fmt
             if fmt == "parquet":
                 path = stack.enter_context(atomic_path(target))
                 writer: Any = ParquetBlockWriter(str(path), decider, columns, width)
+            elif fmt == "csv":
+                binary: IO[bytes] = (sys.stdout.buffer if target == "-" else stack.enter_context(
+                    atomic_open(target, "wb")))
+                writer = CsvBlockWriter(binary, decider, columns, width)
             else:
                 out: IO[str] = (sys.stdout if target == "-" else stack.enter_context(
                     atomic_open(target, "w", encoding="utf-8", newline="")))
-                writer = (CsvBlockWriter(out, decider, columns, width) if fmt == "csv"
-                          else JsonlBlockWriter(out, decider))
+                writer = JsonlBlockWriter(out, decider)
             for block in blocks:
                 result = decider.decide(block)
                 writer.write(result)

@@ -87,15 +87,30 @@ class _Rendered:
 
 def _combos(block: ResultBlock, with_fired: bool) -> tuple[np.ndarray, np.ndarray]:
     """The distinct (outcome, decision, step[, fired]) combinations of the block's frame rows
-    and the index of each row's combination (``len(unique)`` for rows that are no frame)."""
+    and the index of each row's combination (``len(unique)`` for rows that are no frame).
+
+    The codes are small, so each combination is one integer in a dense key space and the
+    distinct ones are found by counting, not sorting."""
     frame = block.kind == FRAME
     keys = [block.outcome, block.decision, block.step]
     if with_fired:
         keys.append(block.fired)
-    stacked = np.stack(keys, axis=1)
-    unique, inverse = np.unique(stacked[frame], axis=0, return_inverse=True)
-    index = np.full(len(block), len(unique), dtype=np.int64)
-    index[frame] = inverse.reshape(-1)
+    sizes = [int(k.max()) + 1 if len(k) else 1 for k in keys]
+    key = np.zeros(len(block), dtype=np.int64)
+    for k, size in zip(keys, sizes):
+        key = key * size + k
+    key = np.where(frame, key, 0)
+    present = np.zeros(int(np.prod(sizes)), dtype=bool)
+    present[key[frame]] = True
+    found = np.flatnonzero(present)
+    lookup = np.full(len(present), len(found), dtype=np.int64)
+    lookup[found] = np.arange(len(found))
+    unique = np.empty((len(found), len(keys)), dtype=np.int64)
+    rest = found.copy()
+    for j in range(len(keys) - 1, -1, -1):
+        unique[:, j] = rest % sizes[j]
+        rest //= sizes[j]
+    index = np.where(frame, lookup[key], len(found))
     return unique, index
 
 
@@ -107,6 +122,46 @@ def _reprs(values: np.ndarray, empty: str) -> list[str]:
     return out
 
 
+def float_texts(values: np.ndarray, empty: str = "") -> Any:
+    """``repr`` of each float as an arrow string array (``empty`` for NaN), made in C++.
+
+    pyarrow prints the shortest digits that read back the same float, as ``repr`` does, but
+    spells some numbers differently (``1`` for ``1.0``, exponents in other ranges): its text
+    is kept where it is positional (``repr``'s form for 1e-4 <= |x| < 1e16), ``.0`` is added
+    to integers, and every other value is printed by ``repr`` itself.
+
+    >>> float_texts(np.array([0.07, 1.0, 1e-05, np.nan, 123456789012345.6]), "-").to_pylist()
+    ['0.07', '1.0', '1e-05', '-', '123456789012345.6']
+    """
+    import pyarrow as pa
+    import pyarrow.compute as pc
+
+    values = np.asarray(values, dtype=np.float64)
+    texts = pc.cast(pa.array(values), pa.string())
+    size = np.abs(values)
+    with np.errstate(invalid="ignore"):
+        odd = ~((size >= 1e-4) & (size < 1e16)) & (size != 0.0)  # NaN is odd too
+    odd |= pc.match_substring_regex(texts, "[einf]").to_numpy(zero_copy_only=False)
+    whole = ~odd & ~pc.match_substring(texts, ".").to_numpy(zero_copy_only=False)
+    if whole.any():
+        texts = pc.if_else(pa.array(whole), pc.binary_join_element_wise(texts, ".0", ""), texts)
+    if odd.any():
+        where = np.flatnonzero(odd)
+        fixed = [empty if x != x else repr(x) for x in values[where].tolist()]
+        texts = pc.replace_with_mask(texts, pa.array(odd), pa.array(fixed, type=pa.string()))
+    return texts
+
+
+def _joined_bytes(columns: list[Any], separator: str) -> bytes:
+    """The cells of each row joined by ``separator`` (arrow string arrays of equal length),
+    the rows concatenated: the bytes of the arrow result's value buffer."""
+    import pyarrow.compute as pc
+
+    joined = pc.binary_join_element_wise(*columns, separator)
+    offsets = np.frombuffer(joined.buffers()[1], dtype=np.int32)[joined.offset:joined.offset + len(joined) + 1]
+    return joined.buffers()[2].to_pybytes()[int(offsets[0]):int(offsets[-1])]
+
+
 def _quote(text: str) -> str:
     """A CSV cell as ``csv.writer`` (QUOTE_MINIMAL) writes it."""
     if any(c in text for c in ',"\r\n'):
@@ -116,9 +171,10 @@ def _quote(text: str) -> str:
 
 # -- CSV ------------------------------------------------------------------------------------------
 class CsvBlockWriter:
-    """CSV rows (header first) of the chosen column set."""
+    """CSV rows (header first) of the chosen column set, to a binary stream (UTF-8); each
+    block's cells are printed and joined by pyarrow, so no Python runs per row."""
 
-    def __init__(self, stream: IO[str], decider: BlockDecider, columns: str, width: int) -> None:
+    def __init__(self, stream: IO[bytes], decider: BlockDecider, columns: str, width: int) -> None:
         p = decider.pipeline
         self.stream = stream
         self.mode = columns
@@ -126,7 +182,7 @@ class CsvBlockWriter:
         self.columns = output_columns(columns, width, p.frame.names, p.observer_elements,
                                       p.fused_elements)
         self.render = _Rendered(decider)
-        stream.write(",".join(map(_quote, self.columns)) + "\n")
+        stream.write((",".join(map(_quote, self.columns)) + "\n").encode("utf-8"))
 
     def _middle(self, outcome: int, decision: int, step: int, fired: int | None) -> str:
         labels = self.render.labels(outcome, decision, step)
@@ -138,40 +194,47 @@ class CsvBlockWriter:
         return ",".join("" if c is None else _quote(str(c)) for c in cells)
 
     def write(self, block: ResultBlock) -> None:
+        import pyarrow as pa
+        import pyarrow.compute as pc
+
         count = len(block)
         if not count:
             return
         full = self.mode == "all"
         unique, inverse = _combos(block, full)
-        middles = np.array([self._middle(*(int(x) for x in u[:3]), int(u[3]) if full else None)
-                            for u in unique] + [""], dtype=object)
-        cols: list[list[str]] = [list(map(str, block.line.tolist())), _reprs(block.t, ""),
-                                 middles[inverse].tolist()]
+        middles = [self._middle(*(int(x) for x in u[:3]), int(u[3]) if full else None)
+                   for u in unique] + [""]
+        cols: list[Any] = [pc.cast(pa.array(block.line), pa.string()), float_texts(block.t),
+                           pa.array(middles).take(pa.array(inverse))]
+        nothing = pa.scalar("")
         if full:
             for k in range(self.width):
                 for j in range(block.truths.shape[2]):
-                    cols.append(_reprs(block.truths[:, k, j], "") if k < block.truths.shape[1]
-                                else [""] * count)
+                    cols.append(float_texts(block.truths[:, k, j]) if k < block.truths.shape[1]
+                                else nothing)
         if self.mode in ("masses", "all"):
             for k in range(self.width):
                 for j in range(block.observers.shape[2]):
-                    cols.append(_reprs(block.observers[:, k, j], "") if k < block.observers.shape[1]
-                                else [""] * count)
+                    cols.append(float_texts(block.observers[:, k, j])
+                                if k < block.observers.shape[1] else nothing)
             for j in range(block.fused.shape[1]):
-                cols.append(_reprs(block.fused[:, j], ""))
+                cols.append(float_texts(block.fused[:, j]))
         if full:
-            cols.append([""] * count)
-        cols.append([""] * count)
-        rows = list(map(",".join, zip(*cols)))
-        blank = "," * (len(self.columns) - 2)
-        for i in np.flatnonzero(block.kind != FRAME).tolist():
-            line = str(int(block.line[i]))
-            if block.kind[i] == ERROR:
-                rows[i] = f"{line}{blank},{_quote(error_row(0, block.errors[i])['error'])}"
-            else:
-                rows[i] = (f"{line}{',' * (len(self.columns) - 2)}1," if full
-                           else f"{line}{blank},")
-        self.stream.write("\n".join(rows) + "\n")
+            cols.append(nothing)  # reset
+        cols.append(nothing)  # error
+        rows = pc.binary_join_element_wise(*cols, ",")
+        special = block.kind != FRAME
+        if special.any():  # a bad row has only line and error; a reset line only line (and reset)
+            blank = "," * (len(self.columns) - 2)
+            texts = []
+            for i in np.flatnonzero(special).tolist():
+                line = str(int(block.line[i]))
+                if block.kind[i] == ERROR:
+                    texts.append(f"{line}{blank},{_quote(error_row(0, block.errors[i])['error'])}")
+                else:
+                    texts.append(f"{line}{blank[:-1]},1," if full else f"{line}{blank},")
+            rows = pc.replace_with_mask(rows, pa.array(special), pa.array(texts, type=pa.string()))
+        self.stream.write(_joined_bytes([rows, pa.scalar("\n")], ""))
 
     def close(self) -> None:
         """Nothing to finish (the stream's owner closes it)."""
@@ -250,11 +313,15 @@ class ParquetBlockWriter:
         self.columns = output_columns(columns, width, p.frame.names, p.observer_elements,
                                       p.fused_elements)
         self.render = _Rendered(decider)
-        types = {"line": pa.int64(), "reset": pa.bool_()}
-        fields = [pa.field(c, types.get(c, pa.string() if c in (*_LABEL_COLUMNS, "fired", "error")
-                                        else pa.float64())) for c in self.columns]
+        labels = pa.dictionary(pa.int32(), pa.string())  # a few distinct values per column
+        types = {"line": pa.int64(), "reset": pa.bool_(), "error": pa.string(),
+                 **{c: labels for c in (*_LABEL_COLUMNS, "fired")}}
+        fields = [pa.field(c, types.get(c, pa.float64())) for c in self.columns]
         self.schema = pa.schema(fields)
-        self.writer = pq.ParquetWriter(path, self.schema)
+        # dictionary pages for the label columns only (numbers do not repeat), statistics for line
+        self.writer = pq.ParquetWriter(path, self.schema, write_statistics=["line"],
+                                       use_dictionary=[c for c in self.columns
+                                                       if c in (*_LABEL_COLUMNS, "fired")])
 
     def write(self, block: ResultBlock) -> None:
         import pyarrow as pa
@@ -278,9 +345,12 @@ class ParquetBlockWriter:
             "step": [r["step"] for r in rendered]}
         if full:
             cells["fired"] = [" ".join(self.decider.paths.items[int(u[3])]) for u in unique]
-        index = pa.array(inverse)
-        for name, values in cells.items():
-            data[name] = pa.array(values + [None], type=pa.string()).take(index)
+        for name, values in cells.items():  # nulls in the indices, never in the dictionary
+            words = sorted({v for v in values if v is not None})
+            code = np.array([words.index(v) if v is not None else -1 for v in values] + [-1],
+                            dtype=np.int32)[inverse]
+            data[name] = pa.DictionaryArray.from_arrays(pa.array(code, mask=code < 0),
+                                                        pa.array(words, type=pa.string()))
 
         def floats(values: np.ndarray) -> Any:
             values = np.where(frame, values, np.nan)
