@@ -86,11 +86,12 @@ def _source(source: str, name: str) -> Iterator[BinaryIO]:
 def _seekable(stream: BinaryIO) -> Iterator[BinaryIO]:
     """``stream``, spooled to a temporary file first when it cannot seek (stdin)."""
     try:
-        if stream.seekable():
-            yield stream
-            return
+        seekable = stream.seekable()
     except (OSError, ValueError):
-        pass
+        seekable = False
+    if seekable:
+        yield stream
+        return
     with tempfile.TemporaryFile() as spool:
         while True:
             data = stream.read(1 << 20)
