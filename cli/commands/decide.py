@@ -224,7 +224,7 @@ def _write_trace(pipeline: Any, decision: Any, target: str) -> None:
     if path.suffix.lower() not in render.FORMATS:
         raise UsageError(f"--trace {target}: unknown file type {path.suffix or '(none)'!r}; "
                          f"expected .json or one of {', '.join(render.FORMATS)}")
-    from cli.tracepic import write_picture
+    from cli.report.tracepic import write_picture
 
     graph = render.render_trace(pipeline.net, decision.trace, values=pipeline.bind(decision.fused))
     write_picture(graph, path, flag="--trace")

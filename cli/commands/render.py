@@ -13,7 +13,7 @@ from pathlib import Path
 
 from cli.errors import EXIT_OK
 from cli.netref import STDIN, add_net_argument, load_net, resolve
-from cli.tracepic import write_picture
+from cli.report.tracepic import write_picture
 
 __all__ = ["NAME", "HELP", "EXAMPLE", "add_arguments", "run"]
 

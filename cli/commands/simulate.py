@@ -1,6 +1,6 @@
 """``dsmt-grasp simulate``: the paper's scenario through the pipeline (SPEC sections 2, 5, 7).
 
-A thin layer over :func:`cli.simulate.simulate` and :func:`cli.simulate.write_outputs`:
+A thin layer over :func:`cli.report.simulate.simulate` and :func:`cli.report.simulate.write_outputs`:
 writes ``timeline.csv``, the plots like the paper's Figures 8-12, ``trace.svg`` (the net with
 the firing trace of the frame at ``--trace-at``: by default the paper's 4.08 s, or the last
 frame when the run ends before it) and ``report.md`` into ``--out``, every file atomically. A progress bar is drawn on stderr when stderr is a terminal.
@@ -47,7 +47,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     from cli.progress import Progress
     from cli.scenario import frame_count
-    from cli.simulate import simulate, write_outputs
+    from cli.report.simulate import simulate, write_outputs
 
     try:
         frames = frame_count(args.t_end, args.dt)

@@ -3,8 +3,8 @@ from __future__ import annotations
 
 import pytest
 
-from cli.landmarks import landmarks
-from cli.timeline import Timeline
+from cli.report.landmarks import landmarks
+from cli.report.timeline import Timeline
 
 
 def paper_like_timeline(**changes) -> Timeline:
@@ -91,7 +91,7 @@ def test_landmark_times_off_the_dt_grid_are_not_checked():
 
 
 def test_the_report_headline_counts_only_the_checkable_landmarks():
-    from cli.report import landmark_headline
+    from cli.report.summary import landmark_headline
 
     full = paper_like_timeline()
     short = Timeline(full.t[:401], full.outcome[:401], full.decision[:401], full.step[:401])

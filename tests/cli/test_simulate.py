@@ -1,4 +1,4 @@
-"""``dsmt-grasp simulate`` and :func:`cli.simulate.simulate` (SPEC sections 2, 5, 7; issue 4)."""
+"""``dsmt-grasp simulate`` and :func:`cli.report.simulate.simulate` (SPEC sections 2, 5, 7; issue 4)."""
 from __future__ import annotations
 
 import csv
@@ -7,13 +7,13 @@ import io
 import numpy as np
 import pytest
 
-from cli.landmarks import landmarks
+from cli.report.landmarks import landmarks
 from cli.main import main
 from cli.pipeline import Pipeline
 from cli.progress import Progress
 from cli.scenario import paper_observers, time_grid
-from cli.simulate import simulate
-from cli.timeline import read_timeline
+from cli.report.simulate import simulate
+from cli.report.timeline import read_timeline
 
 FIGURES = ["fig08_observers.png", "fig09_observer_masses.png", "fig10_observers_compared.png",
            "fig11_fused_masses.png", "fig12_decisions.png"]
@@ -171,9 +171,9 @@ def test_the_progress_bar_draws_on_a_terminal_and_stays_silent_otherwise():
 
 
 def test_without_graphviz_the_trace_is_written_as_dot_source_and_the_report_says_so(tmp_path, monkeypatch):
-    import cli.tracepic
+    import cli.report.tracepic
 
-    monkeypatch.setattr(cli.tracepic, "have_dot", lambda: False)
+    monkeypatch.setattr(cli.report.tracepic, "have_dot", lambda: False)
     out = tmp_path / "sim"
     assert main(["simulate", "--out", str(out), "--t-end", "0.2", "--trace-at", "0.1", "--no-plots"]) == 0
     assert "digraph decision {" in (out / "trace.dot").read_text(encoding="utf-8")

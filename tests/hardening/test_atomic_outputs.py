@@ -83,9 +83,9 @@ def test_decide_output_interrupted_midway_leaves_no_file(tmp_path, monkeypatch):
 
 
 def test_a_simulation_interrupted_midway_through_the_timeline_leaves_no_timeline(tmp_path, monkeypatch):
-    import cli.timeline
+    import cli.report.timeline
 
-    real = cli.timeline._num
+    real = cli.report.timeline._num
     count = {"cells": 0}
 
     def num(x):
@@ -94,7 +94,7 @@ def test_a_simulation_interrupted_midway_through_the_timeline_leaves_no_timeline
             raise Interrupted()
         return real(x)
 
-    monkeypatch.setattr(cli.timeline, "_num", num)
+    monkeypatch.setattr(cli.report.timeline, "_num", num)
     status = run(["simulate", "--t-end", "0.5", "--trace-at", "0", "--no-plots", "--out", str(tmp_path / "sim")], monkeypatch)
     assert status == 130
     assert not (tmp_path / "sim" / "timeline.csv").exists() and leftovers(tmp_path) == []

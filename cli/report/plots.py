@@ -26,7 +26,7 @@ from matplotlib.patches import Patch  # noqa: E402
 from cli.atomic import atomic_path  # noqa: E402
 
 if TYPE_CHECKING:  # pragma: no cover
-    from cli.simulate import SimulationResult
+    from cli.report.simulate import SimulationResult
 
 __all__ = ["FIGURES", "plot_observers", "plot_observer_masses", "plot_observers_compared",
            "plot_fused_masses", "plot_decisions", "element_groups", "hold_spans"]

@@ -10,10 +10,10 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from cli.atomic import atomic_write_text
-from cli.landmarks import SHAPES, Landmark, landmarks
+from cli.report.landmarks import SHAPES, Landmark, landmarks
 
 if TYPE_CHECKING:  # pragma: no cover
-    from cli.simulate import SimulationResult
+    from cli.report.simulate import SimulationResult
 
 __all__ = ["Landmark", "landmarks", "landmark_headline", "render_report", "write_report",
            "FIGURE_TITLES"]

@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 
 from cli.scenario import HYPOTHESES, paper_observers, time_grid
-from cli.timeline import Timeline, timeline_columns, write_timeline_csv
+from cli.report.timeline import Timeline, timeline_columns, write_timeline_csv
 
 __all__ = ["Settings", "SimulationResult", "simulate", "write_timeline", "write_trace",
            "write_outputs", "OUTPUT_FILES"]
@@ -77,7 +77,7 @@ class SimulationResult:
 
     @property
     def timeline(self) -> Timeline:
-        """The part the landmarks are read from (:func:`cli.landmarks.landmarks`)."""
+        """The part the landmarks are read from (:func:`cli.report.landmarks.landmarks`)."""
         return Timeline(tuple(float(x) for x in self.t), self.outcome, self.decision, self.step)
 
     def fused_of(self, element: str) -> np.ndarray:
@@ -136,7 +136,7 @@ def simulate(pipeline: Any, t_end: float = 10.0, dt: float = 0.01, dwell: int = 
 
 
 def write_timeline(result: SimulationResult, path: str | os.PathLike[str]) -> Path:
-    """Write ``timeline.csv`` (columns: :func:`cli.timeline.timeline_columns`) atomically."""
+    """Write ``timeline.csv`` (columns: :func:`cli.report.timeline.timeline_columns`) atomically."""
     header = timeline_columns(result.hypotheses, result.observers,
                               result.observer_elements, result.fused_elements)
 
@@ -156,7 +156,7 @@ def write_trace(result: SimulationResult, folder: str | os.PathLike[str],
                 render: bool = True) -> tuple[Path | None, str]:
     """Write the traced frame's picture: ``trace.svg``, or ``trace.dot`` where Graphviz's
     ``dot`` is missing (or ``render`` is false). Returns (path or None, a one-line note)."""
-    from cli.tracepic import write_trace_picture
+    from cli.report.tracepic import write_trace_picture
 
     if result.traced is None or result.trace_index is None or result.traced.trace is None:
         return None, "No frame was traced (no --trace-at)."
@@ -175,8 +175,8 @@ def write_outputs(result: SimulationResult, folder: str | os.PathLike[str], *,
 
     ``progress`` is called with a file's name after each file is written.
     """
-    from cli import plots as plotting
-    from cli.report import write_report
+    from cli.report import plots as plotting
+    from cli.report.summary import write_report
 
     out = Path(folder)
     out.mkdir(parents=True, exist_ok=True)

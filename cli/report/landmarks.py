@@ -2,7 +2,7 @@
 each looked up in a run's timeline. A landmark whose frames the run does not have (it ends
 before them, or its ``dt`` grid misses their times) is not checked: ``ok`` is ``None``.
 
->>> from cli.timeline import Timeline
+>>> from cli.report.timeline import Timeline
 >>> tl = Timeline((0.0, 0.01, 0.02), ("hold", "Sp", "Sp"), (None, "Sp", "Sp"), ("gate", "D", "D"))
 >>> [lm.ok for lm in landmarks(tl)][:3]
 [None, None, None]
@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from cli.timeline import Timeline
+from cli.report.timeline import Timeline
 
 __all__ = ["Landmark", "landmarks", "SHAPES"]
 
