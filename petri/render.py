@@ -1,18 +1,26 @@
-"""Graphviz pictures of a net and of a firing trace over it.
+"""Graphviz pictures of a net and of a firing trace over it, drawn for a person to read.
 
 The net picture draws control places as circles (outcome places double-circled, initial
-tokens as dots), transitions as boxes labelled with their guard, sub-nets as clusters, and
-the data places apart, as notes in a dashed "data" cluster inside the (sub-)net that
-declares them, with dashed read arcs to the transitions whose guards read them. The trace
-picture is the same net with the fired transitions highlighted and numbered in firing order,
-the others greyed (their read arcs hidden), the final marking as token dots, and the values
-read shown on the data places.
+tokens as dots), transitions as boxes labelled with their guard, sub-nets as clusters, the
+data places apart, as notes in a dashed "data" cluster inside the (sub-)net that declares
+them, the params with their values in a note of their own, and a legend. The dashed read
+arcs from the data places to the guards that read them are left out unless asked for
+(``show_reads=True``): on a cascade they cross everything. The trace picture is the same
+net with the fired transitions highlighted and numbered in firing order, the others greyed,
+every sub-net in which nothing fired collapsed into one box, the final marking as token dots,
+and the values read shown on the data places.
+
+Every node carries a Graphviz ``id`` (:func:`element_ids`) and a ``class`` (``place``,
+``transition``, ``data``, ``subnet``, ``params``, ``legend``), and every arc the class
+``arc arc-<id of its transition>``, so an SVG of the picture can be scripted (the trace
+viewer of SPEC section 13 does).
 """
 from __future__ import annotations
 
 import os
 import textwrap
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -22,7 +30,8 @@ from petri._common import as_flat, guard_text, local_name
 from petri.errors import PetriError
 from petri.model import FlatNet, Net
 
-__all__ = ["RenderError", "FORMATS", "render_net", "render_trace", "write"]
+__all__ = ["RenderError", "FORMATS", "ElementIds", "element_ids", "render_net", "render_trace",
+           "write"]
 
 FORMATS: Mapping[str, str | None] = {
     ".svg": "svg", ".png": "png", ".pdf": "pdf", ".dot": None, ".gv": None,
@@ -34,11 +43,74 @@ _WRAP = 44
 _FIRED = "#e8590c"
 _FIRED_FILL = "#ffe8cc"
 _GREY = "#a0a0a0"
+_GREY_FILL = "#f2f2f2"
+_TRANSITION_FILL = "#dde6f5"
+_TRANSITION_LINE = "#4a5a78"
+_DATA_FILL = "#fff8d6"
+_DATA_LINE = "#b0a060"
+_PARAMS_FILL = "#e6f4ea"
+_SUBNET_FILL = "#f4f6fa"
+_SUBNET_LINE = "#9aa5b8"
 _TOKEN = "\u25cf"
 
 
 class RenderError(PetriError, RuntimeError):
     """A picture that cannot be written: unknown file type, or no Graphviz ``dot`` binary."""
+
+
+@dataclass(frozen=True)
+class ElementIds:
+    """The Graphviz node ids of a flat net's elements (the SVG ``<g id=...>`` of each):
+    ``places`` by place name, ``transitions`` by transition path, ``data`` by data-place name,
+    ``subnets`` by sub-net path (``sub_p2``, ``sub_p2/inner``; used when it is collapsed)."""
+
+    places: Mapping[str, str]
+    transitions: Mapping[str, str]
+    data: Mapping[str, str]
+    subnets: Mapping[str, str]
+
+
+def _clusters(flat: FlatNet) -> list[tuple[str, ...]]:
+    """Every sub-net prefix of the flat net (``("sub_p2",)``, ...), outermost first."""
+    names = [*flat.places, *(local_name(flat, t.path) for t in flat.transitions), *flat.data]
+    found: dict[tuple[str, ...], None] = {}
+    for name in names:
+        parts = tuple(name.split("/")[:-1])
+        for k in range(1, len(parts) + 1):
+            found.setdefault(parts[:k], None)
+    return sorted(found, key=lambda c: (len(c), c))
+
+
+def element_ids(net_or_flat: Net | FlatNet) -> ElementIds:
+    """The node id of each element of the picture, fixed by the element's position in the
+    flat net: ``p<i>`` places, ``t<i>`` transitions, ``d<i>`` data places, ``s<i>`` sub-nets.
+
+    Examples
+    --------
+    >>> from petri.model import FlatNet, FlatTransition, Place
+    >>> flat = FlatNet("n", {"a": Place("a", 1), "b": Place("b", outcome="done")},
+    ...                (FlatTransition("n/go", {"a": 1}, {"b": 1}, None),), {}, {})
+    >>> element_ids(flat).transitions
+    {'n/go': 't0'}
+    """
+    flat = as_flat(net_or_flat)
+    return ElementIds(
+        places={name: f"p{i}" for i, name in enumerate(flat.places)},
+        transitions={t.path: f"t{i}" for i, t in enumerate(flat.transitions)},
+        data={name: f"d{i}" for i, name in enumerate(flat.data)},
+        subnets={"/".join(c): f"s{i}" for i, c in enumerate(_clusters(flat))},
+    )
+
+
+def _esc(text: Any) -> str:
+    """``text`` for a DOT string: a backslash is a backslash, not an escape (a label ending
+    in ``\\`` would otherwise swallow the closing quote)."""
+    return str(text).replace("\\", "\\\\")
+
+
+def _label(lines: Iterable[Any]) -> str:
+    """One DOT label from plain text lines (each escaped, joined by DOT's centred ``\\n``)."""
+    return graphviz.nohtml("\\n".join(_esc(line) for line in lines))
 
 
 def _dots(n: int) -> str:
@@ -73,23 +145,46 @@ class _Picture:
         order: Mapping[str, list[int]] | None = None,
         marking: Mapping[str, int] | None = None,
         values: Mapping[str, Any] | None = None,
-        show_reads: bool = True,
+        params: Mapping[str, Any] | None = None,
+        show_reads: bool = False,
+        collapse: Iterable[tuple[str, ...]] = (),
+        legend: bool = True,
     ) -> None:
         self.flat = flat
         self.order = order
         self.marking = flat.initial_marking if marking is None else marking
         self.values = values or {}
+        self.params = {**flat.params, **(params or {})}
         self.show_reads = show_reads
-        self.ids: dict[tuple[str, str], str] = {}
+        self.collapsed = sorted(set(collapse), key=len)
+        self.legend = legend
+        self.ids = element_ids(flat)
+        self.transitions = {t.path: t for t in flat.transitions}
 
-    def node_id(self, kind: str, name: str) -> str:
-        return self.ids.setdefault((kind, name), f"{kind}{len(self.ids)}")
+    # -- which cluster holds what
+
+    def _hidden_in(self, name: str) -> tuple[str, ...] | None:
+        """The collapsed sub-net that hides the node ``name`` (local name), if any."""
+        cluster = _cluster_of(name)
+        for c in self.collapsed:
+            if cluster[: len(c)] == c:
+                return c
+        return None
+
+    def _node(self, kind: str, name: str) -> str:
+        """The id an arc to ``name`` goes to: its own, or its collapsed sub-net's."""
+        local = local_name(self.flat, name) if kind == "t" else name
+        hidden = self._hidden_in(local)
+        if hidden is not None:
+            return self.ids.subnets["/".join(hidden)]
+        table = {"p": self.ids.places, "t": self.ids.transitions, "d": self.ids.data}[kind]
+        return table[name]
 
     def build(self) -> graphviz.Digraph:
         flat = self.flat
         title = flat.name if self.order is None else f"{flat.name}: firing trace"
-        g = graphviz.Digraph(name=flat.name)
-        g.attr(rankdir="LR", fontname=_FONT, fontsize="12", label=title, labelloc="t",
+        g = graphviz.Digraph(name=_esc(flat.name))
+        g.attr(rankdir="LR", fontname=_FONT, fontsize="12", label=_label([title]), labelloc="t",
                nodesep="0.25", ranksep="0.45", newrank="true")
         g.attr("node", fontname=_FONT, fontsize="10")
         g.attr("edge", fontname=_FONT, fontsize="9", arrowsize="0.7")
@@ -99,10 +194,16 @@ class _Picture:
             tree.setdefault(_cluster_of(name), []).append(("p", name))
         for t in flat.transitions:
             tree.setdefault(_cluster_of(local_name(flat, t.path)), []).append(("t", t.path))
-        for name in flat.data:
+        for name, data in flat.data.items():
             tree.setdefault(_cluster_of(name), []).append(("d", name))
+        for c in _clusters(flat):
+            tree.setdefault(c, [])
         self._emit_cluster(g, (), tree)
         self._emit_arcs(g)
+        if self.params:
+            self._params(g)
+        if self.legend:
+            self._legend(g)
         return g
 
     # -- nodes
@@ -116,35 +217,59 @@ class _Picture:
                 self._transition(g, name)
         data = [name for kind, name in members if kind == "d"]
         if data:
-            with g.subgraph(name="cluster_" + "__".join((*prefix, "data"))) as sub:
-                sub.attr(label="data (read by guards)", style="dashed", color="#b0a060",
+            with g.subgraph(name="cluster_" + _esc("__".join((*prefix, "data")))) as sub:
+                sub.attr(label="data (read by guards)", style="dashed", color=_DATA_LINE,
                          fontname=_FONT, fontsize="10", fillcolor="none")
                 for name in data:
                     self._data(sub, name)
-        children = sorted({k[: len(prefix) + 1] for k in tree if len(k) > len(prefix) and k[: len(prefix)] == prefix})
+        children = sorted({k[: len(prefix) + 1] for k in tree
+                           if len(k) > len(prefix) and k[: len(prefix)] == prefix})
         for child in children:
-            with g.subgraph(name="cluster_" + "__".join(child)) as sub:
-                sub.attr(label="/".join(child), style="rounded,filled", fillcolor="#f4f6fa",
-                         color="#9aa5b8", fontname=_FONT, fontsize="11")
+            if child in self.collapsed:
+                self._collapsed(g, child, tree)
+                continue
+            with g.subgraph(name="cluster_" + _esc("__".join(child))) as sub:
+                sub.attr(label=_label(["/".join(child)]), style="rounded,filled",
+                         fillcolor=_SUBNET_FILL, color=_SUBNET_LINE, fontname=_FONT,
+                         fontsize="11")
                 self._emit_cluster(sub, child, tree)
+
+    def _collapsed(self, g: graphviz.Digraph, prefix: tuple[str, ...], tree) -> None:
+        """One box for a whole sub-net (a substitution transition drawn closed)."""
+        inside = [(kind, name) for c, members in tree.items() if c[: len(prefix)] == prefix
+                  for kind, name in members]
+        n_transitions = sum(1 for kind, _ in inside if kind == "t")
+        tokens = sum(self.marking.get(name, 0) for kind, name in inside if kind == "p")
+        path = "/".join(prefix)
+        why = "sub-net, nothing fired" if self.order is not None else "sub-net"
+        lines = [path, f"({why}: {n_transitions} transition{'s' if n_transitions != 1 else ''})"]
+        if tokens:
+            lines.append(_dots(tokens))
+        greyed = self.order is not None
+        g.node(self.ids.subnets[path], label=_label(lines), shape="box3d", style="filled",
+               fillcolor=_GREY_FILL if greyed else _SUBNET_FILL,
+               color=_GREY if greyed else _SUBNET_LINE, fontcolor=_GREY if greyed else "black",
+               tooltip=_label([f"{path} (collapsed)"]), id=self.ids.subnets[path],
+               **{"class": "subnet"})
 
     def _place(self, g: graphviz.Digraph, name: str) -> None:
         place = self.flat.places[name]
         tokens = self.marking.get(name, 0)
-        label = _tail(name)
-        if place.outcome is not None and place.outcome != label:
-            label += f"\n\u2192 {place.outcome}"
+        lines = [_tail(name)]
+        if place.outcome is not None and place.outcome != lines[0]:
+            lines.append(f"\u2192 {place.outcome}")
         dots = _dots(tokens)
         if dots:
-            label += f"\n{dots}"
+            lines.append(dots)
         attrs = {"shape": "doublecircle" if place.outcome is not None else "circle",
-                 "label": label, "width": "0.5", "margin": "0.02", "tooltip": name}
+                 "label": _label(lines), "width": "0.5", "margin": "0.02",
+                 "tooltip": _label([name]), "id": self.ids.places[name], "class": "place"}
         if tokens and self.order is not None:
             attrs.update(color=_FIRED, penwidth="2")
-        g.node(self.node_id("p", name), **attrs)
+        g.node(self.ids.places[name], **attrs)
 
     def _transition(self, g: graphviz.Digraph, path: str) -> None:
-        t = next(x for x in self.flat.transitions if x.path == path)
+        t = self.transitions[path]
         lines = [_tail(path)]
         guard = guard_text(t)
         if guard:
@@ -154,68 +279,158 @@ class _Picture:
             extras.append(f"stage {t.stage}")
         if extras:
             lines.append(", ".join(extras))
-        attrs = {"shape": "box", "style": "filled", "fillcolor": "#dde6f5", "color": "#4a5a78",
-                 "height": "0.3", "margin": "0.08,0.04", "tooltip": path}
+        attrs = {"shape": "box", "style": "filled", "fillcolor": _TRANSITION_FILL,
+                 "color": _TRANSITION_LINE, "height": "0.3", "margin": "0.08,0.04",
+                 "tooltip": _label([path]), "id": self.ids.transitions[path],
+                 "class": "transition"}
         if self.order is not None:
             steps = self.order.get(path)
             if steps:
                 lines[0] = f"{', '.join(map(str, steps))}. {lines[0]}"
                 attrs.update(fillcolor=_FIRED_FILL, color=_FIRED, penwidth="2.5")
             else:
-                attrs.update(fillcolor="#f2f2f2", color=_GREY, fontcolor=_GREY)
-        attrs["label"] = "\n".join(lines)
-        g.node(self.node_id("t", path), **attrs)
+                attrs.update(fillcolor=_GREY_FILL, color=_GREY, fontcolor=_GREY)
+        attrs["label"] = _label(lines)
+        g.node(self.ids.transitions[path], **attrs)
 
     def _data(self, g: graphviz.Digraph, name: str) -> None:
         data = self.flat.data[name]
         shown = data.read or _tail(name)
-        label = shown if _tail(name) == shown else f"{_tail(name)}\n{shown}"
+        lines = [shown] if _tail(name) == shown else [_tail(name), shown]
         if data.key in self.values:
-            label += f"\n= {_fmt(self.values[data.key])}"
-        g.node(self.node_id("d", name), label=label, shape="note", style="filled",
-               fillcolor="#fff8d6", color="#b0a060", fontsize="9", tooltip=data.key)
+            lines.append(f"= {_fmt(self.values[data.key])}")
+        g.node(self.ids.data[name], label=_label(lines), shape="note", style="filled",
+               fillcolor=_DATA_FILL, color=_DATA_LINE, fontsize="9",
+               tooltip=_label([data.key]), id=self.ids.data[name], **{"class": "data"})
+
+    def _params(self, g: graphviz.Digraph) -> None:
+        lines = ["params"] + [f"{k} = {_fmt(v)}" for k, v in sorted(self.params.items())]
+        g.node("params", label=_label(lines), shape="note", style="filled",
+               fillcolor=_PARAMS_FILL, color="#6a9a70", fontsize="9", id="params",
+               tooltip="the params this picture is drawn with", **{"class": "params"})
+
+    def _legend(self, g: graphviz.Digraph) -> None:
+        """A small key to the picture (an HTML-like table: its cells take the colours)."""
+        rows = [("white", "\u25cb control place, \u25ce outcome place, \u25cf token"),
+                (_TRANSITION_FILL, "transition [guard as written]")]
+        if self.order is not None:
+            rows += [(_FIRED_FILL, "fired (numbered in firing order)"),
+                     (_GREY_FILL, "did not fire")]
+        rows += [(_DATA_FILL, "data place: the value read" if self.order is not None
+                  else "data place (read by guards)"),
+                 (_SUBNET_FILL, "sub-net" + (" (a 3-D box: collapsed)" if self.collapsed else ""))]
+        if not self.show_reads and self.flat.data:
+            rows.append(("white", "read arcs hidden"))
+        cells = "".join(
+            f'<TR><TD BGCOLOR="{colour}" ALIGN="LEFT">{_html(text)}</TD></TR>'
+            for colour, text in rows)
+        table = (f'<<TABLE BORDER="0" CELLBORDER="1" CELLSPACING="0" CELLPADDING="3">'
+                 f'<TR><TD><B>legend</B></TD></TR>{cells}</TABLE>>')
+        g.node("legend", label=table, shape="plaintext", fontsize="9", id="legend",
+               **{"class": "legend"})
 
     # -- arcs
 
     def _emit_arcs(self, g: graphviz.Digraph) -> None:
+        drawn: set[tuple[str, str]] = set()
         for t in self.flat.transitions:
             fired = self.order is not None and bool(self.order.get(t.path))
             greyed = self.order is not None and not fired
-            style = {"color": _FIRED, "penwidth": "2"} if fired else ({"color": _GREY} if greyed else {})
-            tid = self.node_id("t", t.path)
+            style = ({"color": _FIRED, "penwidth": "2"} if fired
+                     else ({"color": _GREY} if greyed else {}))
+            tid = self._node("t", t.path)
+            own = tid == self.ids.transitions[t.path]
+            css = {"class": f"arc arc-{tid}"}
             for place, weight in t.inputs.items():
-                g.edge(self.node_id("p", place), tid, **_weight(weight), **style)
+                self._arc(g, drawn, self._node("p", place), tid, own, weight, style, css)
             for place, weight in t.outputs.items():
-                g.edge(tid, self.node_id("p", place), **_weight(weight), **style)
-            if self.show_reads and not greyed:
+                self._arc(g, drawn, tid, self._node("p", place), own, weight, style, css)
+            if self.show_reads and not greyed and own:
                 color = _FIRED if fired else "#c8b870"
                 for data in dict.fromkeys(v for v in t.names.values() if v in self.flat.data):
-                    g.edge(self.node_id("d", data), tid, style="dashed", color=color,
-                           arrowhead="vee", arrowsize="0.5", constraint="false")
+                    source = self._node("d", data)
+                    if source != self.ids.data[data]:
+                        continue  # the data place is inside a collapsed sub-net
+                    g.edge(source, tid, style="dashed", color=color, arrowhead="vee",
+                           arrowsize="0.5", constraint="false", **{"class": "read"})
+
+    @staticmethod
+    def _arc(g, drawn, tail: str, head: str, own: bool, weight: int, style, css) -> None:
+        if tail == head:
+            return  # both ends inside one collapsed sub-net
+        if not own:  # an arc of a collapsed sub-net: drawn once per pair of ends
+            if (tail, head) in drawn:
+                return
+            drawn.add((tail, head))
+            g.edge(tail, head, **style, **css)
+            return
+        g.edge(tail, head, **_weight(weight), **style, **css)
 
 
-def render_net(net_or_flat: Net | FlatNet, *, show_reads: bool = True) -> graphviz.Digraph:
-    """A Graphviz picture of the net (flattened): sub-nets as clusters, guards as labels.
+def _html(text: str) -> str:
+    return (text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
+            .replace('"', "&quot;"))
+
+
+def _subnet_paths(flat: FlatNet, paths: Iterable[str]) -> set[tuple[str, ...]]:
+    return {c for p in paths for c in _prefixes(_cluster_of(local_name(flat, p)))}
+
+
+def _prefixes(cluster: tuple[str, ...]) -> list[tuple[str, ...]]:
+    return [cluster[:k] for k in range(1, len(cluster) + 1)]
+
+
+def _outermost(clusters: Iterable[tuple[str, ...]]) -> list[tuple[str, ...]]:
+    chosen: list[tuple[str, ...]] = []
+    for c in sorted(clusters, key=len):
+        if not any(c[: len(o)] == o for o in chosen):
+            chosen.append(c)
+    return chosen
+
+
+def render_net(net_or_flat: Net | FlatNet, *, show_reads: bool = False,
+               collapse: bool | Iterable[str] = False, legend: bool = True,
+               params: Mapping[str, Any] | None = None) -> graphviz.Digraph:
+    """A Graphviz picture of the net (flattened): sub-nets as clusters, guards as labels,
+    the params with their values (``params`` overrides the net's defaults), a legend.
+
+    ``show_reads`` draws the dashed read arcs; ``collapse`` draws sub-nets as one box each
+    (``True``: every sub-net; or the sub-net paths to collapse, e.g. ``["sub_p3"]``).
 
     Examples
     --------
     >>> from petri.model import FlatNet, FlatTransition, Place
     >>> flat = FlatNet("n", {"a": Place("a", 1), "b": Place("b", outcome="done")},
-    ...                (FlatTransition("n/go", {"a": 1}, {"b": 2}, None),), {}, {})
+    ...                (FlatTransition("n/go", {"a": 1}, {"b": 2}, None),), {"k": 0.5}, {})
     >>> dot = render_net(flat).source
-    >>> "doublecircle" in dot and "rankdir=LR" in dot
+    >>> "doublecircle" in dot and "rankdir=LR" in dot and "k = 0.5" in dot
     True
     """
-    return _Picture(as_flat(net_or_flat), show_reads=show_reads).build()
+    flat = as_flat(net_or_flat)
+    if collapse is True:
+        chosen = _outermost(_clusters(flat))
+    elif collapse is False:
+        chosen = []
+    else:
+        known = {"/".join(c): c for c in _clusters(flat)}
+        unknown = [c for c in collapse if c not in known]
+        if unknown:
+            raise RenderError(f"cannot collapse {', '.join(map(repr, unknown))}: no such "
+                              f"sub-net in {flat.name!r}; sub-nets: {', '.join(known) or 'none'}")
+        chosen = _outermost(known[c] for c in collapse)
+    return _Picture(flat, show_reads=show_reads, collapse=chosen, legend=legend,
+                    params=params).build()
 
 
-def _trace_facts(obj: Any) -> tuple[Sequence[str], Mapping[str, int], Mapping[str, Any]]:
-    """Fired paths, final marking and input values of a ``RunResult`` or a ``Trace``."""
+def _trace_facts(obj: Any) -> tuple[Sequence[str], Mapping[str, int], Mapping[str, Any],
+                                    Mapping[str, Any]]:
+    """Fired paths, final marking, input values and params of a ``RunResult`` or a ``Trace``."""
     from petri.trace import Trace
 
     trace = obj if isinstance(obj, Trace) else getattr(obj, "trace", None)
     values = dict(trace.inputs) if trace is not None else {}
-    return tuple(obj.fired), obj.marking, values
+    params = dict(trace.params) if trace is not None else {}
+    return tuple(obj.fired), obj.marking, values, params
 
 
 def render_trace(
@@ -223,12 +438,17 @@ def render_trace(
     result_or_trace: Any,
     *,
     values: Mapping[str, Any] | None = None,
-    show_reads: bool = True,
+    show_reads: bool = False,
+    collapse_unfired: bool = True,
+    legend: bool = True,
 ) -> graphviz.Digraph:
-    """A picture of a run over the net: fired transitions numbered in firing order.
+    """A picture of a run over the net: fired transitions numbered in firing order, the
+    others grey, every sub-net in which nothing fired collapsed into one box (unless
+    ``collapse_unfired`` is false), the params the run used.
 
     ``result_or_trace`` is a ``RunResult`` (from ``Machine.run``) or a ``Trace``; ``values``
-    (input key -> value) adds or overrides the values shown on the data places.
+    (input key -> value) adds or overrides the values shown on the data places;
+    ``show_reads`` draws the read arcs of the fired transitions.
 
     Examples
     --------
@@ -241,13 +461,16 @@ def render_trace(
     True
     """
     flat = as_flat(net_or_flat)
-    fired, marking, seen = _trace_facts(result_or_trace)
+    fired, marking, seen, params = _trace_facts(result_or_trace)
     order: dict[str, list[int]] = {t.path: [] for t in flat.transitions}
     for step, path in enumerate(fired, start=1):
         order.setdefault(path, []).append(step)
+    entered = _subnet_paths(flat, fired)
+    collapse = (_outermost(c for c in _clusters(flat) if c not in entered)
+                if collapse_unfired else [])
     shown = {**seen, **(values or {})}
-    return _Picture(flat, order=order, marking=marking, values=shown,
-                    show_reads=show_reads).build()
+    return _Picture(flat, order=order, marking=marking, values=shown, params=params,
+                    show_reads=show_reads, collapse=collapse, legend=legend).build()
 
 
 def write(graph: graphviz.Digraph, path: str | os.PathLike[str]) -> Path:

@@ -59,6 +59,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", action="store_true", help="print the result as JSON (SPEC section 7 keys)")
     parser.add_argument("--trace", metavar="FILE",
                         help="write the firing trace: .json (data) or .svg/.png/.pdf/.dot (a picture)")
+    parser.add_argument("--read-arcs", action="store_true",
+                        help="with a --trace picture: draw the dashed read arcs of the fired transitions")
+    parser.add_argument("--all-subnets", action="store_true",
+                        help="with a --trace picture: draw the sub-nets in which nothing fired "
+                             "in full (by default each is one grey box)")
     parser.add_argument("--tolerance", metavar="TOL", type=parse_tolerance, default=1e-6,
                         help="given masses must sum to 1 within TOL (default 1e-6)")
     add_run_arguments(parser, dwell=True)
@@ -100,7 +105,8 @@ def run(args: argparse.Namespace) -> int:
         except ValueError as exc:  # the masses' own problem (sum, element, value)
             raise CliError(f"{where}: {exc}") from None
     if args.trace:
-        _write_trace(pipeline, decision, args.trace)
+        _write_trace(pipeline, decision, args.trace, show_reads=args.read_arcs,
+                     collapse_unfired=not args.all_subnets)
     if args.json:
         print(json.dumps(decision.to_json(), indent=2, ensure_ascii=False))
     else:
@@ -209,7 +215,8 @@ def read_masses(text: str) -> dict[str, Any]:
     return dict(read_mass_arg(text, flag="--masses"))
 
 
-def _write_trace(pipeline: Any, decision: Any, target: str) -> None:
+def _write_trace(pipeline: Any, decision: Any, target: str, show_reads: bool = False,
+                 collapse_unfired: bool = True) -> None:
     path = Path(target)
     if path.suffix.lower() == ".json":
         from cli.atomic import atomic_write_text
@@ -226,7 +233,8 @@ def _write_trace(pipeline: Any, decision: Any, target: str) -> None:
                          f"expected .json or one of {', '.join(render.FORMATS)}")
     from cli.report.tracepic import write_picture
 
-    graph = render.render_trace(pipeline.net, decision.trace, values=pipeline.bind(decision.fused))
+    graph = render.render_trace(pipeline.net, decision.trace, values=pipeline.bind(decision.fused),
+                                show_reads=show_reads, collapse_unfired=collapse_unfired)
     write_picture(graph, path, flag="--trace")
 
 
@@ -238,7 +246,8 @@ def format_human(decision: Any, top: int = 5) -> str:
         grasp = decision.grasp or {}
         chosen = (f"{decision.decision} ({decision.shape}): {grasp.get('type')} grasp, "
                   f"{grasp.get('family')} family")
-    held = "  (gate holds: too uncertain, the previous decision stays)" if decision.outcome == "hold" else ""
+    held = (f"  ({decision.step or 'the net'} holds: the previous decision stays)"
+            if decision.outcome == "hold" else "")
     ranked = sorted(decision.fused.items(), key=lambda kv: -kv[1])[:top]
     masses = "  ".join(f"m({k})={v:.4f}" for k, v in ranked if v > 0) or "-"
     return "\n".join([

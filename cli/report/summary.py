@@ -7,7 +7,7 @@ import os
 from collections import Counter
 from collections.abc import Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from cli.atomic import atomic_write_text
 from cli.report.landmarks import SHAPES, Landmark, landmarks
@@ -16,9 +16,8 @@ if TYPE_CHECKING:  # pragma: no cover
     from cli.report.simulate import SimulationResult
 
 __all__ = ["Landmark", "landmarks", "landmark_headline", "render_report", "write_report",
-           "FIGURE_TITLES"]
+           "stages_in_net_order", "FIGURE_TITLES"]
 
-STAGES = ("gate", "sub_p1", "sub_p2", "sub_p3", "D")
 FIGURE_TITLES = {
     "fig08_observers.png": "Observer truths (paper Figure 8)",
     "fig09_observer_masses.png": "Observer masses (paper Figure 9)",
@@ -37,6 +36,55 @@ def _table(header: Sequence[str], rows: Sequence[Sequence[object]]) -> list[str]
 def _runs(decision: Sequence[str | None]) -> int:
     """Number of times the held decision changes to another shape."""
     return sum(1 for a, b in zip(decision, decision[1:]) if None not in (a, b) and a != b)
+
+
+def stages_in_net_order(net: Any) -> tuple[str, ...]:
+    """The stage labels of ``net`` in the order a token meets them: breadth first from the
+    initially marked places, transitions of one place in priority and file order.
+
+    >>> import nets, petri
+    >>> stages_in_net_order(petri.load(nets.path("decision")))
+    ('gate', 'sub_p1', 'sub_p2', 'sub_p3', 'D')
+    """
+    from petri._common import as_flat
+
+    flat = as_flat(net)
+    by_input: dict[str, list[Any]] = {}
+    for t in sorted(flat.transitions, key=lambda t: t.priority):
+        for place in t.inputs:
+            by_input.setdefault(place, []).append(t)
+    seen_places = [p for p, n in flat.initial_marking.items() if n]
+    stages: dict[str, None] = {}
+    done: set[str] = set()
+    i = 0
+    while i < len(seen_places):
+        for t in by_input.get(seen_places[i], ()):
+            if t.path in done:
+                continue
+            done.add(t.path)
+            if t.stage:
+                stages.setdefault(t.stage, None)
+            seen_places += [p for p in t.outputs if p not in seen_places]
+        i += 1
+    stages.update((t.stage, None) for t in flat.transitions if t.stage)  # unreachable ones last
+    return tuple(stages)
+
+
+def _holds(result: "SimulationResult") -> str:
+    """``the net held on 120 of 1001 frames (12.0%): gate 118, sub_p2 2``."""
+    n = result.frames
+    by_stage = Counter(step for outcome, step in zip(result.outcome, result.step)
+                       if outcome == "hold")
+    total = sum(by_stage.values())
+    order = _stage_order(result, by_stage)
+    where = ", ".join(f"{st or 'no stage'} {by_stage[st]}" for st in order if by_stage.get(st))
+    return (f"The net held on {total} of {n} frames (hold fraction {total / n:.1%})"
+            + (f", by stage: {where}" if where else ""))
+
+
+def _stage_order(result: "SimulationResult", counts: Any) -> list[str]:
+    known = list(stages_in_net_order(result.net)) if result.net is not None else []
+    return known + sorted(set(counts) - set(known), key=str)
 
 
 def landmark_headline(marks: Sequence[Landmark]) -> str:
@@ -82,12 +130,11 @@ def render_report(result: "SimulationResult", *, figures: Sequence[Path] = (),
     lines += ["", "## Stages", "", "Which stage of the net produced each frame's outcome.", ""]
     lines += _table(["stage", "frames", "share"],
                     [(st, stage_counts.get(st, 0), f"{stage_counts.get(st, 0) / n:.1%}")
-                     for st in STAGES + tuple(sorted(set(stage_counts) - set(STAGES)))])
-    hold = sum(1 for o in result.outcome if o == "hold")
+                     for st in _stage_order(result, stage_counts)])
     dec_counts = Counter(result.decision)
     lines += ["", "## Decisions", "",
-              f"The gate held on {hold} of {n} frames (hold fraction {hold / n:.1%}); "
-              f"the held decision changed {_runs(result.decision)} time(s).", ""]
+              f"{_holds(result)}; the held decision changed {_runs(result.decision)} time(s).",
+              ""]
     lines += _table(["decision", "frames", "share"],
                     [(f"{SHAPES.get(d, d)} (`{d}`)", dec_counts.get(d, 0),
                       f"{dec_counts.get(d, 0) / n:.1%}") for d in result.hypotheses]

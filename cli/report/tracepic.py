@@ -66,7 +66,7 @@ def write_trace_picture(net: Any, trace: Any, folder: str | os.PathLike[str], st
     """
     from petri.render import render_trace
 
-    graph = render_trace(net, trace, show_reads=False)   # read arcs would hide the path
+    graph = render_trace(net, trace)   # read arcs off, unfired sub-nets collapsed
     folder = Path(folder)
     if render and have_dot():
         return write_picture(graph, folder / f"{stem}.svg"), ""

@@ -34,11 +34,17 @@ def test_guards_are_transition_labels_and_outcome_places_are_double_circles(casc
     assert source.count("doublecircle") == 3  # held, A, B
 
 
-def test_read_arcs_are_dashed_and_initial_tokens_are_dots(cascade):
-    source = render_net(cascade).source
-    reads = [line for line in source.splitlines() if "->" in line and "style=dashed" in line]
-    assert len(reads) == 3  # u -> gate, x -> to_A, y -> to_A
-    assert "start\n\u25cf" in source
+def _reads(source: str) -> list[str]:
+    return [line for line in source.splitlines() if "->" in line and "style=dashed" in line]
+
+
+def test_read_arcs_are_off_by_default_and_dashed_when_asked_for(cascade):
+    assert _reads(render_net(cascade).source) == []
+    assert len(_reads(render_net(cascade, show_reads=True).source)) == 3  # u -> gate, x, y -> to_A
+
+
+def test_initial_tokens_are_dots(cascade):
+    assert "start\\n\u25cf" in render_net(cascade).source
 
 
 def test_arc_weights_above_one_are_labelled():
@@ -59,15 +65,15 @@ def test_a_trace_numbers_fired_transitions_in_order_and_greys_the_others(cascade
 
 def test_a_trace_keeps_only_the_read_arcs_of_fired_transitions(cascade):
     result = compile_machine(cascade).run({"u": 0.1, "x": 0.6, "y": 0.2}, trace=True)
-    source = render_trace(cascade, result).source
-    reads = [line for line in source.splitlines() if "->" in line and "style=dashed" in line]
-    assert len(reads) == 2  # x and y into to_A; u's read of the unfired gate is hidden
+    assert _reads(render_trace(cascade, result).source) == []
+    source = render_trace(cascade, result, show_reads=True).source
+    assert len(_reads(source)) == 2  # x and y into to_A; u's read of the unfired gate is hidden
 
 
 def test_a_trace_shows_the_final_marking_and_the_data_values(cascade):
     result = compile_machine(cascade).run({"u": 0.1, "x": 0.6, "y": 0.2}, trace=True)
     source = render_trace(cascade, result).source
-    assert "A\n\u25cf" in source and "start\n\u25cf" not in source
+    assert "A\\n\u25cf" in source and "start\\n\u25cf" not in source
     assert "= 0.6" in source and "= 0.2" in source and "= 0.1" in source
 
 
