@@ -31,7 +31,8 @@ HELP = "decide the grasp from observer truths, fused masses, or a file of frames
 EXAMPLE = ("  dsmt-grasp decide --obs 0.9,0.1,0.2 --obs 0.8,0.2,0.1\n"
            "  dsmt-grasp decide --json --obs 0.5008,0.5024,0.4984 --obs 0.4968,0.4952,0.504 --previous Cy\n"
            "  dsmt-grasp decide --masses '{\"Sp\": 0.6, \"Sp|Pa\": 0.4}' --trace trace.svg\n"
-           "  dsmt-grasp decide --input simulation/timeline.csv --output decisions.jsonl --dwell 3")
+           "  dsmt-grasp decide --input simulation/timeline.csv --output decisions.jsonl --dwell 3\n"
+           "  dsmt-grasp decide --input simulation/timeline.csv --output out.csv --viewer viewer.html")
 
 
 
@@ -54,6 +55,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="frames, one per row: CSV (t,obs1.Sp,obs1.Pa,obs1.Cy,...) or JSON Lines; '-' = stdin")
     parser.add_argument("--output", metavar="FILE", default="-",
                         help="with --input: where results go ('-' = stdout, default); .csv writes CSV, else JSON Lines")
+    parser.add_argument("--viewer", metavar="FILE.html",
+                        help="with --input: also write a self-contained page to step through the "
+                             "frames (timeline, the net with each frame's fired path)")
     parser.add_argument("--previous", metavar="SHAPE", choices=None, default=None,
                         help="the decision in force before (Sp, Pa or Cy): kept when the gate holds")
     parser.add_argument("--json", action="store_true", help="print the result as JSON (SPEC section 7 keys)")
@@ -77,6 +81,8 @@ def run(args: argparse.Namespace) -> int:
                          + (f"; got --{' and --'.join(modes)}" if modes else ""))
     if args.input is None and args.output != "-":
         raise UsageError("decide: --output goes with --input (one result per input frame)")
+    if args.input is None and args.viewer:
+        raise UsageError("decide: --viewer goes with --input (a page to step through its frames)")
     if args.input is not None and (args.trace or args.json):
         raise UsageError("decide: --trace and --json go with --obs or --masses; "
                          "--input writes JSON Lines (or CSV) already")
@@ -91,7 +97,7 @@ def run(args: argparse.Namespace) -> int:
     pipeline = pipeline_from_args(args)
     if args.input is not None:
         return decide_file(pipeline, args.input, args.output, dwell=args.dwell,
-                           previous=args.previous, tolerance=args.tolerance)
+                           previous=args.previous, tolerance=args.tolerance, viewer=args.viewer)
     want_trace = bool(args.trace)
     if args.obs is not None:
         decision = pipeline.decide(args.obs, previous=args.previous, trace=want_trace)
@@ -115,10 +121,13 @@ def run(args: argparse.Namespace) -> int:
 
 
 def decide_file(pipeline: Any, source: str, target: str, dwell: int = 1,
-                previous: str | None = None, tolerance: float = 1e-6) -> int:
+                previous: str | None = None, tolerance: float = 1e-6,
+                viewer: str | None = None) -> int:
     """Decide every frame of ``source`` into ``target`` (one result per row, in order);
-    exit status 1 when some rows were bad, :class:`CliError` (2) for an unreadable file."""
+    exit status 1 when some rows were bad, :class:`CliError` (2) for an unreadable file.
+    ``viewer``: also write ``viewer.html`` of the frames there (SPEC section 13)."""
     from cli import frames_io
+    from cli.report.viewer import viewer_for_pipeline
 
     seq = pipeline.sequence(dwell=dwell, previous=previous)
     name = "--input " + ("<stdin>" if source == "-" else source)  # in messages
@@ -134,7 +143,12 @@ def decide_file(pipeline: Any, source: str, target: str, dwell: int = 1,
         else:
             records = _first_checked(records)
         rows = _with_progress(frames_io.answer_all(seq, records, tolerance=tolerance), stream)
-        bad = _write_rows(pipeline, rows, target, records if as_csv else None, name)
+        page = viewer_for_pipeline(pipeline, f"dsmt-grasp decide {name}",
+                                   {"rule": pipeline.rule, "dwell": dwell}) if viewer else None
+        bad = _write_rows(pipeline, page.collect(rows) if page is not None else rows, target,
+                          records if as_csv else None, name)
+        if page is not None:
+            _write_viewer(page, viewer)
     finally:
         if stream is not sys.stdin.buffer:
             stream.close()
@@ -207,6 +221,13 @@ def _write_rows(pipeline: Any, rows: Any, target: str, records: list | None,
     except OSError as exc:
         raise CliError(f"--output {target}: cannot write: {exc.strerror or exc}") from None
     return bad
+
+
+def _write_viewer(page: Any, target: str) -> None:
+    try:
+        page.write(target)
+    except OSError as exc:
+        raise CliError(f"--viewer {target}: cannot write: {exc.strerror or exc}") from None
 
 
 def read_masses(text: str) -> dict[str, Any]:

@@ -63,7 +63,7 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.out)
     if out.exists() and not out.is_dir():
         raise UsageError(f"simulate: --out {out}: exists and is not a folder")
-    steps = 4 + (0 if args.no_plots else 5)   # frames, timeline, plots, trace, report
+    steps = 5 + (0 if args.no_plots else 5)   # frames, timeline, plots, trace, viewer, report
     bar = Progress(steps, f"simulate {frames} frames")
     try:
         result = simulate(pipeline, t_end=args.t_end, dt=args.dt, dwell=args.dwell,

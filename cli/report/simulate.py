@@ -3,7 +3,7 @@
 :func:`simulate` runs a :class:`cli.pipeline.Pipeline` over the scenario's frames (through
 ``Pipeline.run_frames``, the batch path) and returns a :class:`SimulationResult`;
 :func:`write_outputs` writes ``timeline.csv``, the plots like the paper's Figures 8-12,
-``trace.svg`` and ``report.md`` into a folder, every file atomically.
+``trace.svg``, ``viewer.html`` and ``report.md`` into a folder, every file atomically.
 
 >>> from cli.pipeline import Pipeline
 >>> result = simulate(Pipeline(), t_end=0.1)
@@ -24,12 +24,12 @@ from cli.scenario import HYPOTHESES, paper_observers, time_grid
 from cli.report.timeline import Timeline, timeline_columns, write_timeline_csv
 
 __all__ = ["Settings", "SimulationResult", "simulate", "write_timeline", "write_trace",
-           "write_outputs", "OUTPUT_FILES"]
+           "write_simulation_viewer", "write_outputs", "OUTPUT_FILES"]
 
 # The files write_outputs makes, in the order it makes them (plots only with plots=True).
 OUTPUT_FILES = ("timeline.csv", "fig08_observers.png", "fig09_observer_masses.png",
                 "fig10_observers_compared.png", "fig11_fused_masses.png", "fig12_decisions.png",
-                "trace.svg", "report.md")
+                "trace.svg", "viewer.html", "report.md")
 
 
 @dataclass(frozen=True)
@@ -66,6 +66,7 @@ class SimulationResult:
     trace_index: int | None = None
     traced: Any = None
     net: Any = field(default=None, repr=False)
+    pipeline: Any = field(default=None, repr=False)
 
     @property
     def frames(self) -> int:
@@ -132,6 +133,7 @@ def simulate(pipeline: Any, t_end: float = 10.0, dt: float = 0.01, dwell: int = 
         trace_index=trace_index,
         traced=traced,
         net=getattr(pipeline, "net", None),
+        pipeline=pipeline,
     )
 
 
@@ -168,6 +170,18 @@ def write_trace(result: SimulationResult, folder: str | os.PathLike[str],
     return write_trace_picture(net, result.traced.trace, Path(folder), "trace", render=render)
 
 
+def write_simulation_viewer(result: SimulationResult, path: str | os.PathLike[str]) -> Path:
+    """Write ``viewer.html`` (SPEC section 13) for the run, opened at the traced frame."""
+    from cli.report.viewer import simulation_rows, write_viewer
+
+    s = result.settings
+    settings = {"rule": s.rule, "net": s.net, "frames": result.frames, "dt": f"{s.dt:g} s",
+                "dwell": s.dwell}
+    return write_viewer(result.pipeline, simulation_rows(result), path,
+                        title="dsmt-grasp simulate: the paper's scenario", settings=settings,
+                        start=result.trace_index or 0)
+
+
 def write_outputs(result: SimulationResult, folder: str | os.PathLike[str], *,
                   plots: bool = True,
                   progress: Callable[[str], None] | None = None) -> list[Path]:
@@ -192,6 +206,9 @@ def write_outputs(result: SimulationResult, folder: str | os.PathLike[str], *,
     if trace_path is not None:
         written.append(trace_path)
     tick(trace_path.name if trace_path else "trace")
+    if result.pipeline is not None:
+        written.append(write_simulation_viewer(result, out / "viewer.html"))
+        tick("viewer.html")
     written += figures
     written.append(write_report(result, out / "report.md", figures=figures,
                                 trace=trace_path, trace_note=trace_note))
