@@ -1,13 +1,15 @@
 # Two commands: `make demo` (the paper's scenario) and `make test` (the whole suite).
 # Each does its own set-up: a virtual environment with the Python dependencies, and
-# the Graphviz system package where `dot` is missing.
+# the system packages where they are missing: Graphviz (`dot`), and chromium with
+# chromium-driver (the headless browser the trace viewer's test drives through selenium).
+# `make docs-images` redraws the pictures in docs/img/ from the code.
 PYTHON ?= python3
 VENV   ?= .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed-stamp
 SUDO   := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: demo test bench fuzz graphviz clean
+.PHONY: demo test bench fuzz graphviz chromium docs-images clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -21,12 +23,21 @@ graphviz:
 	  $(SUDO) apt-get update -qq && $(SUDO) apt-get install -y -qq graphviz >/dev/null; } \
 	  || echo "warning: could not install Graphviz; SVG/PNG rendering will be skipped"
 
-demo: $(STAMP) graphviz
+chromium:
+	@{ command -v chromium >/dev/null 2>&1 && command -v chromedriver >/dev/null 2>&1; } || { \
+	  echo "chromium or chromedriver not found: installing chromium and chromium-driver with apt-get"; \
+	  $(SUDO) apt-get update -qq && $(SUDO) apt-get install -y -qq chromium chromium-driver >/dev/null; } \
+	  || echo "warning: could not install chromium; the viewer's browser test will be skipped"
+
+docs-images: $(STAMP) graphviz
+	$(PY) -m cli.report.docs_images docs/img
+
+demo: $(STAMP) graphviz chromium
 	$(VENV)/bin/dsmt-grasp simulate --out simulation
 	@echo "Report: simulation/report.md"
 
 # pytest exits 5 when it collected no test: that is not a failure of the suite.
-test: $(STAMP) graphviz
+test: $(STAMP) graphviz chromium
 	$(PY) -m pytest -q -p no:cacheprovider; rc=$$?; [ $$rc -eq 5 ] && rc=0; exit $$rc
 
 bench: $(STAMP)
