@@ -25,7 +25,7 @@ import numpy as np
 
 from cli.bench_baseline import decide_baseline
 from cli.pipeline import Pipeline
-from cli.scenario import paper_observers
+from cli.pipeline.scenario import paper_observers
 
 __all__ = ["single_latency", "baseline_latency", "batch_throughput", "peak_memory",
            "scale", "run_all", "scenario_truths"]
@@ -90,7 +90,7 @@ def baseline_latency(calls: int = 20_000) -> tuple[float, float]:
 def batch_throughput(frames: int = 1_000_000, repeats: int = 3) -> tuple[float, str]:
     """Frames per second of ``Pipeline.run_frames`` over ``frames`` scenario frames (the
     best of ``repeats`` runs, the least disturbed by other load, as ``timeit`` advises) and
-    the batch backend that ran them (``numba`` or ``numpy``, see :mod:`cli.fastpath`)."""
+    the batch backend that ran them (``numba`` or ``numpy``, see :mod:`cli.pipeline.fastpath`)."""
     p = Pipeline()
     p.run_frames(scenario_truths(1000))  # compile (or load the numba cache) once
     truths = scenario_truths(frames)

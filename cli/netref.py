@@ -1,5 +1,5 @@
 """NET arguments (SPEC section 6): a shipped net's name (``decision``, ``sub_p1``, ...) or a
-path to a YAML file, loaded with the application's binder (:class:`cli.binder.MassBinder`).
+path to a YAML file, loaded with the application's binder (:class:`cli.pipeline.binder.MassBinder`).
 ``check``, ``render`` and ``export`` also take ``-``: a net read from stdin (SPEC section 7),
 bounded like a file, shown as ``<stdin>``, its sub-nets found from the current folder.
 """
@@ -50,7 +50,7 @@ def load_net(ref: str) -> Any:
     loader's one-line error (``petri.LoadError``, file:line:column), which ``dsmt-grasp``
     turns into exit status 2."""
     import petri
-    from cli.binder import MassBinder
+    from cli.pipeline.binder import MassBinder
 
     if str(ref) == STDIN:
         return petri.load(read_stdin_net(), binder=MassBinder(), filename=STDIN_NAME)

@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from cli.scenario import HYPOTHESES, paper_observers, time_grid
+from cli.pipeline.scenario import HYPOTHESES, paper_observers, time_grid
 from cli.timeline import Timeline, timeline_columns, write_timeline_csv
 
 __all__ = ["Settings", "SimulationResult", "simulate", "write_timeline", "write_trace",

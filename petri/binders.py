@@ -1,7 +1,7 @@
 """Binders: how a caller resolves keyed reads such as ``m(Sp&Pa)`` to input keys.
 
 ``petri`` knows nothing of what a keyed read means; the application registers a binder under
-the entry-point group ``petri.binders`` (``dsmt = cli.binder:MassBinder``), so the net-test
+the entry-point group ``petri.binders`` (``dsmt = cli.pipeline.binder:MassBinder``), so the net-test
 runner and the pytest plugin can find it by name.
 """
 from __future__ import annotations

@@ -44,8 +44,8 @@ def test_the_shipped_nets_are_found_after_a_plain_install(installed: Path, tmp_p
 
 
 def test_the_installed_package_loads_the_decision_net_and_its_schema(installed: Path, tmp_path: Path) -> None:
-    out = _run(installed, "import nets, petri, cli.binder;"
-                          "net = petri.load(nets.path('decision'), binder=cli.binder.MassBinder());"
+    out = _run(installed, "import nets, petri, cli.pipeline.binder;"
+                          "net = petri.load(nets.path('decision'), binder=cli.pipeline.binder.MassBinder());"
                           "print(net.name, len(net.substitutions), petri.schema_path('net').is_file())",
                tmp_path)
     assert out == "decision 3 True"

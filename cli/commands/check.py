@@ -1,7 +1,7 @@
 """``dsmt-grasp check NET``: analyse a decision net (SPEC sections 6 and 7).
 
 A thin layer over :func:`petri.analysis.check` with the application's sampler of fused
-masses (:class:`cli.sampler.FusedMassSampler`; the net's other inputs uniform on [0, 1]): structure, the control skeleton's
+masses (:class:`cli.pipeline.sampler.FusedMassSampler`; the net's other inputs uniform on [0, 1]): structure, the control skeleton's
 reachability, boundedness and dead ends, conflicts without priority, and, over the samples,
 that every input ends in exactly one outcome and every transition is enabled by some input.
 Exit status 0: no finding; 1: findings (printed, with a counterexample input); 2: the net
@@ -44,10 +44,10 @@ def run(args: argparse.Namespace) -> int:
     import petri
     from petri.analysis import check
 
-    from cli.binder import MassBinder
+    from cli.pipeline.binder import MassBinder
     from cli.netref import load_net
-    from cli.params import NEUTRO_PARAMS, check_ranges, collect, validate
-    from cli.sampler import FusedMassSampler
+    from cli.pipeline.params import NEUTRO_PARAMS, check_ranges, collect, validate
+    from cli.pipeline.sampler import FusedMassSampler
 
     net = load_net(args.net)
     binder = MassBinder()

@@ -24,7 +24,7 @@ from cli import argtypes
 from cli.argtypes import number_flag
 from cli.errors import EXIT_OK, CliError, UsageError
 from cli.massio import mass_from_arg
-from cli.params import NEUTRO_PARAMS, collect, parse_reliability, validate
+from cli.pipeline.params import NEUTRO_PARAMS, collect, parse_reliability, validate
 from dsmt import (RULES, DsmtError, Frame, Mass, combine, discount, models_for, neutrosophy,
                   obs_elements, target_elements)
 

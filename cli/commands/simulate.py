@@ -12,7 +12,7 @@ import sys
 from pathlib import Path
 
 from cli.argtypes import number_flag
-from cli.params import add_run_arguments, pipeline_from_args
+from cli.pipeline.params import add_run_arguments, pipeline_from_args
 from cli.errors import EXIT_OK, CliError, UsageError
 
 __all__ = ["NAME", "HELP", "EXAMPLE", "TRACE_AT", "add_arguments", "run"]
@@ -46,7 +46,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from cli.progress import Progress
-    from cli.scenario import frame_count
+    from cli.pipeline.scenario import frame_count
     from cli.simulate import simulate, write_outputs
 
     try:

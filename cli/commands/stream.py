@@ -15,7 +15,7 @@ import sys
 
 from cli.errors import EXIT_OK, EXIT_PARTIAL
 from cli.commands.decide import parse_tolerance
-from cli.params import add_run_arguments, pipeline_from_args
+from cli.pipeline.params import add_run_arguments, pipeline_from_args
 
 __all__ = ["NAME", "HELP", "EXAMPLE", "add_arguments", "run"]
 

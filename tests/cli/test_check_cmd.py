@@ -9,7 +9,7 @@ import pytest
 
 import nets
 from cli.main import main
-from cli.sampler import ELEMENTS, GROUPS, FusedMassSampler
+from cli.pipeline.sampler import ELEMENTS, GROUPS, FusedMassSampler
 
 D_PA_GUARD = "guard: d_Sp < max(d_Sp, d_Pa, d_Cy) - eps and d_Pa >= max(d_Sp, d_Pa, d_Cy) - eps"
 GATE_PASS_GUARD = "guard: theta < hold - eps"

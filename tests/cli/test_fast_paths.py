@@ -12,7 +12,7 @@ from cli import bench
 from cli.bench_baseline import decide_baseline
 from cli.main import main
 from cli.pipeline import Pipeline, PipelineError
-from cli.scenario import paper_observers, time_grid
+from cli.pipeline.scenario import paper_observers, time_grid
 
 EDGE = st.sampled_from([0.0, 1.0, 0.5, 0.25, 0.125, 0.375, 0.625])
 TRUTH = st.one_of(EDGE, st.floats(0.0, 1.0))

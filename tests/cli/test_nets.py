@@ -10,7 +10,7 @@ from hypothesis import given, settings, strategies as st
 
 import nets
 import petri
-from cli.binder import MassBinder
+from cli.pipeline.binder import MassBinder
 
 NETS = ("decision", "sub_p1", "sub_p2", "sub_p3")
 STAGES = {"decision": {"gate", "D"}, "sub_p1": {"sub_p1"}, "sub_p2": {"sub_p2"}, "sub_p3": {"sub_p3"}}
@@ -42,7 +42,7 @@ def test_decision_outcomes_and_substitutions_take_the_subnets_names() -> None:
 
 
 def test_grasp_table_is_data() -> None:
-    from cli.grasps import load
+    from cli.pipeline.grasps import load
 
     table = load()
     assert {k: (g.name, g.grasp, g.family) for k, g in table.items()} == {

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import petri
-from cli.fastpath import resolve_backend, run_batch
+from cli.pipeline.fastpath import resolve_backend, run_batch
 from cli.pipeline import Pipeline, PipelineError
 from petri.batch import BatchMachine
 

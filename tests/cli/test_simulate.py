@@ -11,7 +11,7 @@ from cli.landmarks import landmarks
 from cli.main import main
 from cli.pipeline import Pipeline
 from cli.progress import Progress
-from cli.scenario import paper_observers, time_grid
+from cli.pipeline.scenario import paper_observers, time_grid
 from cli.simulate import simulate
 from cli.timeline import read_timeline
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import petri
-from cli.binder import MassBinder
+from cli.pipeline.binder import MassBinder
 
 ROOT = Path(__file__).resolve().parents[2]
 FIXTURES = Path(__file__).parent / "fixtures"

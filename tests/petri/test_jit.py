@@ -9,7 +9,7 @@ import pytest
 import yaml
 
 import petri
-from cli.binder import MassBinder
+from cli.pipeline.binder import MassBinder
 from petri.batch import BatchMachine
 from fast_nets import EDGES, MACHINES, ROOT
 

@@ -36,11 +36,11 @@ import numpy as np
 
 import petri
 import petri.batch as petri_batch
-from cli import grasps as grasp_table
-from cli.binder import FRAME_HYPOTHESES, MassBinder
-from cli.fastpath import FAST_RULES, FrameDecider, resolve_backend, run_batch
+from cli.pipeline import grasps as grasp_table
+from cli.pipeline.binder import FRAME_HYPOTHESES, MassBinder
+from cli.pipeline.fastpath import FAST_RULES, FrameDecider, resolve_backend, run_batch
 from cli.netref import resolve as resolve_net
-from cli.params import NEUTRO_PARAMS, ParamError, check_ranges, validate
+from cli.pipeline.params import NEUTRO_PARAMS, ParamError, check_ranges, validate
 from cli.sequence import LabelColumn, Sequence, check_dwell, forward_fill
 from dsmt.frame import Frame
 from dsmt.mass import USER_TOLERANCE, Mass, discount
@@ -214,7 +214,7 @@ class Pipeline:
         return self._run(fused_values, fused_values, obs_out, previous, trace)
 
     def _decide_fast(self, observers: SequenceABC[Any], previous: str | None) -> Decision:
-        """:meth:`decide` on the compiled path (:mod:`cli.fastpath`): the same Decision."""
+        """:meth:`decide` on the compiled path (:mod:`cli.pipeline.fastpath`): the same Decision."""
         truths = self._fast_truths(observers)
         if previous is not None and previous not in self.grasps:
             raise PipelineError(f"previous decision {previous!r} is not a shape; "
@@ -304,7 +304,7 @@ class Pipeline:
     # -- many frames --------------------------------------------------------------------------
     def decide_frames(self, frames: SequenceABC[SequenceABC[Any]]) -> list[Decision]:
         """:meth:`decide` for many frames at once, each without memory (``previous`` none);
-        on the batch path (:func:`cli.fastpath.run_batch`) for ``paper`` and ``classic``.
+        on the batch path (:func:`cli.pipeline.fastpath.run_batch`) for ``paper`` and ``classic``.
         Feed the results to :meth:`Sequence.push_decision` for the sequence semantics.
         A bad frame raises, as :meth:`decide` does."""
         if self._fast is None or not frames:

@@ -33,7 +33,7 @@ import numpy as np
 
 from petri.sampling import UniformSampler
 
-from cli.binder import FRAME_HYPOTHESES, mass_key
+from cli.pipeline.binder import FRAME_HYPOTHESES, mass_key
 
 __all__ = ["ELEMENTS", "GROUPS", "edge_cases", "realistic", "dirichlet", "FusedMassSampler"]
 

@@ -2,7 +2,7 @@
 
 ``petri`` knows nothing of DSmT (SPEC section 6): a guard's keyed read such as
 ``m(Sp&(Pa|Cy))`` is handed to the binder registered under the entry-point group
-``petri.binders`` (``dsmt = cli.binder:MassBinder``), which names it by the element's
+``petri.binders`` (``dsmt = cli.pipeline.binder:MassBinder``), which names it by the element's
 canonical spelling (SPEC section 1), so any equivalent spelling reads the same value.
 
 >>> binder = MassBinder()
