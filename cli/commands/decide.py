@@ -114,6 +114,9 @@ def decide_file(pipeline: Any, source: str, target: str, dwell: int = 1,
     exit status 1 when some rows were bad, :class:`CliError` (2) for an unreadable file."""
     from cli import frames_io
 
+    from cli.atomic import refuse_same_file
+
+    refuse_same_file(target, "--output", [("--input", source)])
     seq = pipeline.sequence(dwell=dwell, previous=previous)
     name = "--input " + ("<stdin>" if source == "-" else source)  # in messages
     try:

@@ -7,9 +7,9 @@ from __future__ import annotations
 import argparse
 import sys
 
-from cli.atomic import atomic_write_text
+from cli.atomic import atomic_write_text, refuse_same_file
 from cli.errors import EXIT_OK, CliError
-from cli.netref import add_net_argument, load_net
+from cli.netref import STDIN, add_net_argument, load_net, resolve
 
 __all__ = ["NAME", "HELP", "EXAMPLE", "add_arguments", "run"]
 
@@ -27,6 +27,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     from petri.pnml import to_pnml
 
+    if args.net != STDIN:
+        refuse_same_file(args.pnml, "--pnml", [("NET", resolve(args.net))])
     text = to_pnml(load_net(args.net))
     if args.pnml == "-":
         sys.stdout.write(text if text.endswith("\n") else text + "\n")

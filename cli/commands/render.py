@@ -11,6 +11,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from cli.atomic import refuse_same_file
 from cli.errors import EXIT_OK
 from cli.netref import STDIN, add_net_argument, load_net, resolve
 from cli.tracepic import write_picture
@@ -40,6 +41,8 @@ def run(args: argparse.Namespace) -> int:
         return EXIT_OK
     if args.output:
         target, flag = Path(args.output), "-o"
+        if args.net != STDIN:
+            refuse_same_file(args.output, "-o", [("NET", resolve(args.net))])
     else:  # NET.svg; a net from stdin is named by its ``net:``
         stem = net.name if args.net == STDIN else resolve(args.net).stem
         target, flag = Path(f"{stem}.svg"), None

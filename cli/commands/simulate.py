@@ -45,6 +45,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from cli.atomic import atomic_folder
     from cli.progress import Progress
     from cli.scenario import frame_count
     from cli.simulate import simulate, write_outputs
@@ -69,7 +70,10 @@ def run(args: argparse.Namespace) -> int:
         result = simulate(pipeline, t_end=args.t_end, dt=args.dt, dwell=args.dwell,
                           trace_at=trace_at)
         bar.advance("frames decided")
-        written = write_outputs(result, out, plots=not args.no_plots, progress=bar.advance)
+        with atomic_folder(out) as staging:   # a killed run leaves --out as it was
+            written = write_outputs(result, staging, plots=not args.no_plots,
+                                    progress=bar.advance)
+        written = [out / p.name for p in written]
     except OSError as exc:
         raise CliError(f"simulate: --out {out}: cannot write: {exc.strerror or exc}") from None
     finally:

@@ -59,7 +59,7 @@ def test_an_interrupted_write_leaves_the_old_file_and_no_temporary(argv, target,
     seen = interrupt_before_rename(monkeypatch)
     status = run([a.replace("{d}", str(tmp_path)) for a in argv], monkeypatch)
     assert status == 130  # interrupted
-    assert seen and seen[0].parent == path.parent  # it was writing beside the target
+    assert seen and tmp_path in seen[0].parents  # it was writing beside the target (or its folder)
     assert path.read_text() == "OLD\n"
     assert leftovers(tmp_path) == []
 
