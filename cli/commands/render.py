@@ -13,6 +13,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from cli.atomic import refuse_same_file
 from cli.errors import EXIT_OK, UsageError
 from cli.netref import STDIN, add_net_argument, load_net, resolve
 from cli.report.tracepic import write_picture
@@ -53,6 +54,8 @@ def run(args: argparse.Namespace) -> int:
         return EXIT_OK
     if args.output:
         target, flag = Path(args.output), "-o"
+        if args.net != STDIN:
+            refuse_same_file(args.output, "-o", [("NET", resolve(args.net))])
     else:  # NET.svg; a net from stdin is named by its ``net:``
         stem = net.name if args.net == STDIN else resolve(args.net).stem
         target, flag = Path(f"{stem}.svg"), None
