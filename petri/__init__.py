@@ -56,6 +56,7 @@ _EXPORTS: dict[str, str] = {
     # errors
     "PetriError": "errors", "LoadError": "errors", "GuardError": "errors",
     "RunError": "errors", "InputError": "errors", "BinderNotFound": "errors",
+    "BackendError": "errors",
     "RenderError": "render",
 }
 

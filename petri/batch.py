@@ -29,7 +29,7 @@ from petri.codegen import (
 )
 from petri.engine import Machine, compile as compile_net
 from petri.errors import InputError, RunError
-from petri.guards import Binary, Bool, BoolOp, Call, Compare, KeyedRead, Name, Node, Not, Num, Unary
+from petri.guards import Name, Node, Printer
 from petri.model import FlatNet, Net
 
 __all__ = ["BatchMachine", "BatchResult", "DEFAULT_CHUNK"]
@@ -61,95 +61,37 @@ class BatchResult:
 
 
 # ----------------------------------------------------------------------------- guards
-_ARITH = {"+": "+", "-": "-", "*": "*"}
-_CMP = {"<": "<", "<=": "<=", ">": ">", ">=": ">=", "==": "==", "!=": "!="}
+class NumpyPrinter(Printer):
+    """All guards of a net as one numpy function (the operator table's ``numpy`` column),
+    each distinct sub-expression computed once, params baked in as numbers."""
 
-
-class _GuardCompiler:
-    """Emits numpy source for all guards of a net with shared sub-expressions computed once."""
+    backend = "numpy"
 
     def __init__(self, params: Sequence[float]) -> None:
+        super().__init__(self._leaf)
         self.params = params
         self.lines: list[str] = []
-        self.memo: dict[Any, str] = {}
+        self.memo: dict[str, str] = {}
         self.consts: list[float] = []
+        self.table: Mapping[str, tuple[str, int]] = {}
 
-    def const(self, value: float | bool) -> str:
-        if isinstance(value, bool):
-            return "True" if value else "False"
+    def number(self, value: float) -> str:
         value = float(value)
         if np.isfinite(value):
             return repr(value)
         self.consts.append(value)
         return f"k{len(self.consts) - 1}"
 
-    def emit(self, key: Any, expr: str) -> str:
-        name = self.memo.get(key)
+    def _leaf(self, node: Node) -> str:
+        kind, i = self.table[node.id if isinstance(node, Name) else node.text]  # type: ignore[union-attr]
+        return f"c[{int(i)}]" if kind == "v" else self.number(self.params[i])
+
+    def wrap(self, text: str) -> str:
+        name = self.memo.get(text)
         if name is None:
-            name = f"t{len(self.memo)}"
-            self.memo[key] = name
-            self.lines.append(f"    {name} = {expr}")
+            name = self.memo[text] = f"t{len(self.memo)}"
+            self.lines.append(f"    {name} = {text}")
         return name
-
-    def node(self, node: Node, leaf: Mapping[str, tuple[str, int]]) -> tuple[Any, str]:
-        """(structural key, expression text) of ``node``; leaves and repeats reuse names."""
-        sub = lambda n: self.node(n, leaf)  # noqa: E731
-        match node:
-            case Bool(value=v):
-                return ("c", v), self.const(v)
-            case Num(value=v):
-                return ("c", float(v)), self.const(v)
-            case Name(id=text) | KeyedRead(raw_arg=text):
-                kind, i = leaf[text if isinstance(node, Name) else node.text]
-                if kind == "v":
-                    return ("v", i), f"c[{int(i)}]"
-                v = float(self.params[i])
-                return ("c", v), self.const(v)
-            case Unary(op="-", operand=o):
-                k, e = sub(o)
-                return self._op(("neg", k), f"(-{e})")
-            case Unary(operand=o):
-                return sub(o)
-            case Binary(op="/", left=a, right=b):
-                (ka, ea), (kb, eb) = sub(a), sub(b)
-                return self._op(("/", ka, kb), f"_div({ea}, {eb}, bad)")
-            case Binary(op=op, left=a, right=b):
-                (ka, ea), (kb, eb) = sub(a), sub(b)
-                return self._op((op, ka, kb), f"({ea} {_ARITH[op]} {eb})")
-            case Compare(operands=xs, ops=ops):
-                parts = [sub(x) for x in xs]
-                terms = []
-                for op, (ka, ea), (kb, eb) in zip(ops, parts, parts[1:]):
-                    terms.append(self._op((op, ka, kb), f"({ea} {_CMP[op]} {eb})"))
-                return self._all("&", terms)
-            case BoolOp(op=op, values=xs):
-                return self._all("&" if op == "and" else "|", [sub(x) for x in xs])
-            case Not(operand=o):
-                k, e = sub(o)
-                return self._op(("not", k), f"_not({e})")
-            case Call(func="abs", args=(x,)):
-                k, e = sub(x)
-                return self._op(("abs", k), f"_abs({e})")
-            case Call(func=func, args=xs):
-                cmp = ">" if func == "max" else "<"
-                acc = sub(xs[0])
-                for x in xs[1:]:
-                    kx, ex = sub(x)
-                    # builtin max/min semantics: the first wins ties, NaN as the builtin
-                    acc = self._op((func, acc[0], kx), f"_where({ex} {cmp} {acc[1]}, {ex}, {acc[1]})")
-                return acc
-        raise TypeError(f"not a guard node: {type(node).__name__}")  # pragma: no cover
-
-    def _op(self, key: Any, expr: str) -> tuple[Any, str]:
-        return key, self.emit(key, expr)
-
-    def _all(self, op: str, terms: list[tuple[Any, str]]) -> tuple[Any, str]:
-        if len(terms) == 1:
-            return terms[0]
-        acc = terms[0]
-        for k, e in terms[1:]:
-            acc = self._op((op, acc[0], k), f"({acc[1]} {op} {e})")
-        return acc
 
 
 def _div(a: Any, b: Any, bad: np.ndarray) -> Any:
@@ -162,17 +104,14 @@ def _div(a: Any, b: Any, bad: np.ndarray) -> Any:
 
 
 def _compile_guards(tables: NetTables, params: Sequence[float]):
-    gc = _GuardCompiler(params)
+    gc = NumpyPrinter(params)
     names = []
     for t in tables.transitions:
-        if t.guard is None:
-            names.append("True")
-        else:
-            names.append(gc.node(t.guard, t.leaf)[1])
+        gc.table = t.leaf
+        names.append("True" if t.guard is None else gc.expr(t.guard))
     source = "def guards(c, bad):\n" + "\n".join(gc.lines) + (
         "\n" if gc.lines else "") + f"    return ({', '.join(names)}{',' if names else ''})\n"
-    namespace: dict[str, Any] = {"__builtins__": {}, "_div": _div, "_where": np.where,
-                                 "_not": np.logical_not, "_abs": np.abs}
+    namespace: dict[str, Any] = {"__builtins__": {}, "_div": _div, "_np": np}
     namespace.update({f"k{i}": v for i, v in enumerate(gc.consts)})
     exec(compile(source, "<petri generated batch guards>", "exec"), namespace)  # noqa: S102
     return namespace["guards"]

@@ -19,9 +19,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from petri.guards import (
-    Binary, Bool, BoolOp, Call, Compare, KeyedRead, Name, Node, Not, Num, Unary,
-)
+from petri.guards import Name, Node, Op, Printer
 
 __all__ = [
     "NetTables", "TransitionTable", "generate_source", "build_function", "acyclic_state_machine",
@@ -30,11 +28,6 @@ __all__ = [
 
 MAX_SOURCE = 2_000_000
 """Nets whose generated source would be larger run on the interpreter only."""
-
-_ARITH = {"+": "+", "-": "-", "*": "*", "/": "/"}
-_CMP = {"<": "<", "<=": "<=", ">": ">", ">=": ">=", "==": "==", "!=": "!="}
-_BOOL = {"and": "and", "or": "or"}
-
 
 @dataclass(frozen=True)
 class TransitionTable:
@@ -63,90 +56,44 @@ class NetTables:
     max_steps: int
 
 
-class _Emitter:
-    """Turns guard trees into Python expression text over our own local names."""
+class PythonPrinter(Printer):
+    """Guard trees as Python expressions over our own local names (the operator table's
+    ``python`` column); an op without one calls its ``python`` function (``_f0, ...``)."""
+
+    backend = "python"
 
     def __init__(self, params: Sequence[float] | None) -> None:
+        super().__init__(self._leaf)
         self.params = params
         self.consts: list[float] = []
-        self.temps = 0
+        self.calls: list[Callable[..., Any]] = []
+        self.table: dict[str, tuple[str, int]] = {}
 
-    def const(self, value: float) -> str:
+    def number(self, value: float) -> str:
         value = float(value)
         if math.isfinite(value):
             return repr(value)
         self.consts.append(value)
         return f"k{len(self.consts) - 1}"
 
-    def temp(self) -> str:
-        self.temps += 1
-        return f"t{self.temps - 1}"
-
-    def leaf(self, kind: str, i: int) -> str:
+    def _leaf(self, node: Node) -> str:
+        kind, i = self.table[node.id if isinstance(node, Name) else node.text]  # type: ignore[union-attr]
         if kind == "v":
             return f"v{int(i)}"
-        if self.params is not None:
-            return self.const(self.params[i])
-        return f"p{int(i)}"
+        return self.number(self.params[i]) if self.params is not None else f"p{int(i)}"
 
-    def expr(self, node: Node, leaf: dict[str, tuple[str, int]]) -> str:
-        e = lambda n: self.expr(n, leaf)  # noqa: E731
-        match node:
-            case Bool(value=v):
-                return "True" if v else "False"
-            case Num(value=v):
-                return self.const(v)
-            case Name(id=text):
-                return self.leaf(*leaf[text])
-            case KeyedRead():
-                return self.leaf(*leaf[node.text])
-            case Unary(op="-", operand=o):
-                return f"(-{e(o)})"
-            case Unary(operand=o):
-                return e(o)
-            case Binary(op=op, left=a, right=b):
-                return self.binary(op, e(a), e(b))
-            case Compare(operands=xs, ops=ops):
-                return self.compare([e(x) for x in xs], ops)
-            case BoolOp(op=op, values=xs):
-                return "(" + f" {_BOOL[op]} ".join(e(x) for x in xs) + ")"
-            case Not(operand=o):
-                return f"(not {e(o)})"
-            case Call(func="abs", args=(x,)):
-                return f"abs({e(x)})"
-            case Call(func=func, args=xs):
-                if len(xs) == 1:
-                    return e(xs[0])
-                return self.minmax(func, [e(x) for x in xs],
-                                   all(isinstance(x, (Name, KeyedRead, Num)) for x in xs))
-        raise TypeError(f"not a guard node: {type(node).__name__}")  # pragma: no cover
+    def guard(self, tree: Node, leaf: dict[str, tuple[str, int]]) -> str:
+        self.table = leaf
+        return self.expr(tree)
 
-    # hooks: a subclass (petri.jit) emits the same trees for another compiler
-    def binary(self, op: str, a: str, b: str) -> str:
-        return f"({a} {_ARITH[op]} {b})"
+    def compare(self, texts: list[str], ops: Sequence[str]) -> str:
+        if len(ops) == 1:
+            return super().compare(texts, ops)
+        return "(" + " ".join(x for pair in zip(texts, ops) for x in pair) + f" {texts[-1]})"
 
-    def compare(self, operands: list[str], ops: Sequence[str]) -> str:
-        parts = [operands[0]]
-        for op, x in zip(ops, operands[1:]):
-            parts.append(_CMP[op])
-            parts.append(x)
-        return "(" + " ".join(parts) + ")"
-
-    def minmax(self, func: str, args: list[str], simple: bool) -> str:
-        """``max``/``min`` of two or more arguments; ``simple`` when all are leaves."""
-        if simple:
-            return self._fold(func, args)
-        fn = "max" if func == "max" else "min"
-        return f"{fn}({', '.join(args)})"
-
-    def _fold(self, func: str, args: list[str]) -> str:
-        """Builtin ``max``/``min`` semantics (first wins ties; NaN as the builtin) inline."""
-        cmp = ">" if func == "max" else "<"
-        cur = args[0]
-        for x in args[1:]:
-            t = self.temp()
-            cur = f"({x} if {x} {cmp} ({t} := {cur}) else {t})"
-        return cur
+    def unknown(self, op: Op, texts: list[str]) -> str:
+        self.calls.append(op.python)
+        return f"_f{len(self.calls) - 1}({', '.join(texts)})"
 
 
 def acyclic_state_machine(tables: NetTables) -> bool:
@@ -231,13 +178,15 @@ def outcome_table(labels: Sequence[str | None]) -> tuple[tuple[str, ...], tuple[
     return outcomes, tuple(outcomes.index(x) if x is not None else -1 for x in labels)
 
 
-def generate_source(tables: NetTables, params: Sequence[float] | None) -> tuple[str, list[float]]:
-    """The source of ``run(x[, p])`` and the non-finite constants it names ``k0, k1, ...``.
+def generate_source(tables: NetTables, params: Sequence[float] | None
+                    ) -> tuple[str, list[float], list[Callable[..., Any]]]:
+    """The source of ``run(x[, p])``, the non-finite constants it names ``k0, k1, ...`` and
+    the functions it calls as ``_f0, _f1, ...`` (ops without a Python spelling).
 
     With ``params`` given, their values are baked in as number literals (a bound function
     taking ``x`` only); otherwise the function takes the param values as ``p``.
     """
-    em = _Emitter(params)
+    em = PythonPrinter(params)
     cache = not acyclic_state_machine(tables)
     ts = sorted(tables.transitions, key=lambda t: (t.priority, t.k))
     guard: dict[int, str] = {}
@@ -245,7 +194,7 @@ def generate_source(tables: NetTables, params: Sequence[float] | None) -> tuple[
         if t.guard is None:
             guard[t.k] = "True"
             continue
-        text = em.expr(t.guard, t.leaf)
+        text = em.guard(t.guard, t.leaf)
         guard[t.k] = f"(g{t.k} if g{t.k} is not None else (g{t.k} := bool({text})))" if cache else text
 
     def marked(t: TransitionTable) -> str:
@@ -254,6 +203,7 @@ def generate_source(tables: NetTables, params: Sequence[float] | None) -> tuple[
     slow = "_slow(x)" if params is not None else "_slow(x, p)"
     head = "x" if params is not None else "x, p"
     consts = "".join(f", k{i}=_k[{i}]" for i in range(len(em.consts)))
+    consts += "".join(f", _f{i}=_fs[{i}]" for i in range(len(em.calls)))
     lines = [f"def run({head}, _slow=_slow, _make=_make, _memo=_memo, _U=_U{consts}):"]
     body = ["try:"]
     ins = ", ".join(f"v{i}" for i in range(tables.n_inputs))
@@ -303,7 +253,7 @@ def generate_source(tables: NetTables, params: Sequence[float] | None) -> tuple[
     body.append(f"    return _make(key, {head})")
     body.append("return r")
     lines += ["    " + b for b in body]
-    return "\n".join(lines) + "\n", em.consts
+    return "\n".join(lines) + "\n", em.consts, em.calls
 
 
 def _groups(level: list[TransitionTable], marked: Callable[[TransitionTable], str]
@@ -331,12 +281,12 @@ def build_function(tables: NetTables, params: Sequence[float] | None,
     ``slow(x[, p])`` runs the reference interpreter; ``make(key, x[, p])`` builds (and
     memoises in ``memo``) the result for a final marking plus fired indices ``key``.
     """
-    source, consts = generate_source(tables, params)
+    source, consts, calls = generate_source(tables, params)
     if len(source) > MAX_SOURCE:
         return None
     namespace: dict[str, Any] = {"__builtins__": {"max": max, "min": min, "abs": abs,
                                                   "bool": bool, "Exception": Exception}}
-    namespace.update(_slow=slow, _make=make, _memo=memo, _U=_Unusual, _k=tuple(consts))
+    namespace.update(_slow=slow, _make=make, _memo=memo, _U=_Unusual, _k=tuple(consts), _fs=tuple(calls))
     code = compile(source, "<petri generated run>", "exec")
     exec(code, namespace)  # noqa: S102 - source generated from the checked guard tree only
     return namespace["run"]

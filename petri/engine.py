@@ -331,6 +331,10 @@ class Machine:
             raise RunError(
                 f"numeric overflow in the guard of transition {t.path!r}{t.where}: {t.guard_text}"
             ) from None
+        except (ArithmeticError, ValueError) as exc:  # a function's domain (sqrt of -1 ...)
+            raise RunError(
+                f"{exc} in the guard of transition {t.path!r}{t.where}: {t.guard_text}"
+            ) from None
 
     def _step(self, index: int, t: _T, env: Mapping[str, float], m: list[int]) -> Step:
         return Step(

@@ -15,6 +15,7 @@ __all__ = [
     "RunError",
     "InputError",
     "BinderNotFound",
+    "BackendError",
 ]
 
 
@@ -95,3 +96,8 @@ class InputError(RunError, ValueError):
 
 class BinderNotFound(PetriError, LookupError):
     """No binder is registered under the requested name."""
+
+
+class BackendError(PetriError, LookupError):
+    """A backend (numpy, numba) that cannot express a net: refused when compiling, so it
+    never answers differently from the interpreter."""

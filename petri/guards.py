@@ -25,12 +25,12 @@ import keyword
 import math
 import operator
 import re
-from collections.abc import Callable, Collection, Iterator, Mapping
+from collections.abc import Callable, Collection, Iterator, Mapping, Sequence, Set
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import TYPE_CHECKING, Union
+from typing import TYPE_CHECKING, Any, Union
 
-from petri.errors import GuardError
+from petri.errors import BackendError, GuardError
 from petri.model import Location
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -50,7 +50,11 @@ __all__ = [
     "Node",
     "Guard",
     "Token",
+    "Op",
+    "OPERATORS",
     "FUNCTIONS",
+    "BACKENDS",
+    "Printer",
     "RESERVED",
     "tokenize",
     "parse_guard",
@@ -61,12 +65,6 @@ __all__ = [
     "MAX_GUARD_DEPTH",
     "MAX_GUARD_CHARS",
 ]
-
-FUNCTIONS: Mapping[str, tuple[int, int | None]] = {"min": (1, None), "max": (1, None), "abs": (1, 1)}
-"""The built-in functions and their (least, most) argument counts."""
-_KEYWORDS = frozenset({"and", "or", "not", "true", "false"})
-RESERVED = frozenset(FUNCTIONS) | _KEYWORDS
-"""Words that cannot name a param or a data place."""
 
 Locate = Callable[[int], Location]
 
@@ -196,6 +194,106 @@ def walk(node: Node) -> Iterator[Node]:
                 yield from walk(x)
 
 
+# --------------------------------------------------------------------------- the operator table
+
+BACKENDS = ("python", "numpy", "numba")
+"""The backends that print guards: generated Python (:mod:`petri.codegen`), numpy
+(:mod:`petri.batch`) and numba (:mod:`petri.jit`); the interpreter calls ``Op.python``."""
+
+
+@dataclass(frozen=True)
+class Op:
+    """One guard operator or function: the single declaration of what it means.
+
+    ``python`` is the meaning (the interpreter calls it; an exception it raises, such as
+    ``ZeroDivisionError``, ends the run with a :class:`~petri.errors.RunError`); ``spell`` is
+    its spelling per backend, a template over the argument texts ``{0}``, ``{1}``, ... (or
+    ``{*}``: all of them joined by ``", "``). A variadic op whose template names two
+    arguments is folded left to right. A backend without a spelling refuses a guard using
+    the op (generated Python calls ``python`` instead, so it accepts every guard).
+    ``leaves`` holds faster spellings usable when every argument is a name or a number
+    (``{t}`` is then a fresh temporary of generated Python).
+
+    Examples
+    --------
+    >>> FUNCTIONS["abs"].arity, FUNCTIONS["abs"].python(-2.0), FUNCTIONS["abs"].spell["numpy"]
+    ((1, 1), 2.0, '_np.abs({0})')
+    """
+
+    name: str
+    arity: tuple[int, int | None]
+    python: Callable[..., Any]
+    spell: Mapping[str, str] = field(default_factory=dict)
+    args: str = "num"
+    result: str = "num"
+    leaves: Mapping[str, str] = field(default_factory=dict)
+
+    def template(self, backend: str, atomic: bool) -> str | None:
+        """The spelling for ``backend`` (its ``leaves`` form when ``atomic``), or None."""
+        if atomic and backend in self.leaves:
+            return self.leaves[backend]
+        return self.spell.get(backend)
+
+
+def _infix(op: str, numpy: str | None = None) -> dict[str, str]:
+    return {"python": f"({{0}} {op} {{1}})", "numpy": f"({{0}} {numpy or op} {{1}})",
+            "numba": f"({{0}} {op} {{1}})"}
+
+
+def _fold(cmp: str) -> dict[str, str]:
+    """Builtin max/min semantics, folded: the first wins ties, NaN as the builtin."""
+    return {"python": f"({{1}} if {{1}} {cmp} ({{t}} := {{0}}) else {{t}})"}
+
+
+OPERATORS: Mapping[str, Op] = {
+    "+": Op("+", (2, 2), operator.add, _infix("+")),
+    "-": Op("-", (2, 2), operator.sub, _infix("-")),
+    "*": Op("*", (2, 2), operator.mul, _infix("*")),
+    "/": Op("/", (2, 2), operator.truediv, {"python": "({0} / {1})",
+                                            "numpy": "_div({0}, {1}, bad)",
+                                            "numba": "{p}_div({0}, {1}, bad)"}),
+    "neg": Op("neg", (1, 1), operator.neg, {b: "(-{0})" for b in BACKENDS}),
+    **{c: Op(c, (2, 2), f, _infix(c), result="bool") for c, f in (
+        ("<", operator.lt), ("<=", operator.le), (">", operator.gt), (">=", operator.ge),
+        ("==", operator.eq), ("!=", operator.ne))},
+    "and": Op("and", (1, None), lambda *xs: all(xs), _infix("and", "&"), "bool", "bool"),
+    "or": Op("or", (1, None), lambda *xs: any(xs), _infix("or", "|"), "bool", "bool"),
+    "not": Op("not", (1, 1), operator.not_, {"python": "(not {0})", "numpy": "_np.logical_not({0})",
+                                             "numba": "(not {0})"}, "bool", "bool"),
+}
+"""The operators of the guard language (``neg`` is unary minus), each declared once."""
+
+FUNCTIONS: dict[str, Op] = {
+    "min": Op("min", (1, None), min, {"python": "min({*})",
+                                      "numpy": "_np.where({1} < {0}, {1}, {0})",
+                                      "numba": "{p}_mn({0}, {1})"}, leaves=_fold("<")),
+    "max": Op("max", (1, None), max, {"python": "max({*})",
+                                      "numpy": "_np.where({1} > {0}, {1}, {0})",
+                                      "numba": "{p}_mx({0}, {1})"}, leaves=_fold(">")),
+    "abs": Op("abs", (1, 1), abs, {"python": "abs({0})", "numpy": "_np.abs({0})",
+                                   "numba": "abs({0})"}),
+}
+"""The guard functions by name. Adding one is one entry here (docs/internals.md)."""
+_KEYWORDS = frozenset({"and", "or", "not", "true", "false"})
+
+
+class _Reserved(Set[str]):
+    """Words that cannot name a param or a data place: the keywords and the functions."""
+
+    def __contains__(self, word: object) -> bool:
+        return word in _KEYWORDS or word in FUNCTIONS
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(sorted(_KEYWORDS | set(FUNCTIONS)))
+
+    def __len__(self) -> int:
+        return len(_KEYWORDS | set(FUNCTIONS))
+
+
+RESERVED: Set[str] = _Reserved()
+"""Words that cannot name a param or a data place."""
+
+
 # --------------------------------------------------------------------------- tokens
 
 
@@ -293,7 +391,7 @@ def _tokenize(ctx: _Ctx) -> list[Token]:
             if keyword.iskeyword(word) and word not in _KEYWORDS or word in ("True", "False", "None"):
                 raise ctx.error(
                     f"{word!r} is not part of the guard language; expected names, numbers, "
-                    "'and', 'or', 'not', 'true', 'false', min, max, abs",
+                    f"'and', 'or', 'not', 'true', 'false', {', '.join(FUNCTIONS)}",
                     i,
                 )
             k = j
@@ -499,7 +597,7 @@ class _Parser:
             self.next()
             args.append(self.or_())
         self.expect_op(")", f"to close the call of {func.text!r}")
-        least, most = FUNCTIONS[func.text]
+        least, most = FUNCTIONS[func.text].arity
         if len(args) < least or (most is not None and len(args) > most):
             want = f"exactly {least}" if least == most else f"at least {least}"
             raise self.ctx.error(
@@ -640,7 +738,8 @@ def _check(
         case Not(operand=o, pos=pos):
             return Not(need(o, "bool", "'not'"), pos), "bool"
         case Call(func=func, args=xs, pos=pos):
-            return Call(func, tuple(need(x, "num", f"{func}()") for x in xs), pos), "num"
+            op = FUNCTIONS[func]
+            return Call(func, tuple(need(x, op.args, f"{func}()") for x in xs), pos), op.result
     raise TypeError(f"not a guard node: {node!r}")  # pragma: no cover
 
 
@@ -649,42 +748,24 @@ def _check(
 Env = Mapping[str, float]
 Fn = Callable[[Env], float]
 
-_ARITH = {"+": operator.add, "-": operator.sub, "*": operator.mul, "/": operator.truediv}
-_CMP = {
-    "<": operator.lt,
-    "<=": operator.le,
-    ">": operator.gt,
-    ">=": operator.ge,
-    "==": operator.eq,
-    "!=": operator.ne,
-}
-
 
 def _closure(node: Node, lookup: Callable[[Node], str]) -> Fn:
-    """Compile a checked tree to nested closures; ``lookup`` gives a leaf's env key."""
+    """The interpreter: a checked tree as nested closures calling each op's ``python``
+    (``and``/``or`` short-circuit); ``lookup`` gives a leaf's env key."""
     match node:
         case Num(value=v) | Bool(value=v):
             return lambda env, v=v: v
         case Name() | KeyedRead():
             k = lookup(node)
             return lambda env, k=k: env[k]
-        case Unary(op="-", operand=o):
-            f = _closure(o, lookup)
-            return lambda env: -f(env)
-        case Unary(operand=o):
+        case Unary(op="+", operand=o):
             return _closure(o, lookup)
-        case Binary(op=op, left=a, right=b):
-            fa, fb, fn = _closure(a, lookup), _closure(b, lookup), _ARITH[op]
-            return lambda env: fn(fa(env), fb(env))
         case Compare(operands=xs, ops=ops):
             fs = [_closure(x, lookup) for x in xs]
-            if len(ops) == 1:
-                fa, fb, fn = fs[0], fs[1], _CMP[ops[0]]
-                return lambda env: fn(fa(env), fb(env))
-            pairs = tuple(zip((_CMP[o] for o in ops), fs[1:]))
+            pairs = tuple(zip((OPERATORS[o].python for o in ops), fs[1:]))
             first = fs[0]
 
-            def chain(env: Env) -> bool:
+            def chain(env: Env) -> bool:  # each operand evaluated once
                 left = first(env)
                 for fn, f in pairs:
                     right = f(env)
@@ -700,19 +781,111 @@ def _closure(node: Node, lookup: Callable[[Node], str]) -> Fn:
         case BoolOp(values=xs):
             fs = tuple(_closure(x, lookup) for x in xs)
             return lambda env: any(f(env) for f in fs)
+    op, args = _op_of(node)
+    fs = tuple(_closure(x, lookup) for x in args)
+    fn = op.python
+    if len(fs) == 1:
+        f = fs[0]
+        return lambda env: fn(f(env))
+    if len(fs) == 2:
+        fa, fb = fs
+        return lambda env: fn(fa(env), fb(env))
+    return lambda env: fn(*[f(env) for f in fs])
+
+
+def _op_of(node: Node) -> tuple[Op, tuple[Node, ...]]:
+    """The table entry applied at ``node`` and its argument trees."""
+    match node:
+        case Unary(operand=o):
+            return OPERATORS["neg"], (o,)
+        case Binary(op=op, left=a, right=b):
+            return OPERATORS[op], (a, b)
+        case BoolOp(op=op, values=xs):
+            return OPERATORS[op], xs
         case Not(operand=o):
-            f = _closure(o, lookup)
-            return lambda env: not f(env)
+            return OPERATORS["not"], (o,)
         case Call(func=func, args=xs):
-            fs = tuple(_closure(x, lookup) for x in xs)
-            if func == "abs":
-                f = fs[0]
-                return lambda env: abs(f(env))
-            agg = min if func == "min" else max
-            if len(fs) == 1:
-                return fs[0]
-            return lambda env: agg([f(env) for f in fs])
-    raise TypeError(f"not a guard node: {node!r}")  # pragma: no cover
+            return FUNCTIONS[func], xs
+    raise TypeError(f"not an operator node: {node!r}")  # pragma: no cover
+
+
+class Printer:
+    """Prints checked guard trees as source for one backend, from the table alone.
+
+    A backend printer (generated Python in :mod:`petri.codegen`, numpy in :mod:`petri.batch`,
+    numba in :mod:`petri.jit`) sets :attr:`backend`, says how leaves and numbers are written,
+    and may override :meth:`wrap` (numpy computes each sub-expression once) or
+    :meth:`unknown`. An op without a spelling for the backend is refused with
+    :class:`~petri.errors.BackendError`, never guessed (SymPy's printers do the same).
+
+    Examples
+    --------
+    >>> p = Printer(lambda leaf: leaf.id)
+    >>> p.expr(parse_guard("max(a, b) > -c and not a / b == 1"))
+    '(((b if b > (t0 := a) else t0) > (-c)) and (not ((a / b) == 1.0)))'
+    """
+
+    backend = "python"
+
+    def __init__(self, leaf: Callable[[Node], str], prefix: str = "") -> None:
+        self.leaf = leaf
+        self.prefix = prefix
+        self.temps = 0
+
+    def number(self, value: float) -> str:
+        return repr(float(value))
+
+    def temp(self) -> str:
+        self.temps += 1
+        return f"t{self.temps - 1}"
+
+    def wrap(self, text: str) -> str:
+        """Hook: what to write for a computed sub-expression (default: itself)."""
+        return text
+
+    def unknown(self, op: Op, texts: list[str]) -> str:
+        """Hook: an op without a spelling for this backend; the default refuses."""
+        raise BackendError(f"the {self.backend} backend cannot express {op.name!r} "
+                           f"(not in its column of the operator table)")
+
+    def expr(self, node: Node) -> str:
+        match node:
+            case Num(value=v):
+                return self.number(v)
+            case Bool(value=v):
+                return "True" if v else "False"
+            case Name() | KeyedRead():
+                return self.leaf(node)
+            case Unary(op="+", operand=o):
+                return self.expr(o)
+            case Compare(operands=xs, ops=ops):
+                return self.compare([self.expr(x) for x in xs], ops)
+        op, args = _op_of(node)
+        atomic = all(isinstance(x, (Name, KeyedRead, Num)) for x in args)
+        return self.apply(op, [self.expr(x) for x in args], atomic)
+
+    def compare(self, texts: list[str], ops: Sequence[str]) -> str:
+        """A chain ``a < b <= c``: the pairs joined by ``and`` (operands are pure)."""
+        terms = [self.apply(OPERATORS[op], [a, b]) for op, a, b in zip(ops, texts, texts[1:])]
+        return self.apply(OPERATORS["and"], terms)
+
+    def apply(self, op: Op, texts: list[str], atomic: bool = False) -> str:
+        """``op`` applied to argument texts, as its template for this backend says."""
+        tpl = op.template(self.backend, atomic)
+        if tpl is None:
+            return self.unknown(op, texts)
+        if "{*}" in tpl:
+            return self.wrap(tpl.replace("{*}", ", ".join(texts)))
+        if len(texts) == 1 and "{1}" in tpl:  # a variadic op of one argument
+            return texts[0]
+        fill = lambda *xs: tpl.format(  # noqa: E731
+            *xs, t=self.temp() if "{t}" in tpl else "", p=self.prefix)
+        if "{1}" not in tpl or len(texts) == 2:
+            return self.wrap(fill(*texts))
+        acc = texts[0]
+        for x in texts[1:]:
+            acc = self.wrap(fill(acc, x))
+        return acc
 
 
 def _operand_text(node: Node) -> str:

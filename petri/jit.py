@@ -41,12 +41,12 @@ from types import ModuleType
 from typing import Any
 
 from petri.codegen import (
-    NetTables, TransitionTable, _Emitter, acyclic_state_machine, outcome_table, place_order,
+    NetTables, TransitionTable, acyclic_state_machine, outcome_table, place_order,
     token_trie, transitions_by_place,
 )
 from petri.engine import Machine, compile as compile_net
 from petri.errors import RunError
-from petri.guards import Binary, Node, walk
+from petri.guards import Binary, Name, Node, Printer, walk
 from petri.model import FlatNet, Net
 
 __all__ = ["JitSource", "JitNet", "net_source", "load_module", "cache_dir", "available",
@@ -144,14 +144,17 @@ def load_module(source: str) -> ModuleType:
         return module
 
 
-class _JitEmitter(_Emitter):
-    """Guard trees as numba expressions: no walrus, explicit max/min, checked division."""
+class NumbaPrinter(Printer):
+    """Guard trees as numba expressions (the operator table's ``numba`` column); ``{p}`` in a
+    spelling is the net's helper prefix (``net_mx``, ``net_div``)."""
+
+    backend = "numba"
 
     def __init__(self, prefix: str) -> None:
-        super().__init__(None)
-        self.prefix = prefix
+        super().__init__(self._leaf, prefix)
+        self.table: Mapping[str, tuple[str, int]] = {}
 
-    def const(self, value: float) -> str:
+    def number(self, value: float) -> str:
         value = float(value)
         if math.isfinite(value):
             return repr(value)
@@ -159,27 +162,9 @@ class _JitEmitter(_Emitter):
             return "math.nan"
         return "math.inf" if value > 0 else "(-math.inf)"
 
-    def leaf(self, kind: str, i: int) -> str:
+    def _leaf(self, node: Node) -> str:
+        kind, i = self.table[node.id if isinstance(node, Name) else node.text]  # type: ignore[union-attr]
         return f"{'v' if kind == 'v' else 'p'}{int(i)}"
-
-    def binary(self, op: str, a: str, b: str) -> str:
-        if op == "/":
-            return f"{self.prefix}_div({a}, {b}, bad)"
-        return super().binary(op, a, b)
-
-    def compare(self, operands: list[str], ops: Sequence[str]) -> str:
-        if len(ops) == 1:
-            return super().compare(operands, ops)
-        # a chain: each middle operand is pure, evaluating it twice gives the same value
-        return "(" + " and ".join(super(_JitEmitter, self).compare([a, b], [op])
-                                  for op, a, b in zip(ops, operands, operands[1:])) + ")"
-
-    def minmax(self, func: str, args: list[str], simple: bool) -> str:
-        fn = f"{self.prefix}_{'mx' if func == 'max' else 'mn'}"
-        cur = args[0]
-        for x in args[1:]:
-            cur = f"{fn}({cur}, {x})"
-        return cur
 
 
 def _has_division(tree: Node | None) -> bool:
@@ -217,7 +202,7 @@ def net_source(machine: Machine, name: str = "net") -> JitSource | None:
     nodes, nxt = trie
     flat = machine.net
     outcomes, outcome_of = outcome_table([flat.places[p].outcome for p in machine.places])
-    em = _JitEmitter(name)
+    em = NumbaPrinter(name)
     by_place = transitions_by_place(tables)
     order = [p for p in place_order(tables) if by_place.get(p)]
     at_place: dict[int, list[int]] = {}
@@ -245,7 +230,8 @@ def net_source(machine: Machine, name: str = "net") -> JitSource | None:
             if depth:
                 body.append("        if k < 0:")
             for pos, t in enumerate(level):
-                guard = "True" if t.guard is None else em.expr(t.guard, t.leaf)
+                em.table = t.leaf
+                guard = "True" if t.guard is None else em.expr(t.guard)
                 if _has_division(t.guard):
                     body.append(f"{ind}g = {guard}")
                     body.append(f"{ind}if bad[0] != 0:")

@@ -65,6 +65,6 @@ def test_a_bound_machine_bakes_its_params_and_is_cached():
 
 def test_generated_source_holds_no_user_text():
     m = MACHINES["decision.yaml"]
-    source, _ = generate_source(m.codegen_tables(), None)
+    source, _, _ = generate_source(m.codegen_tables(), None)
     for word in ("Sp", "Pa", "Cy", "theta", "hold", "decision", "gate", "m("):
         assert word not in source
