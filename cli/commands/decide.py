@@ -19,10 +19,10 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from cli.massio import read_mass_arg
+from cli.io.masses import read_mass_arg
 from cli.argtypes import flag_type, number_flag, parse_truths
 from cli.errors import EXIT_OK, EXIT_PARTIAL, CliError, UsageError
-from cli.params import add_run_arguments, pipeline_from_args
+from cli.pipeline.params import add_run_arguments, pipeline_from_args
 
 __all__ = ["NAME", "HELP", "EXAMPLE", "add_arguments", "run", "parse_obs", "parse_tolerance", "format_human", "decide_file", "read_masses"]
 
@@ -126,9 +126,14 @@ def decide_file(pipeline: Any, source: str, target: str, dwell: int = 1,
     """Decide every frame of ``source`` into ``target`` (one result per row, in order);
     exit status 1 when some rows were bad, :class:`CliError` (2) for an unreadable file.
     ``viewer``: also write ``viewer.html`` of the frames there (SPEC section 13)."""
-    from cli import frames_io
+    from cli.io import frames as frames_io
     from cli.report.viewer import viewer_for_pipeline
 
+    from cli.atomic import refuse_same_file
+
+    refuse_same_file(target, "--output", [("--input", source)])
+    if viewer:
+        refuse_same_file(viewer, "--viewer", [("--input", source), ("--output", target)])
     seq = pipeline.sequence(dwell=dwell, previous=previous)
     name = "--input " + ("<stdin>" if source == "-" else source)  # in messages
     try:
@@ -194,7 +199,7 @@ def _write_rows(pipeline: Any, rows: Any, target: str, records: list | None,
     it, renamed when all rows are written); an input without a single frame is an error."""
     import contextlib
 
-    from cli import frames_io
+    from cli.io import frames as frames_io
     from cli.atomic import atomic_open
 
     bad = False

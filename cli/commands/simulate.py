@@ -12,7 +12,7 @@ import sys
 from pathlib import Path
 
 from cli.argtypes import number_flag
-from cli.params import add_run_arguments, pipeline_from_args
+from cli.pipeline.params import add_run_arguments, pipeline_from_args
 from cli.errors import EXIT_OK, CliError, UsageError
 
 __all__ = ["NAME", "HELP", "EXAMPLE", "TRACE_AT", "add_arguments", "run"]
@@ -45,8 +45,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from cli.atomic import atomic_folder
     from cli.progress import Progress
-    from cli.scenario import frame_count
+    from cli.pipeline.scenario import frame_count
     from cli.report.simulate import simulate, write_outputs
 
     try:
@@ -69,7 +70,10 @@ def run(args: argparse.Namespace) -> int:
         result = simulate(pipeline, t_end=args.t_end, dt=args.dt, dwell=args.dwell,
                           trace_at=trace_at)
         bar.advance("frames decided")
-        written = write_outputs(result, out, plots=not args.no_plots, progress=bar.advance)
+        with atomic_folder(out) as staging:   # a killed run leaves --out as it was
+            written = write_outputs(result, staging, plots=not args.no_plots,
+                                    progress=bar.advance)
+        written = [out / p.name for p in written]
     except OSError as exc:
         raise CliError(f"simulate: --out {out}: cannot write: {exc.strerror or exc}") from None
     finally:

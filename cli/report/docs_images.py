@@ -36,12 +36,10 @@ def _trace_at(t: float) -> Any:
 
 def _net(name: str, **options: Any) -> Callable[[], Any]:
     def draw_net() -> Any:
-        import nets
-        from cli.binder import MassBinder
-        from petri import load
+        from cli.netref import load_net
         from petri.render import render_net
 
-        return render_net(load(nets.path(name), binder=MassBinder()), **options)
+        return render_net(load_net(name), **options)
     return draw_net
 
 

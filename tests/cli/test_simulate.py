@@ -11,7 +11,7 @@ from cli.report.landmarks import landmarks
 from cli.main import main
 from cli.pipeline import Pipeline
 from cli.progress import Progress
-from cli.scenario import paper_observers, time_grid
+from cli.pipeline.scenario import paper_observers, time_grid
 from cli.report.simulate import simulate
 from cli.report.timeline import read_timeline
 
