@@ -19,6 +19,10 @@ EXAMPLE = ("  dsmt-grasp bench\n"
            "  dsmt-grasp bench --scale --json")
 
 
+#: The batch run's size SPEC section 8's targets are stated for (and --frames' default).
+TARGET_FRAMES = 1_000_000
+
+
 def _positive(text: str) -> int:
     try:
         value = int(text)
@@ -31,7 +35,7 @@ def _positive(text: str) -> int:
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
-    parser.add_argument("--frames", type=_positive, default=1_000_000, metavar="N",
+    parser.add_argument("--frames", type=_positive, default=TARGET_FRAMES, metavar="N",
                         help="frames of the batch run (default 1000000)")
     parser.add_argument("--calls", type=_positive, default=20_000, metavar="N",
                         help="single-frame calls timed (default 20000)")
@@ -62,6 +66,11 @@ def format_table(figures: dict) -> str:
     backend = figures.get("batch_backend")
     lines.append(f"(batch over {figures['batch_frames']:,} frames"
                  + (f", {backend} backend)" if backend else ")"))
+    if figures["batch_frames"] < TARGET_FRAMES:
+        lines.append(f"note: the targets are for {TARGET_FRAMES:,} frames; over "
+                     f"{figures['batch_frames']:,} the batch path's fixed costs (start-up, "
+                     "kernel compilation, threads) weigh more, so batch / baseline reads low: "
+                     "run without --frames for figures to compare with the targets")
     return "\n".join(lines)
 
 
