@@ -130,7 +130,7 @@ class Viewer:
         line = _int_or_none(row.get("line"))
         if "error" in row:
             message = str(row["error"])
-            self.bad.append(message if line is None or str(line) in message
+            self.bad.append(message if line is None or message.startswith(f"line {line}")
                             else f"line {line}: {message}")
             return self._gap(row, previous, f"not decided: {message}")
         if row.get("reset"):

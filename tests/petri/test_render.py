@@ -1,6 +1,7 @@
 """Graphviz pictures of nets and traces; writing DOT, SVG, PNG, PDF."""
 from __future__ import annotations
 
+import re
 import shutil
 
 import graphviz
@@ -10,7 +11,7 @@ from ext_nets import fixture, flat
 from petri.engine import compile as compile_machine
 from petri.errors import PetriError
 from petri.loader import load
-from petri.render import RenderError, render_net, render_trace, write
+from petri.render import RenderError, element_ids, render_net, render_trace, write
 
 needs_dot = pytest.mark.skipif(shutil.which("dot") is None, reason="Graphviz 'dot' not installed")
 
@@ -112,3 +113,79 @@ def test_pictures_are_rendered_with_the_binary(tmp_path, cascade, suffix, magic)
 
 def test_render_net_returns_a_graphviz_digraph(cascade):
     assert isinstance(render_net(flat("cascade")), graphviz.Digraph)
+
+
+# -- pictures for a person (issue 13, item 2) ---------------------------------------------------
+
+def test_the_params_are_shown_with_their_values(cascade):
+    source = render_net(cascade).source
+    assert "hold = 0.5" in source and "t = 0.3" in source and "eps = 1e-12" in source
+    assert "hold = 0.2" in render_net(cascade, params={"hold": 0.2}).source
+
+
+def test_a_trace_shows_the_params_the_run_used(cascade):
+    result = compile_machine(cascade).run({"u": 0.1, "x": 0.6, "y": 0.2}, params={"t": 0.4},
+                                          trace=True)
+    source = render_trace(cascade, result).source
+    assert "t = 0.4" in source and "t = 0.3" not in source
+
+
+def test_a_legend_explains_the_colours_unless_turned_off(cascade):
+    result = compile_machine(cascade).run({"u": 0.1, "x": 0.6, "y": 0.2}, trace=True)
+    source = render_trace(cascade, result).source
+    assert "legend" in source and "fired (numbered in firing order)" in source
+    assert "legend" not in render_net(cascade, legend=False).source
+
+
+def test_a_sub_net_in_which_nothing_fired_is_one_grey_box(cascade):
+    held = compile_machine(cascade).run({"u": 0.9, "x": 0, "y": 0}, trace=True)
+    source = render_trace(cascade, held).source
+    assert "subgraph cluster_pick " not in source and "subgraph cluster_pick {" not in source
+    assert "pick\\n(sub-net, nothing fired: 2 transitions)" in source
+    assert "to_A" not in source and "shape=box3d" in source
+    # its arcs go to the places it is bound to, each once
+    box = element_ids(cascade).subnets["pick"]
+    assert source.count(f"{box} -> ") == len(set(re.findall(rf"\b{box} -> (\w+)", source)))
+    assert "subgraph cluster_pick" in render_trace(cascade, held, collapse_unfired=False).source
+
+
+def test_a_sub_net_that_fired_stays_open(cascade):
+    result = compile_machine(cascade).run({"u": 0.1, "x": 0.6, "y": 0.2}, trace=True)
+    source = render_trace(cascade, result).source
+    assert "subgraph cluster_pick" in source and "box3d" not in source
+
+
+def test_render_net_collapses_all_or_named_sub_nets(cascade):
+    assert "shape=box3d" in render_net(cascade, collapse=True).source
+    assert "shape=box3d" in render_net(cascade, collapse=["pick"]).source
+    with pytest.raises(RenderError, match=r"no such sub-net in 'ext_cascade'; sub-nets: pick"):
+        render_net(cascade, collapse=["pik"])
+
+
+def test_every_node_has_a_fixed_id_and_a_class(cascade):
+    ids = element_ids(cascade)
+    source = render_net(cascade).source
+    for path, node in ids.transitions.items():
+        assert re.search(rf"\b{node} \[.*class=transition.*id={node}\b", source), path
+    assert set(ids.transitions) == {t.path for t in flat("cascade").transitions}
+    assert "class=\"arc arc-" in source
+
+
+@pytest.mark.parametrize("where", ["outcome", "stage"])
+def test_a_label_ending_in_a_backslash_is_valid_dot(where, tmp_path):
+    """Issue 14 item 10: ``\\`` before the closing quote made invalid DOT (exit 0 for -o -)."""
+    label = "odd\\\\" if where == "outcome" else "st\\\\"
+    (tmp_path / "n.yaml").write_text(
+        "net: n\nplaces:\n  a: {tokens: 1}\n"
+        f"  b: {{outcome: \"{label if where == 'outcome' else 'b'}\"}}\n"
+        "transitions:\n"
+        f"  - {{id: go, in: [a], out: [b]{', stage: ' + chr(34) + label + chr(34) if where == 'stage' else ''}}}\n",
+        encoding="utf-8")
+    net = load(tmp_path / "n.yaml")
+    source = render_net(net).source
+    assert ("odd" if where == "outcome" else "st") + "\\\\\"" in source   # the backslash doubled
+    if shutil.which("dot"):
+        import subprocess
+
+        done = subprocess.run(["dot", "-Tsvg"], input=source, capture_output=True, text=True)
+        assert done.returncode == 0 and "syntax error" not in done.stderr, done.stderr
