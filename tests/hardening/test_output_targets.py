@@ -361,7 +361,7 @@ def test_a_finished_folder_run_replaces_its_files_and_keeps_the_others(tmp_path)
 
 
 def test_simulate_interrupted_before_its_report_leaves_the_old_run(tmp_path, monkeypatch):
-    import cli.report
+    import cli.report.summary
 
     out = tmp_path / "sim"
     out.mkdir()
@@ -371,7 +371,7 @@ def test_simulate_interrupted_before_its_report_leaves_the_old_run(tmp_path, mon
     def killed(*args, **kwargs):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(cli.report, "write_report", killed)
+    monkeypatch.setattr(cli.report.summary, "write_report", killed)
     status = run(["simulate", "--t-end", "0.05", "--no-plots", "--out", out], monkeypatch)
     assert status == 130
     assert (out / "timeline.csv").read_text() == "old timeline"
