@@ -31,7 +31,7 @@ from dataclasses import dataclass
 from typing import IO, Any, BinaryIO
 
 from cli.jsonutil import unique_keys
-from cli.errors import CliError
+from cli.errors import CliError, excerpt
 
 __all__ = [
     "MAX_LINE_BYTES",
@@ -53,8 +53,10 @@ __all__ = [
     "answer_all",
 ]
 
-#: The longest physical line read (bytes); a longer one is skipped with an error answer.
-MAX_LINE_BYTES = 32 * 1024 * 1024
+#: The longest physical line read (bytes); a longer one is skipped with an error answer and
+#: never held in memory. 1 MiB is tens of thousands of observers; parsing a JSON line costs
+#: about 70 times its size in memory (a 28 MB line took 2 GB), so this bounds a line's cost.
+MAX_LINE_BYTES = 1024 * 1024
 
 _BOM = b"\xef\xbb\xbf"
 _KEYS = ("t", "observers", "masses", "reset")
@@ -109,7 +111,8 @@ def physical_lines(stream: BinaryIO, limit: int | None = None) -> Iterator[tuple
                 more = stream.readline(1 << 20)
                 if not more or more.endswith(b"\n"):
                     break
-            yield number, None, f"line {number} is longer than {limit} bytes"
+            yield number, None, (f"line {number} is longer than {limit} bytes, the limit on one "
+                                 "line (cli.frames_io.MAX_LINE_BYTES); skipped")
             continue
         if number == 1 and chunk.startswith(_BOM):
             chunk = chunk[len(_BOM):]
@@ -125,21 +128,41 @@ def physical_lines(stream: BinaryIO, limit: int | None = None) -> Iterator[tuple
 
 # -- JSON Lines -----------------------------------------------------------------------------
 class _NonFinite:
-    """A ``NaN``/``Infinity`` read from a JSON line, kept until the field it sits in is known."""
+    """A number of a JSON line that no float holds (``NaN``, ``Infinity``, ``1e400``, a
+    400-digit integer), kept until the field it sits in is known, so the message names it."""
 
-    __slots__ = ("name",)
+    __slots__ = ("name", "problem")
 
-    def __init__(self, name: str) -> None:
+    def __init__(self, name: str, problem: str = "is not a number") -> None:
         self.name = name
+        self.problem = problem
 
     def __repr__(self) -> str:
         return self.name
 
 
+#: Digits of the longest integer read from a JSON line as a number (floats end near 1e308).
+_MAX_INT_DIGITS = 300
+
+
+def _json_int(text: str) -> Any:
+    digits = len(text) - text.startswith("-")
+    if digits > _MAX_INT_DIGITS:
+        return _NonFinite(f"an integer of {digits} digits", "is too large")
+    return int(text)
+
+
+def _json_float(text: str) -> Any:
+    value = float(text)
+    if math.isfinite(value):
+        return value
+    return _NonFinite(excerpt(text).strip("'"), "is too large for a float")
+
+
 def _refuse_non_finite(value: Any, what: str, expected: str = "a finite number") -> None:
-    """Raise naming ``what`` when ``value`` is (or holds) a JSON ``NaN``/``Infinity``."""
+    """Raise naming ``what`` when ``value`` is (or holds) a JSON number no float holds."""
     if isinstance(value, _NonFinite):
-        raise ValueError(f"{what}: {value.name} is not a number; expected {expected}")
+        raise ValueError(f"{what}: {value.name} {value.problem}; expected {expected}")
     if isinstance(value, list):
         for index, item in enumerate(value, 1):
             _refuse_non_finite(item, f"{what}, item {index}", expected)
@@ -162,7 +185,7 @@ def _check_observers(observers: list[Any]) -> None:
 def _finite(value: Any, what: str) -> float:
     _refuse_non_finite(value, what)
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ValueError(f"{what} is {json.dumps(value)[:40]}; expected a number")
+        raise ValueError(f"{what} is {excerpt(json.dumps(value))}; expected a number")
     number = float(value)
     if not math.isfinite(number):
         raise ValueError(f"{what} is {value!r}; expected a finite number")
@@ -179,8 +202,11 @@ def parse_json_frame(text: str, line: int) -> FrameRecord:
     """
     try:
         return _parse_json_frame(text, line)
-    except (ValueError, TypeError, RecursionError) as exc:
+    except (ValueError, TypeError) as exc:
         return FrameRecord(line, error=_one_line(str(exc)))
+    except Exception as exc:  # noqa: BLE001 - a line never ends the stream
+        return FrameRecord(line, error=_one_line(f"cannot read this line ({type(exc).__name__}: "
+                                                 f"{exc}); expected a JSON frame object"))
 
 
 def _parse_json_frame(text: str, line: int) -> FrameRecord:
@@ -188,9 +214,14 @@ def _parse_json_frame(text: str, line: int) -> FrameRecord:
         raise ValueError('blank line; expected a JSON object such as '
                          '{"t": 0.0, "observers": [[0.9, 0.1, 0.2]]}')
     try:
-        doc = json.loads(text, parse_constant=_NonFinite, object_pairs_hook=unique_keys("key"))
+        doc = json.loads(text, parse_constant=_NonFinite, parse_int=_json_int,
+                         parse_float=_json_float, object_pairs_hook=unique_keys("key"))
     except json.JSONDecodeError as exc:
         raise ValueError(f"invalid JSON at column {exc.colno}: {exc.msg}") from None
+    except RecursionError:
+        raise ValueError("JSON nested too deeply (lists or objects inside each other hundreds "
+                         "of levels deep); expected a frame object such as "
+                         '{"t": 0.0, "observers": [[0.9, 0.1, 0.2]]}') from None
     if not isinstance(doc, dict):
         raise ValueError(f"expected a JSON object, got {type(doc).__name__}")
     unknown = [k for k in doc if k not in _KEYS]
@@ -362,7 +393,10 @@ class JsonlWriter:
         self.stream = stream
 
     def write(self, row: Mapping[str, Any]) -> None:
-        self.stream.write(json.dumps(row, ensure_ascii=False, allow_nan=False) + "\n")
+        try:
+            self.stream.write(json.dumps(row, ensure_ascii=False, allow_nan=False) + "\n")
+        except UnicodeEncodeError:   # a lone surrogate (or a non-UTF-8 stdout): escape it all
+            self.stream.write(json.dumps(row, ensure_ascii=True, allow_nan=False) + "\n")
         self.stream.flush()
 
 
@@ -406,8 +440,13 @@ def _cell(value: Any) -> str:
     return repr(value) if isinstance(value, float) else str(value)
 
 
+#: The longest message of an error row (characters); inputs are quoted as short excerpts.
+MAX_MESSAGE_CHARS = 500
+
+
 def _one_line(text: str) -> str:
-    return " ".join(str(text).split()) or "error"
+    line = " ".join(str(text).split()) or "error"
+    return line if len(line) <= MAX_MESSAGE_CHARS else line[:MAX_MESSAGE_CHARS] + "..."
 
 
 def answer_all(sequence: Any, records: Iterable[FrameRecord], tolerance: float = 1e-6,
@@ -426,7 +465,7 @@ def answer_all(sequence: Any, records: Iterable[FrameRecord], tolerance: float =
         frames = [r for r in chunk if r.observers is not None and r.error is None and not r.reset]
         try:
             decided = sequence.pipeline.decide_frames([r.observers for r in frames])
-        except (ValueError, RunError):
+        except Exception:  # noqa: BLE001 - each record is answered alone, errors on their rows
             decided = [None] * len(frames)
         ready = {id(r): d for r, d in zip(frames, decided)}
         for record in chunk:
@@ -454,4 +493,10 @@ def answer(sequence: Any, record: FrameRecord, tolerance: float = 1e-6) -> dict[
             decision = sequence.push(record.observers, t=record.t)
     except (ValueError, RunError) as exc:
         return error_row(record.line, str(exc))
+    except RecursionError:
+        return error_row(record.line, "the frame is nested too deeply to decide; expected "
+                         "observers as [sp, pa, cy] and masses as {ELEMENT: mass}")
+    except Exception as exc:  # a bug of ours: this line is answered, the stream goes on
+        return error_row(record.line, f"internal error deciding this line ({type(exc).__name__}: "
+                         f"{exc}); please report it with the line")
     return result_row(record.line, record.t, decision)

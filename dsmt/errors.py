@@ -8,7 +8,34 @@ __all__ = [
     "InvalidMassError",
     "ModelError",
     "ParameterError",
+    "excerpt",
 ]
+
+#: The most characters of an input that a message quotes (SPEC section 7: one short line).
+EXCERPT_CHARS = 40
+
+
+def excerpt(value: object, limit: int = EXCERPT_CHARS) -> str:
+    """``repr`` of ``value`` cut to a short excerpt, for messages that quote an input.
+
+    Long text keeps its start and says how long it was; characters that cannot be printed
+    (a lone surrogate) come escaped; an integer too long to spell is described.
+
+    >>> excerpt("Sp|Pa")
+    "'Sp|Pa'"
+    >>> excerpt("(" * 5000)
+    "'((((((((((((((((((((((((((((((((((((((((...' (5000 characters)"
+    >>> excerpt(10 ** 400)
+    'an integer of 401 digits'
+    """
+    if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > 64:
+        digits = len(str(abs(value))) if value.bit_length() < 13000 else int(value.bit_length() * 0.30103) + 1
+        return f"an integer of {digits} digits"
+    text = value if isinstance(value, str) else repr(value)
+    if len(text) <= limit:
+        return repr(text) if isinstance(value, str) else text
+    cut = repr(text[:limit])[:-1] + "..." + repr(text[:limit])[-1] if isinstance(value, str) else text[:limit] + "..."
+    return f"{cut} ({len(text)} characters)"
 
 
 class DsmtError(Exception):

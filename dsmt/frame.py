@@ -14,15 +14,17 @@ import re
 from collections.abc import Iterable, Iterator
 from typing import Union
 
-from dsmt.errors import ExpressionError, ParameterError
+from dsmt.errors import ExpressionError, ParameterError, excerpt
 
-__all__ = ["Frame", "Element", "ElementLike", "MAX_HYPOTHESES"]
+__all__ = ["Frame", "Element", "ElementLike", "MAX_HYPOTHESES", "MAX_EXPRESSION_DEPTH"]
 
 #: Largest frame supported: masks grow as 2**n bits.
 MAX_HYPOTHESES = 12
 
 _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
-_TOKEN = re.compile(r"\s*(?:([A-Za-z_][A-Za-z0-9_]*)|([|∪&∩()∅]))")
+_TOKEN = re.compile(r"\s*(?:([A-Za-z_][A-Za-z0-9_]*)|([|∪&∩()∅])|(\S))")
+#: Deepest nesting of parentheses in an element expression (deeper is an ExpressionError).
+MAX_EXPRESSION_DEPTH = 100
 
 
 class Frame:
@@ -53,11 +55,11 @@ class Frame:
         for name in names:
             if not isinstance(name, str) or not _NAME.match(name):
                 raise ParameterError(
-                    f"hypothesis name {name!r} is not valid; expected letters, digits or '_', "
+                    f"hypothesis name {excerpt(name)} is not valid; expected letters, digits or '_', "
                     "not starting with a digit")
         if len(set(names)) != len(names):
             dup = next(x for x in names if names.count(x) > 1)
-            raise ParameterError(f"hypothesis {dup!r} appears twice in the frame {names}")
+            raise ParameterError(f"hypothesis {excerpt(dup)} appears twice in the frame {names}")
         n = len(names)
         regions = range(1, 1 << n)
         self._names = names
@@ -120,18 +122,13 @@ class Frame:
 
     def minimal_regions(self, mask: int) -> tuple[int, ...]:
         """The minimal regions of an up-set ``mask``, in canonical order (SPEC section 1)."""
-        found = []
-        for r in _bits(mask):
-            h = r
-            while h:
-                low = h & -h
-                h ^= low
-                sub = r ^ low
-                if sub and mask >> (sub - 1) & 1:
-                    break
-            else:
-                found.append(r)
-        return tuple(sorted(found, key=_region_key))
+        # r is minimal unless some r minus one hypothesis h is in the mask: shifting the mask
+        # left by 2**h moves the bit of that smaller region onto r's (n big-int operations,
+        # not one loop per region); regions without h are masked off, which also drops carries.
+        covered = 0
+        for h, atom in enumerate(self._atoms):
+            covered |= (mask << (1 << h)) & atom
+        return tuple(sorted(_bits(mask & ~covered), key=_region_key))
 
     def is_up_set(self, mask: int) -> bool:
         """Whether ``mask`` is an element of the free model (an up-set of regions)."""
@@ -153,7 +150,7 @@ class Frame:
         """The element covering the regions of ``mask``; it must be an up-set of regions."""
         if not isinstance(mask, int) or not self.is_up_set(mask):
             raise ExpressionError(
-                f"mask {mask!r} is not an element of the free model of frame {self} "
+                f"mask {excerpt(mask)} is not an element of the free model of frame {self} "
                 "(expected an up-set of Venn regions)")
         return Element._make(self, mask)
 
@@ -341,20 +338,24 @@ def _region_key(r: int) -> tuple[int, tuple[int, ...]]:
 
 
 class _Parser:
-    """Recursive descent over ``expr := term ('|' term)*``, ``term := atom ('&' atom)*``."""
+    """Recursive descent over ``expr := term ('|' term)*``, ``term := atom ('&' atom)*``.
+
+    Tokenising is one left-to-right pass (linear in the text's length); parentheses nest at
+    most :data:`MAX_EXPRESSION_DEPTH` deep, so no text can exhaust Python's stack.
+    """
 
     def __init__(self, frame: Frame, text: str) -> None:
         self.frame = frame
         self.text = text
         self.tokens: list[tuple[str, int]] = []   # (token, 1-based column)
-        pos = 0
-        while pos < len(text):
-            if text[pos:].strip() == "":
-                break
+        self.depth = 0
+        pos, end = 0, len(text)
+        while pos < end:
             m = _TOKEN.match(text, pos)
-            if not m:
-                col = pos + 1 + (len(text[pos:]) - len(text[pos:].lstrip()))
-                self.fail(f"unexpected character {text[col - 1]!r}", col)
+            if m is None:          # only white space is left
+                break
+            if m.group(3) is not None:
+                self.fail(f"unexpected character {excerpt(m.group(3))}", m.start(3) + 1)
             tok = m.group(1) or m.group(2)
             self.tokens.append((tok, m.start(1) + 1 if m.group(1) else m.start(2) + 1))
             pos = m.end()
@@ -362,7 +363,7 @@ class _Parser:
 
     def fail(self, what: str, column: int) -> None:
         raise ExpressionError(
-            f"{what} at column {column} in element expression {self.text!r}; expected "
+            f"{what} at column {column} in element expression {excerpt(self.text)}; expected "
             f"hypotheses of the frame ({', '.join(self.frame.names)}) joined by '|' or '&' "
             "with parentheses")
 
@@ -377,7 +378,7 @@ class _Parser:
             self.fail("empty expression", 1)
         mask = self.expr()
         if self.i < len(self.tokens):
-            self.fail(f"unexpected {self.peek()!r}", self.column())
+            self.fail(f"unexpected {excerpt(self.peek())}", self.column())
         return mask
 
     def expr(self) -> int:
@@ -400,7 +401,11 @@ class _Parser:
             self.fail("expression ends early", col)
         self.i += 1
         if tok == "(":
+            self.depth += 1
+            if self.depth > MAX_EXPRESSION_DEPTH:
+                self.fail(f"parentheses nested more than {MAX_EXPRESSION_DEPTH} deep", col)
             mask = self.expr()
+            self.depth -= 1
             if self.peek() != ")":
                 self.fail("missing ')'", self.column())
             self.i += 1
@@ -411,5 +416,5 @@ class _Parser:
         if index is None:
             if tok in "|∪&∩)":
                 self.fail(f"unexpected {tok!r}", col)
-            self.fail(f"unknown hypothesis {tok!r}", col)
+            self.fail(f"unknown hypothesis {excerpt(tok)}", col)
         return self.frame.atom_mask(index)

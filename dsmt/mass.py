@@ -12,7 +12,7 @@ from collections.abc import Iterable, Mapping
 from numbers import Real
 from types import MappingProxyType
 
-from dsmt.errors import DsmtError, InvalidMassError, ParameterError
+from dsmt.errors import DsmtError, InvalidMassError, ParameterError, excerpt
 from dsmt.frame import Element, ElementLike, Frame
 from dsmt.model import Model
 
@@ -72,18 +72,18 @@ class Mass:
             try:
                 e = model.canon(key)
             except DsmtError as exc:
-                raise InvalidMassError(f"mass key {label!r}: {exc}") from None
+                raise InvalidMassError(f"mass key {excerpt(label)}: {exc}") from None
             v = _check_value(label, value)
             if e.mask in seen:
                 raise InvalidMassError(
-                    f"mass keys {seen[e.mask]!r} and {label!r} name the same element {e}; "
+                    f"mass keys {excerpt(seen[e.mask])} and {excerpt(label)} name the same element {e}; "
                     "give each element once")
             seen[e.mask] = label
             if v == 0.0:
                 continue
             if e.is_empty:
                 raise InvalidMassError(
-                    f"element {label!r} is empty on the {model} model, so it cannot carry mass "
+                    f"element {excerpt(label)} is empty on the {model} model, so it cannot carry mass "
                     f"{v}; expected 0")
             out[e.mask] = v
         total = math.fsum(out.values())
@@ -108,7 +108,7 @@ class Mass:
         0.5
         """
         if not isinstance(tolerance, Real) or not 0 <= tolerance < 1:
-            raise ParameterError(f"mass tolerance must be a number in [0, 1); got {tolerance!r}")
+            raise ParameterError(f"mass tolerance must be a number in [0, 1); got {excerpt(tolerance)}")
         obj = object.__new__(cls)
         obj._init(frame, values, model, float(tolerance), renormalise=True)
         return obj
@@ -214,8 +214,8 @@ def discount(mass: Mass, alpha: float) -> Mass:
     >>> discount(Mass(f, {"A": 1.0}), 0.75).to_dict()
     {'A': 0.75, 'A|B': 0.25}
     """
-    if isinstance(alpha, bool) or not isinstance(alpha, Real) or not 0.0 <= float(alpha) <= 1.0:
-        raise ParameterError(f"reliability alpha must be a number in [0, 1]; got {alpha!r}")
+    if isinstance(alpha, bool) or not isinstance(alpha, Real) or not 0.0 <= alpha <= 1.0:
+        raise ParameterError(f"reliability alpha must be a number in [0, 1]; got {excerpt(alpha)}")
     alpha = float(alpha)
     theta = mass.model.canon_mask(mass.frame.full_mask)
     out = {m: v * alpha for m, v in mass.by_mask().items()}
@@ -226,8 +226,12 @@ def discount(mass: Mass, alpha: float) -> Mass:
 def _check_value(label: str, value: object) -> float:
     if isinstance(value, bool) or not isinstance(value, Real):
         raise InvalidMassError(
-            f"mass of {label!r} is {value!r}; expected a number in [0, 1]")
-    v = float(value)
+            f"mass of {excerpt(label)} is {excerpt(value)}; expected a number in [0, 1]")
+    try:
+        v = float(value)
+    except OverflowError:
+        raise InvalidMassError(f"mass of {excerpt(label)} is {excerpt(value)}, too large for a "
+                               "float; expected a number in [0, 1]") from None
     if not math.isfinite(v) or v < 0.0:
-        raise InvalidMassError(f"mass of {label!r} is {v!r}; expected a finite number >= 0")
+        raise InvalidMassError(f"mass of {excerpt(label)} is {v!r}; expected a finite number >= 0")
     return v

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 
-from dsmt.errors import ModelError
+from dsmt.errors import ModelError, excerpt
 from dsmt.frame import Element, ElementLike, Frame
 
 __all__ = ["Model"]
@@ -38,7 +38,7 @@ class Model:
         if not isinstance(frame, Frame):
             raise ModelError(f"expected a Frame; got {type(frame).__name__}")
         if base not in ("free", "shafer"):
-            raise ModelError(f"unknown model {base!r}; valid models: free, shafer")
+            raise ModelError(f"unknown model {excerpt(base)}; valid models: free, shafer")
         if isinstance(empty, (str, Element)):
             empty = (empty,)
         if base == "free":

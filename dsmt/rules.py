@@ -24,7 +24,7 @@ import itertools
 import math
 from collections.abc import Iterable, Sequence
 
-from dsmt.errors import ConflictError, ModelError, ParameterError
+from dsmt.errors import ConflictError, ModelError, ParameterError, excerpt
 from dsmt.frame import Element, ElementLike, Frame
 from dsmt.mass import Mass
 from dsmt.model import Model
@@ -55,14 +55,26 @@ MAX_COMBINATIONS = 1_000_000
 
 def _too_many(rule: str, sources: int, work: int, what: str) -> ParameterError:
     return ParameterError(
-        f"rule {rule!r} with {sources} sources needs {work:,} {what}, above the limit of "
+        f"rule {excerpt(rule)} with {sources} sources needs {work:,} {what}, above the limit of "
         f"{MAX_COMBINATIONS:,} (dsmt.rules.MAX_COMBINATIONS); fuse fewer sources (or sources "
         "with fewer focal elements), or use 'classic' or 'paper', which fold pairwise")
 
 
+def _check_pairwise(rule: str, step: int, a: dict, b: dict) -> None:
+    """Refuse, before allocating, a pairwise step of ``len(a) * len(b)`` products above
+    :data:`MAX_COMBINATIONS` (large frames: n = 12 sources multiply their focal elements)."""
+    work = len(a) * len(b)
+    if work > MAX_COMBINATIONS:
+        raise ParameterError(
+            f"rule {excerpt(rule)}: fusing source {step + 1} needs {work:,} products "
+            f"({len(a):,} focal elements so far times {len(b):,}), above the limit of "
+            f"{MAX_COMBINATIONS:,} (dsmt.rules.MAX_COMBINATIONS); fuse fewer sources, sources "
+            "with fewer focal elements, or a smaller frame")
+
+
 def _rule(rule: str) -> str:
     if rule not in RULES:
-        raise ParameterError(f"unknown rule {rule!r}; valid rules: {', '.join(RULES)}")
+        raise ParameterError(f"unknown rule {excerpt(rule)}; valid rules: {', '.join(RULES)}")
     return rule
 
 
@@ -82,7 +94,7 @@ def models_for(frame: Frame, rule: str, model: ModelLike = None,
     if isinstance(model, str):
         model = Model.named(frame, model)
     if not isinstance(model, Model):
-        raise ModelError(f"expected a Model or a model name (free, shafer); got {model!r}")
+        raise ModelError(f"expected a Model or a model name (free, shafer); got {excerpt(model)}")
     if model.frame != frame:
         raise ModelError(f"model {model} belongs to frame {model.frame}, not {frame}")
     if isinstance(empty, (str, Element)):
@@ -92,7 +104,7 @@ def models_for(frame: Frame, rule: str, model: ModelLike = None,
         if not model.is_free or empty:
             target = model.with_empty(empty)
             raise ModelError(
-                f"rule {rule!r} supports only the free model without constraints; got {target}; "
+                f"rule {excerpt(rule)} supports only the free model without constraints; got {target}; "
                 "use 'hybrid' (any model), 'dempster' (shafer + constraints), 'pcr5' or 'pcr6' "
                 "for models with constraints")
         if rule == "paper" and frame.n != 3:
@@ -179,7 +191,7 @@ def product_table(frame: Frame, in_elements: Sequence[ElementLike], rule: str = 
     """
     if rule not in ("classic", "paper"):
         raise ModelError(
-            f"product tables exist for rules 'classic' and 'paper'; got {rule!r}")
+            f"product tables exist for rules 'classic' and 'paper'; got {excerpt(rule)}")
     models_for(frame, rule)
     left = in_elements
     right = left if right is None else right
@@ -253,11 +265,12 @@ def combine(masses: Sequence[Mass], rule: str = "paper", model: ModelLike = None
     source, target = models_for(frame, rule, model, empty)
     sources = [_on_source(frame, m, source, i) for i, m in enumerate(masses, 1)]
     if rule == "classic":
-        values = _fold_conjunctive(sources, target)
+        values = _fold_conjunctive(sources, target, rule)
     elif rule == "paper":
         # classic then coarsen, folded left to right; one source is only coarsened
         values = sources[0]
-        for s in sources[1:]:
+        for step, s in enumerate(sources[1:], 1):
+            _check_pairwise(rule, step, values, s)
             values = _conjunctive(values, s, target)
             values = _coarsen(frame, values)
         if len(sources) == 1:
@@ -265,7 +278,7 @@ def combine(masses: Sequence[Mass], rule: str = "paper", model: ModelLike = None
     elif rule == "hybrid":
         values = _dsmh(frame, sources, target)
     elif rule == "dempster":
-        values = _fold_conjunctive(sources, target)
+        values = _fold_conjunctive(sources, target, rule)
         conflict = values.pop(0, 0.0)
         kept = math.fsum(values.values())
         if kept <= 0.0:
@@ -301,11 +314,13 @@ def _conjunctive(a: dict[int, float], b: dict[int, float], target: Model) -> dic
     return out
 
 
-def _fold_conjunctive(sources: list[dict[int, float]], target: Model) -> dict[int, float]:
+def _fold_conjunctive(sources: list[dict[int, float]], target: Model,
+                      rule: str = "classic") -> dict[int, float]:
     values = {target.canon_mask(k): 0.0 for k in sources[0]}
     for k, v in sources[0].items():
         values[target.canon_mask(k)] += v
-    for s in sources[1:]:
+    for step, s in enumerate(sources[1:], 1):
+        _check_pairwise(rule, step, values, s)
         values = _conjunctive(values, s, target)
     return values
 

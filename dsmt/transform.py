@@ -10,7 +10,7 @@ import math
 from collections.abc import Iterable
 from numbers import Real
 
-from dsmt.errors import ModelError, ParameterError
+from dsmt.errors import ModelError, ParameterError, excerpt
 from dsmt.frame import Element, ElementLike
 from dsmt.mass import Mass
 from dsmt.model import Model
@@ -93,7 +93,7 @@ def dsmp(mass: Mass, model: Model | None = None, epsilon: float = 0.001,
     """
     if isinstance(epsilon, bool) or not isinstance(epsilon, Real) or not (
             math.isfinite(epsilon) and epsilon >= 0):
-        raise ParameterError(f"DSmP epsilon must be a finite number >= 0; got {epsilon!r}")
+        raise ParameterError(f"DSmP epsilon must be a finite number >= 0; got {excerpt(epsilon)}")
     model = _model(mass, model)
     values = mass.by_mask()
     unit = {x: v for x, v in values.items() if _card(model, x) == 1}

@@ -93,15 +93,21 @@ def test_a_last_line_without_newline_is_still_decided(monkeypatch, capsys):
     assert status == 0 and [r["line"] for r in rows] == [1, 2] and "outcome" in rows[1]
 
 
-def test_a_5_mb_line_is_answered_and_the_stream_goes_on(monkeypatch, capsys):
+def test_a_line_up_to_the_limit_is_answered_a_longer_one_refused_and_the_stream_goes_on(monkeypatch, capsys):
+    from cli.frames_io import MAX_LINE_BYTES
+
     rng = random.Random(3)
-    padded = '{"t": 0, "observers": [[0.9, 0.1, 0.2]]' + " " * (5 << 20) + "}"
+    head = '{"t": 0, "observers": [[0.9, 0.1, 0.2]]'
+    padded = head + " " * (MAX_LINE_BYTES - len(head) - 1) + "}"      # exactly the limit
+    too_long = head + " " * MAX_LINE_BYTES + "}"
     garbage = "x" * (5 << 20)
-    data = "\n".join([good_line(rng), padded, garbage, good_line(rng)]).encode() + b"\n"
+    data = "\n".join([good_line(rng), padded, too_long, garbage, good_line(rng)]).encode() + b"\n"
     status, rows = run_stream(data, monkeypatch, capsys)
-    assert status == 1 and [r["line"] for r in rows] == [1, 2, 3, 4]
-    assert "outcome" in rows[1] and "error" in rows[2] and "outcome" in rows[3]
-    assert len(rows[2]["error"]) < 300  # the message does not echo the line
+    assert status == 1 and [r["line"] for r in rows] == [1, 2, 3, 4, 5]
+    assert "outcome" in rows[1] and "outcome" in rows[4]
+    for row in rows[2:4]:
+        assert f"longer than {MAX_LINE_BYTES} bytes" in row["error"]
+        assert "MAX_LINE_BYTES" in row["error"] and len(row["error"]) < 300  # no echo
 
 
 def test_reset_lines_are_answered_in_place(monkeypatch, capsys):
