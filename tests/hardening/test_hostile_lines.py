@@ -13,7 +13,7 @@ import sys
 
 import pytest
 
-from cli import frames_io
+from cli.io import frames as frames_io
 from cli.main import main
 from dsmt import ExpressionError, Frame
 from dsmt.frame import MAX_EXPRESSION_DEPTH

@@ -94,7 +94,7 @@ def test_a_last_line_without_newline_is_still_decided(monkeypatch, capsys):
 
 
 def test_a_line_up_to_the_limit_is_answered_a_longer_one_refused_and_the_stream_goes_on(monkeypatch, capsys):
-    from cli.frames_io import MAX_LINE_BYTES
+    from cli.io.frames import MAX_LINE_BYTES
 
     rng = random.Random(3)
     head = '{"t": 0, "observers": [[0.9, 0.1, 0.2]]'

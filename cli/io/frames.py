@@ -112,7 +112,7 @@ def physical_lines(stream: BinaryIO, limit: int | None = None) -> Iterator[tuple
                 if not more or more.endswith(b"\n"):
                     break
             yield number, None, (f"line {number} is longer than {limit} bytes, the limit on one "
-                                 "line (cli.frames_io.MAX_LINE_BYTES); skipped")
+                                 "line (cli.io.frames.MAX_LINE_BYTES); skipped")
             continue
         if number == 1 and chunk.startswith(_BOM):
             chunk = chunk[len(_BOM):]
