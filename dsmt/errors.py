@@ -9,6 +9,8 @@ __all__ = [
     "ModelError",
     "ParameterError",
     "excerpt",
+    "require",
+    "require_elements",
 ]
 
 #: The most characters of an input that a message quotes (SPEC section 7: one short line).
@@ -60,3 +62,33 @@ class ParameterError(DsmtError, ValueError):
 
 class ConflictError(DsmtError, ValueError):
     """Total conflict: Dempster's rule has nothing left to normalise."""
+
+
+
+def require(value: object, kind: type | tuple[type, ...], what: str,
+            error: type[DsmtError] = None) -> None:  # type: ignore[assignment]
+    """Raise ``error`` (default :class:`ParameterError`) unless ``value`` is a ``kind``:
+    the public functions check their arguments with it, so a wrong type is the package's
+    error naming the argument, never an ``AttributeError`` from deep inside.
+
+    >>> require(None, int, "the count")
+    Traceback (most recent call last):
+    ...
+    dsmt.errors.ParameterError: the count: expected int, got None
+    """
+    if not isinstance(value, kind):
+        names = " or ".join(k.__name__ for k in (kind if isinstance(kind, tuple) else (kind,)))
+        got = "None" if value is None else f"a {type(value).__name__} {excerpt(value)}"
+        raise (error or ParameterError)(f"{what}: expected {names}, got {got}")
+
+
+def require_elements(value: object, what: str, error: type[DsmtError] = None) -> tuple:  # type: ignore[assignment]
+    """``value`` as a tuple of element-likes (a list of expressions or Elements, not one
+    string); raise ``error`` (default :class:`ExpressionError`) for anything else."""
+    from collections.abc import Iterable
+
+    if isinstance(value, (str, bytes)) or not isinstance(value, Iterable):
+        got = "None" if value is None else f"a {type(value).__name__} {excerpt(value)}"
+        raise (error or ExpressionError)(f"{what}: expected a list of element expressions or "
+                                         f"Elements, got {got}")
+    return tuple(value)

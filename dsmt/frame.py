@@ -46,6 +46,15 @@ class Frame:
     __slots__ = ("_names", "_index", "_atoms", "_up", "_full", "_cache")
 
     def __init__(self, hypotheses: Iterable[str]) -> None:
+        if isinstance(hypotheses, str):
+            raise ParameterError(
+                f"a frame takes a sequence of hypothesis names such as ('Sp', 'Pa', 'Cy'), not "
+                f"the string {excerpt(hypotheses)} (which would be one hypothesis per "
+                f"character); write Frame(({excerpt(hypotheses)},)) for a single hypothesis")
+        if not isinstance(hypotheses, Iterable):
+            raise ParameterError(
+                "a frame takes a sequence of hypothesis names such as ('Sp', 'Pa', 'Cy'); got "
+                f"{'None' if hypotheses is None else type(hypotheses).__name__}")
         names = tuple(hypotheses)
         if not names:
             raise ParameterError("a frame needs at least one hypothesis; got none")

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from functools import lru_cache
 
-from dsmt.errors import ModelError
+from dsmt.errors import ModelError, require
 from dsmt.frame import Element, Frame
 
 __all__ = ["hyperpower", "hyperpower_masks", "monotone_functions", "MAX_HYPERPOWER_N"]
@@ -51,10 +51,11 @@ def hyperpower(frame: Frame) -> tuple[Element, ...]:
 
     Examples
     --------
-    >>> [len(hyperpower(Frame("ABCDE"[:n]))) for n in range(1, 6)]
+    >>> [len(hyperpower(Frame(tuple("ABCDE"[:n])))) for n in range(1, 6)]
     [2, 5, 19, 167, 7580]
     >>> [str(e) for e in hyperpower(Frame(("A", "B")))]
     ['∅', 'A', 'B', 'A|B', 'A&B']
     """
+    require(frame, Frame, "hyperpower's frame", ModelError)
     masks = sorted(hyperpower_masks(frame.n), key=frame.sort_key)
     return tuple(frame.from_mask(m) for m in masks)

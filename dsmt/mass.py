@@ -12,7 +12,7 @@ from collections.abc import Iterable, Mapping
 from numbers import Real
 from types import MappingProxyType
 
-from dsmt.errors import DsmtError, InvalidMassError, ParameterError, excerpt
+from dsmt.errors import DsmtError, InvalidMassError, ParameterError, excerpt, require
 from dsmt.frame import Element, ElementLike, Frame
 from dsmt.model import Model
 
@@ -214,6 +214,7 @@ def discount(mass: Mass, alpha: float) -> Mass:
     >>> discount(Mass(f, {"A": 1.0}), 0.75).to_dict()
     {'A': 0.75, 'A|B': 0.25}
     """
+    require(mass, Mass, "discount's mass")
     if isinstance(alpha, bool) or not isinstance(alpha, Real) or not 0.0 <= alpha <= 1.0:
         raise ParameterError(f"reliability alpha must be a number in [0, 1]; got {excerpt(alpha)}")
     alpha = float(alpha)

@@ -24,7 +24,7 @@ import itertools
 import math
 from collections.abc import Iterable, Sequence
 
-from dsmt.errors import ConflictError, ModelError, ParameterError, excerpt
+from dsmt.errors import ConflictError, ModelError, ParameterError, excerpt, require, require_elements
 from dsmt.frame import Element, ElementLike, Frame
 from dsmt.mass import Mass
 from dsmt.model import Model
@@ -99,6 +99,11 @@ def models_for(frame: Frame, rule: str, model: ModelLike = None,
         raise ModelError(f"model {model} belongs to frame {model.frame}, not {frame}")
     if isinstance(empty, (str, Element)):
         empty = (empty,)
+    if empty is None:
+        empty = ()
+    if not isinstance(empty, Iterable):
+        raise ModelError(f"empty must be element expressions (a list of str or Element); got "
+                         f"a {type(empty).__name__}")
     empty = tuple(empty)
     if rule in ("classic", "paper"):
         if not model.is_free or empty:
@@ -158,6 +163,7 @@ def coarsen(mass: Mass) -> Mass:
     >>> coarsen(Mass(f, {"Sp|Pa&Cy": 0.25, "Pa": 0.75})).to_dict()
     {'Sp': 0.25, 'Pa': 0.75}
     """
+    require(mass, Mass, "coarsen's mass")
     if mass.frame.n != 3 or not mass.model.is_free:
         raise ModelError(
             f"the paper's coarsening needs a mass on the free model of 3 hypotheses; got "
@@ -193,8 +199,10 @@ def product_table(frame: Frame, in_elements: Sequence[ElementLike], rule: str = 
         raise ModelError(
             f"product tables exist for rules 'classic' and 'paper'; got {excerpt(rule)}")
     models_for(frame, rule)
-    left = in_elements
-    right = left if right is None else right
+    left = require_elements(in_elements, "product_table's in_elements")
+    right = left if right is None else require_elements(right, "product_table's right")
+    if out is not None:
+        out = require_elements(out, "product_table's out")
     out_elements = target_elements(frame, rule) if out is None else tuple(
         frame.element(e) for e in out)
     index = {e.mask: i for i, e in enumerate(out_elements)}
@@ -251,6 +259,11 @@ def combine(masses: Sequence[Mass], rule: str = "paper", model: ModelLike = None
     {'C': 0.01, 'A&B': 0.81, 'A&C': 0.09, 'B&C': 0.09}
     """
     _rule(rule)
+    if isinstance(masses, Mass):
+        masses = (masses,)
+    if isinstance(masses, (str, bytes)) or not isinstance(masses, Iterable):
+        raise ParameterError(f"combine takes a sequence of Mass sources; got "
+                             f"{'None' if masses is None else type(masses).__name__}")
     masses = tuple(masses)
     if not masses:
         raise ParameterError("combine needs at least one mass; got none")

@@ -10,7 +10,7 @@ import math
 from collections.abc import Iterable
 from numbers import Real
 
-from dsmt.errors import ModelError, ParameterError, excerpt
+from dsmt.errors import ModelError, ParameterError, excerpt, require, require_elements
 from dsmt.frame import Element, ElementLike
 from dsmt.mass import Mass
 from dsmt.model import Model
@@ -27,23 +27,33 @@ def bel(mass: Mass, element: ElementLike) -> float:
     >>> bel(m, "A"), round(pl(m, "A"), 12)
     (0.3, 0.9)
     """
+    require(mass, Mass, "bel's mass")
     a = mass.model.canon(element).mask
     return math.fsum(v for x, v in mass.by_mask().items() if x & ~a == 0)
 
 
 def pl(mass: Mass, element: ElementLike) -> float:
     """Pl(A) = Σ_{X ∩ A ≠ ∅} m(X), on the mass's model."""
+    require(mass, Mass, "pl's mass")
     model = mass.model
     a = model.canon(element).mask
     return math.fsum(v for x, v in mass.by_mask().items() if model.canon_mask(x & a))
 
 
 def _model(mass: Mass, model: Model | None) -> Model:
+    require(mass, Mass, "the mass")
     if model is None:
         return mass.model
     if model != mass.model:
         raise ModelError(f"the mass lives on the {mass.model} model, not on {model}")
     return model
+
+
+def _as_float(value: Real) -> float:
+    try:
+        return float(value)
+    except OverflowError:   # an integer beyond any float
+        return math.inf
 
 
 def _card(model: Model, mask: int) -> int:
@@ -54,7 +64,7 @@ def _targets(mass: Mass, model: Model, elements: Iterable[ElementLike] | None) -
     if elements is None:
         atoms = [model.canon(a) for a in mass.frame.atoms]
         return [a for a in atoms if not a.is_empty]
-    return [model.canon(e) for e in elements]
+    return [model.canon(e) for e in require_elements(elements, "elements")]
 
 
 def betp(mass: Mass, model: Model | None = None,
@@ -92,7 +102,7 @@ def dsmp(mass: Mass, model: Model | None = None, epsilon: float = 0.001,
     {'A': 0.75, 'B': 0.25}
     """
     if isinstance(epsilon, bool) or not isinstance(epsilon, Real) or not (
-            math.isfinite(epsilon) and epsilon >= 0):
+            math.isfinite(_as_float(epsilon)) and epsilon >= 0):
         raise ParameterError(f"DSmP epsilon must be a finite number >= 0; got {excerpt(epsilon)}")
     model = _model(mass, model)
     values = mass.by_mask()
