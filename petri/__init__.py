@@ -42,11 +42,11 @@ _EXPORTS: dict[str, str] = {
     "Guard": "guards", "compile_guard": "guards", "parse_guard": "guards",
     "Binder": "binders",
     # running
-    "compile": "engine", "Machine": "engine", "RunResult": "engine",
+    "compile": "engine", "Machine": "engine", "RunResult": "engine", "Simulator": "engine",
     "DEFAULT_MAX_STEPS": "engine", "BoundMachine": "compiled",
     "BatchMachine": "batch", "BatchResult": "batch",
     "Trace": "trace", "Step": "trace",
-    "is_enabled": "semantics", "fire": "semantics",
+    "is_enabled": "semantics", "fire": "semantics", "CHOICES": "semantics",
     # tools
     "check": "analysis", "check_path": "analysis", "Report": "analysis", "Finding": "analysis",
     "p_invariants": "invariants",
@@ -56,7 +56,7 @@ _EXPORTS: dict[str, str] = {
     # errors
     "PetriError": "errors", "LoadError": "errors", "GuardError": "errors",
     "RunError": "errors", "InputError": "errors", "BinderNotFound": "errors",
-    "BackendError": "errors",
+    "BackendError": "errors", "ConflictError": "errors", "StepBoundError": "errors",
     "RenderError": "render",
 }
 

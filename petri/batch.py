@@ -28,7 +28,8 @@ from petri.codegen import (
     transitions_by_place,
 )
 from petri.engine import Machine, compile as compile_net
-from petri.errors import InputError, RunError
+from petri.errors import BackendError, InputError, RunError
+from petri.semantics import TOKEN_TESTS
 from petri.guards import Name, Node, Printer
 from petri.model import FlatNet, Net
 
@@ -157,6 +158,9 @@ class BatchMachine:
         self.threads = max(1, min(2, os.cpu_count() or 1) if threads is None else int(threads))
         tables = self.machine.codegen_tables()
         self._tables = tables
+        if not self.machine.net.outcome_places:
+            raise BackendError(f"the numpy backend runs nets with outcome places only; net "
+                               f"{self.machine.net.name!r} has none")
         self._guards = _compile_guards(tables, tuple(self.bound.params.values()))
         places = self.machine.places
         flat = self.machine.net
@@ -300,8 +304,9 @@ class BatchMachine:
                     e = at & guards[k]  # rows at p where k is enabled
                     if seen is None:
                         seen = e
-                    else:  # equal priority: two enabled is a conflict (redone one by one)
-                        bad |= seen & e
+                    else:  # equal priority: the single path decides (unless choice: first)
+                        if self._tables.choice != "first":
+                            bad |= seen & e
                         e &= ~seen
                         seen = seen | e
                     if unique is not None:
@@ -334,11 +339,12 @@ class BatchMachine:
                 count = np.zeros(n, dtype=np.uint8)
                 for t in level:
                     e = guards[t.k] & ~found
-                    for i, w in t.inputs:
-                        e &= marking[i] >= w
+                    for i, op, b in t.tests:  # petri.semantics.conditions
+                        e &= TOKEN_TESTS[op](marking[i], b)
                     count += e
                     choice[e & (choice < 0)] = t.k
-                bad |= count > 1
+                if tables.choice != "first":  # several: the single path decides
+                    bad |= count > 1
                 found |= count > 0
             if not found.any():
                 break

@@ -20,12 +20,14 @@ from dataclasses import dataclass
 from typing import Any
 
 from petri.guards import Name, Node, Op, Printer
+from petri.semantics import TOKEN_TESTS
 
 __all__ = [
     "NetTables", "TransitionTable", "generate_source", "build_function", "acyclic_state_machine",
     "token_trie", "outcome_table", "MAX_SOURCE",
 ]
 
+_TEST = {op: op for op in TOKEN_TESTS}  # the token tests are spelled alike in Python
 MAX_SOURCE = 2_000_000
 """Nets whose generated source would be larger run on the interpreter only."""
 
@@ -43,6 +45,8 @@ class TransitionTable:
     outputs: tuple[tuple[int, int], ...]
     guard: Node | None
     leaf: dict[str, tuple[str, int]]
+    tests: tuple[tuple[int, str, int], ...] = ()
+    """The token conditions ``(place, test, bound)`` of :func:`petri.semantics.conditions`."""
 
 
 @dataclass(frozen=True)
@@ -54,6 +58,7 @@ class NetTables:
     n_inputs: int
     n_params: int
     max_steps: int
+    choice: str = "error"
 
 
 class PythonPrinter(Printer):
@@ -103,6 +108,8 @@ def acyclic_state_machine(tables: NetTables) -> bool:
     succ: dict[int, set[int]] = {}
     for t in tables.transitions:
         if len(t.inputs) != 1 or t.inputs[0][1] != 1 or len(t.outputs) > 1:
+            return False
+        if t.tests and t.tests != ((t.inputs[0][0], ">=", 1),):  # inhibitors, capacities
             return False
         if t.outputs and t.outputs[0][1] != 1:
             return False
@@ -197,8 +204,8 @@ def generate_source(tables: NetTables, params: Sequence[float] | None
         text = em.guard(t.guard, t.leaf)
         guard[t.k] = f"(g{t.k} if g{t.k} is not None else (g{t.k} := bool({text})))" if cache else text
 
-    def marked(t: TransitionTable) -> str:
-        return " and ".join(f"m{i} >= {int(w)}" for i, w in t.inputs) or "True"
+    def marked(t: TransitionTable) -> str:  # petri.semantics.conditions, printed
+        return " and ".join(f"m{int(i)} {_TEST[op]} {int(b)}" for i, op, b in t.tests) or "True"
 
     slow = "_slow(x)" if params is not None else "_slow(x, p)"
     head = "x" if params is not None else "x, p"
@@ -222,27 +229,23 @@ def generate_source(tables: NetTables, params: Sequence[float] | None
     levels: dict[int, list[TransitionTable]] = {}
     for t in ts:
         levels.setdefault(t.priority, []).append(t)
+    first = tables.choice == "first"
     for level in levels.values():
-        for g, (mark, group) in enumerate(groups := _groups(level, marked)):
-            body.append(f"        if {mark}:")
+        body.append("        k = -1")
+        for g, (mark, group) in enumerate(_groups(level, marked)):
+            body.append(f"        if {'k < 0 and ' if first and g else ''}{mark}:")
             for pos, t in enumerate(group):
-                rest = [guard[u.k] for u in group[pos + 1:]]
-                rest = [f"({' or '.join(rest)})"] if rest else []
-                for mark2, group2 in groups[g + 1:]:
-                    rest.append(f"({mark2} and ({' or '.join(guard[u.k] for u in group2)}))")
-                body.append(f"            if {guard[t.k]}:")
-                if rest:
-                    body.append(f"                if {' or '.join(rest)}:")
-                    body.append("                    raise _U")
-                body.append(f"                if n == {int(tables.max_steps)}:")
-                body.append("                    raise _U")
-                body.append("                n += 1")
-                for i, w in t.inputs:
-                    body.append(f"                m{i} -= {int(w)}")
-                for i, w in t.outputs:
-                    body.append(f"                m{i} += {int(w)}")
-                body.append(f"                fl.append({int(t.k)})")
-                body.append("                continue")
+                if first:
+                    body.append(f"            if {'k < 0 and ' if g or pos else ''}{guard[t.k]}:")
+                else:  # a second one enabled: the interpreter decides (error or random)
+                    body.append(f"            if {guard[t.k]}:")
+                    if g or pos:
+                        body += ["                if k >= 0:", "                    raise _U"]
+                body.append(f"                k = {int(t.k)}")
+        body += ["        if k >= 0:", f"            if n == {int(tables.max_steps)}:",
+                 "                raise _U", "            n += 1", "            fl.append(k)"]
+        _dispatch(sorted(level, key=lambda t: t.k), "            ", body)
+        body.append("            continue")
     body.append("        break")
     marking = ", ".join(f"m{i}" for i in range(len(tables.initial)))
     body.append(f"    key = ({marking}{',' if marking else ''} *fl)")
@@ -254,6 +257,23 @@ def generate_source(tables: NetTables, params: Sequence[float] | None
     body.append("return r")
     lines += ["    " + b for b in body]
     return "\n".join(lines) + "\n", em.consts, em.calls
+
+
+def _dispatch(ts: list[TransitionTable], ind: str, body: list[str]) -> None:
+    """Fire transition ``k`` among ``ts`` (sorted by k): a balanced ``if`` tree, so the
+    code grows linearly with the level and a firing costs log2(len(ts)) tests."""
+    if len(ts) == 1:
+        t = ts[0]
+        body += [f"{ind}m{int(i)} -= {int(w)}" for i, w in t.inputs]
+        body += [f"{ind}m{int(i)} += {int(w)}" for i, w in t.outputs]
+        if not t.inputs and not t.outputs:
+            body.append(f"{ind}pass")
+        return
+    mid = len(ts) // 2
+    body.append(f"{ind}if k < {int(ts[mid].k)}:")
+    _dispatch(ts[:mid], ind + "    ", body)
+    body.append(f"{ind}else:")
+    _dispatch(ts[mid:], ind + "    ", body)
 
 
 def _groups(level: list[TransitionTable], marked: Callable[[TransitionTable], str]
@@ -284,9 +304,12 @@ def build_function(tables: NetTables, params: Sequence[float] | None,
     source, consts, calls = generate_source(tables, params)
     if len(source) > MAX_SOURCE:
         return None
+    try:
+        code = compile(source, "<petri generated run>", "exec")
+    except (SyntaxError, RecursionError, MemoryError):  # nested past the parser's limits
+        return None
     namespace: dict[str, Any] = {"__builtins__": {"max": max, "min": min, "abs": abs,
                                                   "bool": bool, "Exception": Exception}}
     namespace.update(_slow=slow, _make=make, _memo=memo, _U=_Unusual, _k=tuple(consts), _fs=tuple(calls))
-    code = compile(source, "<petri generated run>", "exec")
     exec(code, namespace)  # noqa: S102 - source generated from the checked guard tree only
     return namespace["run"]

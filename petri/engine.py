@@ -1,16 +1,14 @@
-"""The interpreter: compile a net once, then run it on input values.
+"""The interpreter: compile a net once, then run it on input values, or step through it.
 
-Firing rule of place/transition nets with guards: a transition is enabled when each input
-place holds at least the arc weight and its guard is true. Among the enabled transitions the
-lowest ``priority`` fires; two enabled at that priority are an error. A run stops when nothing
-is enabled (or at the step bound, an error) and must end with exactly one marked outcome place.
-
-Data places are read-only, so a guard's value is fixed for a run: each guard is evaluated at
-most once per run and cached.
+The firing rule is :mod:`petri.semantics` (token conditions, priorities, choice, end of a
+run); this module executes it with guards evaluated by the operator table
+(:mod:`petri.guards`). Data places are read-only, so a guard's value is fixed for a run:
+each guard is evaluated at most once per run and cached.
 """
 from __future__ import annotations
 
 import dataclasses
+import random
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any, Callable
@@ -18,13 +16,14 @@ from typing import Any, Callable
 from petri.binders import Binder
 from petri.codegen import NetTables, TransitionTable
 from petri.compiled import BoundMachine, FastPath, number as _number, param_value
-from petri.errors import InputError, LoadError, RunError
+from petri.errors import ConflictError, InputError, LoadError, PetriError, RunError, StepBoundError
 from petri.flatten import flatten
 from petri.guards import split_keyed_read
 from petri.model import FlatNet, FlatTransition, Marking, Net, ParamRange, frozen_map
+from petri.semantics import CHOICES, TOKEN_TESTS, capacities, choose, conditions, end_of_run
 from petri.trace import Step, Trace
 
-__all__ = ["compile", "Machine", "BoundMachine", "RunResult", "DEFAULT_MAX_STEPS"]
+__all__ = ["compile", "Machine", "BoundMachine", "RunResult", "Simulator", "DEFAULT_MAX_STEPS"]
 
 DEFAULT_MAX_STEPS = 10_000
 """Default bound on the number of firings of one run."""
@@ -42,19 +41,35 @@ transitions:
 
 @dataclass(frozen=True)
 class RunResult:
-    """What a run ended with.
+    """What one run ended with (many runs: :class:`petri.batch.BatchResult`).
 
-    ``outcome`` is the label of the one marked outcome place ``outcome_place``; ``fired`` the
-    paths of the fired transitions in order; ``stage`` the stage label of the last fired
-    transition that has one; ``trace`` a :class:`~petri.trace.Trace` when asked for.
+    ``end`` is ``outcome`` (the label ``outcome`` of the one marked outcome place
+    ``outcome_place``), ``dead`` (no transition enabled, a net without outcome places),
+    ``steps`` (the step bound, a net without outcome places) or ``until`` (a simulator's
+    ``run(until=...)``); ``outcome``/``outcome_place`` are ``None`` unless ``end`` is
+    ``outcome``. ``fired`` holds the paths of the fired transitions in order; ``stage`` the
+    stage label of the last fired transition that has one; ``trace`` a
+    :class:`~petri.trace.Trace` when asked for.
     """
 
-    outcome: str
-    outcome_place: str
+    outcome: str | None
+    outcome_place: str | None
     marking: Marking
     fired: tuple[str, ...]
     stage: str | None
     trace: Trace | None = None
+    end: str = "outcome"
+
+    @property
+    def steps(self) -> int:
+        """The number of firings."""
+        return len(self.fired)
+
+    def to_json(self) -> dict[str, Any]:
+        """The keys of ``dsmt-grasp run --json`` (SPEC section 9): ``end``, ``outcome``,
+        ``fired``, ``marking`` (non-zero places only), ``steps``."""
+        return {"end": self.end, "outcome": self.outcome, "fired": list(self.fired),
+                "marking": self.marking.to_dict(), "steps": self.steps}
 
 
 @dataclass(frozen=True)
@@ -67,6 +82,7 @@ class _T:
     stage: str | None
     inputs: tuple[tuple[int, int], ...]
     outputs: tuple[tuple[int, int], ...]
+    tests: tuple[tuple[int, str, int], ...]  # the token conditions (petri.semantics)
     guard: Callable[[Mapping[str, float]], bool] | None
     guard_text: str | None
     operands: tuple[tuple[str, str], ...]  # (operand text, env key)
@@ -90,7 +106,7 @@ def _rekey(flat: FlatNet, binder: Binder) -> FlatNet:
 
 def compile(
     net: Net | FlatNet, binder: Binder | None = None, *, max_steps: int = DEFAULT_MAX_STEPS
-) -> "Machine":
+) -> "Machine":  # noqa: A001 - petri.compile is the public name
     """Compile a net (flattened first when hierarchical) into a :class:`Machine`.
 
     ``binder``, when given, recomputes the input keys of keyed reads (for a net loaded
@@ -116,6 +132,13 @@ def compile(
     >>> machine.run({"x": 0.7}, params={"t": 0.9}).outcome
     'low'
     """
+    if not isinstance(net, (Net, FlatNet)):
+        raise InputError(f"petri.compile needs a Net or FlatNet (from petri.load), got "
+                         f"{type(net).__name__}")
+    if binder is not None and not hasattr(binder, "functions"):
+        raise InputError(f"binder must be a petri Binder, got {type(binder).__name__}")
+    if isinstance(max_steps, bool) or not isinstance(max_steps, int) or max_steps < 0:
+        raise InputError(f"max_steps must be an integer >= 0, got {max_steps!r}")
     flat = flatten(net) if isinstance(net, Net) else net
     if binder is not None:
         flat = _rekey(flat, binder)
@@ -139,8 +162,11 @@ class Machine:
         self._outcomes = tuple(
             (index[n], n, p.outcome) for n, p in net.places.items() if p.outcome is not None
         )
+        self.choice = net.choice
+        self._capacity = capacities(net)
         ts = [self._compile_transition(k, t, index) for k, t in enumerate(net.transitions)]
         self._transitions = tuple(ts)
+        self._path_index = {t.path: t for t in ts}
         self._order = tuple(sorted(ts, key=lambda t: (t.priority, t.k)))
         self._fast = FastPath(self)
 
@@ -156,6 +182,7 @@ class Machine:
             stage=t.stage,
             inputs=tuple((index[p], w) for p, w in t.inputs.items()),
             outputs=tuple((index[p], w) for p, w in t.outputs.items()),
+            tests=tuple((index[p], op, b) for p, op, b in conditions(t, self._capacity)),
             guard=None if guard is None else guard.compile(lookup),
             guard_text=None if guard is None else guard.text,
             operands=tuple((o, lookup[o]) for o in guard.operands()) if guard else (),
@@ -177,18 +204,35 @@ class Machine:
                     for text, key in t.operands}
             tree = self.net.transitions[t.k].guard
             ts.append(TransitionTable(t.k, t.priority, t.inputs, t.outputs,
-                                      None if tree is None else tree.tree, leaf))
+                                      None if tree is None else tree.tree, leaf, t.tests))
         return NetTables(self._initial, tuple(ts), len(self.inputs), len(self.params),
-                         self.max_steps)
+                         self.max_steps, self.choice)
 
-    def result_of(self, marking: Sequence[int], fired: Sequence[int]) -> RunResult:
+    def result_of(self, marking: Sequence[int], fired: Sequence[int],
+                  end: str | None = None) -> RunResult:
         """The :class:`RunResult` of a run that ended in ``marking`` after firing the
-        transitions with indices ``fired`` (a :class:`RunError` when the outcome is not one)."""
+        transitions with indices ``fired``; ``end`` defaults to the end of a dead marking
+        (a :class:`RunError` when the outcome is not one)."""
         final = Marking(dict(zip(self._places, marking)))
-        place, label = self._outcome(list(marking), final)
+        end = end or end_of_run(True, bool(self._outcomes))
+        place, label = self._outcome(list(marking), final) if end == "outcome" else (None, None)
         ts = [self._transitions[k] for k in fired]
         stage = next((t.stage for t in reversed(ts) if t.stage is not None), None)
-        return RunResult(label, place, final, tuple(t.path for t in ts), stage)
+        return RunResult(label, place, final, tuple(t.path for t in ts), stage, None, end)
+
+    def replay(self, fired: Sequence[str]) -> RunResult:
+        """The :class:`RunResult` of the run that fired the paths ``fired`` from the initial
+        marking (what a batch backend's fired path means; :func:`petri.semantics.effect`)."""
+        m = list(self._initial)
+        ks = []
+        for path in fired:
+            t = self._path_index[path]
+            for i, w in t.inputs:
+                m[i] -= w
+            for i, w in t.outputs:
+                m[i] += w
+            ks.append(t.k)
+        return self.result_of(m, ks)
 
     def __repr__(self) -> str:
         return f"<Machine {self.net.name}: {len(self._places)} places, {len(self._transitions)} transitions>"
@@ -213,21 +257,28 @@ class Machine:
 
     def run(
         self,
-        values: Mapping[str, Any],
+        values: Mapping[str, Any] | None = None,
         params: Mapping[str, Any] | None = None,
         trace: bool = False,
         *,
         max_steps: int | None = None,
+        choice: str | None = None,
+        seed: int = 0,
     ) -> RunResult:
         """Run the net on ``values`` (input key -> number; extra keys are ignored).
 
         ``params`` overrides param defaults by name (an unknown name, or a value outside the
         param's declared range, is an :class:`~petri.errors.InputError`). With ``trace=True`` the
-        result carries a :class:`~petri.trace.Trace`. Without a trace the run goes through
-        the code generated by :mod:`petri.codegen` (same results, same errors).
+        result carries a :class:`~petri.trace.Trace`. ``max_steps`` bounds the firings
+        (``end: steps`` for a net without outcome places); ``choice`` overrides the net's
+        ``choice:``, ``seed`` seeds ``random``. Without a trace the run goes through the code
+        generated by :mod:`petri.codegen` (same results, same errors).
         """
-        if trace or (max_steps is not None and max_steps != self.max_steps):
-            return self.interpret(values, params, trace, max_steps=max_steps)
+        values = {} if values is None else values
+        if trace or (max_steps is not None and max_steps != self.max_steps) or \
+                (choice is not None and choice != self.choice) or seed != 0:
+            return self.interpret(values, params, trace, max_steps=max_steps, choice=choice,
+                                  seed=seed)
         return self._fast.run(values, params)
 
     def bind(self, params: Mapping[str, Any] | None = None) -> BoundMachine:
@@ -249,74 +300,88 @@ class Machine:
         """Run on input values given in :attr:`inputs` order: ``(outcome, fired, stage)``."""
         return self._fast.bind(params).run_vector(x)
 
+    def simulate(self, values: Mapping[str, Any] | None = None,
+                 params: Mapping[str, Any] | None = None, *, choice: str | None = None,
+                 seed: int = 0, marking: Mapping[str, int] | None = None) -> "Simulator":
+        """A :class:`Simulator` stepping through a run from ``marking`` (default: the initial
+        marking)."""
+        return Simulator(self, values, params, choice=choice, seed=seed, marking=marking)
+
+    def enabled(self, marking: Mapping[str, int] | None = None,
+                values: Mapping[str, Any] | None = None,
+                params: Mapping[str, Any] | None = None) -> tuple[str, ...]:
+        """The paths of the transitions that may fire at ``marking``: token conditions and
+        guard true, lowest enabled priority only (:mod:`petri.semantics`)."""
+        return self.simulate(values, params, marking=marking).enabled()
+
+    def fire(self, marking: Mapping[str, int] | None, transition: str,
+             values: Mapping[str, Any] | None = None,
+             params: Mapping[str, Any] | None = None) -> Marking:
+        """The marking after ``transition`` (a path) fires at ``marking``; a
+        :class:`~petri.errors.RunError` unless it may fire there."""
+        sim = self.simulate(values, params, marking=marking)
+        sim.fire(transition)
+        return sim.marking
+
     def interpret(
         self,
-        values: Mapping[str, Any],
+        values: Mapping[str, Any] | None = None,
         params: Mapping[str, Any] | None = None,
         trace: bool = False,
         *,
         max_steps: int | None = None,
+        choice: str | None = None,
+        seed: int = 0,
     ) -> RunResult:
         """Run on the reference interpreter (the semantics the generated code follows)."""
-        env = self._env(values, params)
-        bound = self.max_steps if max_steps is None else max_steps
-        m = list(self._initial)
-        cache: list[bool | None] = [None] * len(self._transitions)
-        fired: list[_T] = []
-        steps: list[Step] = []
-        order = self._order
-        for step in range(bound + 1):
-            chosen: _T | None = None
-            for t in order:
-                if chosen is not None and t.priority > chosen.priority:
-                    break
-                ok = True
-                for i, w in t.inputs:
-                    if m[i] < w:
-                        ok = False
-                        break
-                if not ok:
-                    continue
-                g = cache[t.k]
-                if g is None:
-                    g = cache[t.k] = self._guard(t, env)
-                if not g:
-                    continue
-                if chosen is None:
-                    chosen = t
-                else:
-                    raise RunError(
-                        f"conflict in net {self.net.name!r}: transitions {chosen.path!r} and "
-                        f"{t.path!r} are both enabled at priority {t.priority}; expected one "
-                        "(give them different priorities or exclusive guards)"
-                    )
-            if chosen is None:
+        sim = Simulator(self, values, params, choice=choice, seed=seed, record=trace)
+        try:
+            return sim.run(max_steps=self.max_steps if max_steps is None else max_steps)
+        except MemoryError:
+            raise RunError(f"out of memory running net {self.net.name!r}") from None
+
+    def _env(self, values: Mapping[str, Any] | None, params: Mapping[str, Any] | None
+             ) -> dict[str, float]:
+        if values is not None and not isinstance(values, Mapping):
+            raise InputError(f"input values must be a mapping of input key -> number, got "
+                             f"{type(values).__name__}")
+        if params is not None and not isinstance(params, Mapping):
+            raise InputError(f"params must be a mapping of name -> number, got "
+                             f"{type(params).__name__}")
+        env = dict(self.params)
+        if params:
+            for name, v in params.items():
+                env[name] = param_value(self, name, v)
+        values = values or {}
+        for key in self.inputs:
+            try:
+                v = values[key]
+            except KeyError:
+                raise InputError(
+                    f"missing input value {key!r} for net {self.net.name!r}; "
+                    f"expected values for: {', '.join(self.inputs)}"
+                ) from None
+            env[key] = _number(v, f"input {key!r}")
+        return env
+
+    def _candidates(self, m: list[int], env: Mapping[str, float], cache: list[bool | None],
+                    limit: int | None) -> list[_T]:
+        """The transitions that may fire at ``m``: token conditions and guard, lowest
+        enabled priority only, in file order; at most ``limit`` of them."""
+        found: list[_T] = []
+        for t in self._order:
+            if found and t.priority > found[0].priority:
                 break
-            if step == bound:
-                raise RunError(self._bound_message(fired, bound))
-            for i, w in chosen.inputs:
-                m[i] -= w
-            for i, w in chosen.outputs:
-                m[i] += w
-            fired.append(chosen)
-            if trace:
-                steps.append(self._step(len(fired), chosen, env, m))
-        marking = Marking(dict(zip(self._places, m)))
-        place, label = self._outcome(m, marking)
-        stage = next((t.stage for t in reversed(fired) if t.stage is not None), None)
-        paths = tuple(t.path for t in fired)
-        tr = None
-        if trace:
-            tr = Trace(
-                net=self.net.name,
-                steps=tuple(steps),
-                outcome=label,
-                outcome_place=place,
-                inputs={k: env[k] for k in self.inputs},
-                params={k: env[k] for k in self.params},
-                initial=Marking(dict(zip(self._places, self._initial))),
-            )
-        return RunResult(label, place, marking, paths, stage, tr)
+            if not all(TOKEN_TESTS[op](m[i], b) for i, op, b in t.tests):
+                continue
+            g = cache[t.k]
+            if g is None:
+                g = cache[t.k] = self._guard(t, env)
+            if g:
+                found.append(t)
+                if limit is not None and len(found) >= limit:
+                    break
+        return found
 
     def _guard(self, t: _T, env: Mapping[str, float]) -> bool:
         if t.guard is None:
@@ -364,16 +429,165 @@ class Machine:
             "expected exactly one"
         )
 
-    def _bound_message(self, fired: list[_T], bound: int) -> str:
-        paths = [t.path for t in fired]
+    def _bound_error(self, fired: Sequence[str], bound: int) -> StepBoundError:
+        paths = list(fired)
         cycle: list[str] = []
         for period in range(1, min(len(paths) // 2, 1000) + 1):
             if paths[-period:] == paths[-2 * period : -period]:
                 cycle = paths[-period:]
                 break
-        if not cycle:
-            cycle = list(dict.fromkeys(paths[-100:]))
-        return (
+        if not cycle:  # no repetition: a long run, not a cycle
+            return StepBoundError(
+                f"net {self.net.name!r} did not stop within {bound} steps and repeats no cycle "
+                f"(last fired: {paths[-1] if paths else 'none'}); expected a run that ends "
+                "(raise the step bound with max_steps=N or --steps N)", steps=bound)
+        return StepBoundError(
             f"net {self.net.name!r} did not stop within {bound} steps; it cycles through: "
-            f"{' -> '.join(cycle)}; expected a run that ends (check the cycle's guards and arcs)"
-        )
+            f"{' -> '.join(cycle)}; expected a run that ends (check the cycle's guards and arcs)",
+            steps=bound, cycle=tuple(cycle))
+
+
+class Simulator:
+    """One run, step by step (the style of SNAKES and pm4py), on the rule of
+    :mod:`petri.semantics`.
+
+    Examples
+    --------
+    >>> from petri.loader import load
+    >>> sim = compile(load(_TINY)).simulate({"x": 0.7})
+    >>> sim.enabled()
+    ('tiny/up',)
+    >>> sim.step().transition, dict(sim.marking), sim.enabled()
+    ('tiny/up', {'hi': 1}, ())
+    >>> r = sim.run()
+    >>> r.end, r.outcome, r.fired, len(sim.history)
+    ('outcome', 'high', ('tiny/up',), 1)
+    """
+
+    def __init__(self, machine: Machine, values: Mapping[str, Any] | None = None,
+                 params: Mapping[str, Any] | None = None, *, choice: str | None = None,
+                 seed: int = 0, marking: Mapping[str, int] | None = None,
+                 record: bool = True) -> None:
+        choice = machine.choice if choice is None else choice
+        if choice not in CHOICES:
+            raise InputError(f"unknown choice {choice!r}: expected one of {', '.join(CHOICES)}")
+        if isinstance(seed, bool) or not isinstance(seed, int):
+            raise InputError(f"seed must be an integer, got {seed!r}")
+        self.machine = machine
+        self.choice = choice
+        self.env = machine._env(values, params)
+        self._rng = random.Random(seed)
+        self._m = list(machine._initial) if marking is None else self._marking_list(marking)
+        self._start = Marking(dict(zip(machine.places, self._m)))
+        self._cache: list[bool | None] = [None] * len(machine._transitions)
+        self._fired: list[_T] = []
+        self._record = record
+        self.history: list[Step] = []
+        """The :class:`~petri.trace.Step` of each firing so far (kept when ``record``)."""
+
+    def _marking_list(self, marking: Mapping[str, int]) -> list[int]:
+        index = {p: i for i, p in enumerate(self.machine.places)}
+        m = [0] * len(index)
+        for p, n in dict(marking).items():
+            if p not in index:
+                raise InputError(f"unknown place {p!r} in the marking; expected places of net "
+                                 f"{self.machine.net.name!r}")
+            if isinstance(n, bool) or not isinstance(n, int) or n < 0:
+                raise InputError(f"place {p!r}: token count must be an integer >= 0, got {n!r}")
+            m[index[p]] = n
+        return m
+
+    @property
+    def marking(self) -> Marking:
+        """The current marking."""
+        return Marking(dict(zip(self.machine.places, self._m)))
+
+    @property
+    def fired(self) -> tuple[str, ...]:
+        """The paths fired so far."""
+        return tuple(t.path for t in self._fired)
+
+    def enabled(self) -> tuple[str, ...]:
+        """The paths that may fire now (lowest enabled priority, file order)."""
+        return tuple(t.path for t in self._candidates(None))
+
+    def _candidates(self, limit: int | None) -> list[_T]:
+        return self.machine._candidates(self._m, self.env, self._cache, limit)
+
+    def fire(self, transition: str) -> Step:
+        """Fire ``transition`` (a path); a :class:`~petri.errors.RunError` unless it may
+        fire now."""
+        t = next((t for t in self._candidates(None) if t.path == transition), None)
+        if t is None:
+            raise RunError(f"transition {transition!r} may not fire at {self.marking.to_dict()}; "
+                           f"enabled: {', '.join(self.enabled()) or 'none'}")
+        return self._fire(t)
+
+    def _fire(self, t: _T) -> Step:
+        m = self._m
+        for i, w in t.inputs:
+            m[i] -= w
+        for i, w in t.outputs:
+            m[i] += w
+        self._fired.append(t)
+        step = self.machine._step(len(self._fired), t, self.env, m) if self._record else None
+        if step is not None:
+            self.history.append(step)
+        return step  # type: ignore[return-value]
+
+    def step(self) -> Step | None:
+        """Fire what the net's rule picks (``choice``); ``None`` at a dead marking. A
+        :class:`~petri.errors.ConflictError` for several under ``choice: error``."""
+        t = self._pick()
+        return None if t is None else self._fire(t)
+
+    def _pick(self) -> _T | None:
+        cands = self._candidates(1 if self.choice == "first" else 2 if self.choice == "error" else None)
+        if not cands:
+            return None
+        t = choose(cands, self.choice, self._rng)
+        if t is None:
+            a, b = cands[0], cands[1]
+            raise ConflictError(
+                f"conflict in net {self.machine.net.name!r}: transitions {a.path!r} and "
+                f"{b.path!r} are both enabled at priority {b.priority}; expected one "
+                "(give them different priorities or exclusive guards, or set choice: first "
+                "or random)", transitions=tuple(c.path for c in self._candidates(None)),
+                marking=self.marking)
+        return t
+
+    def run(self, until: Callable[["Simulator"], bool] | str | None = None, *,
+            max_steps: int | None = None) -> RunResult:
+        """Fire until the marking is dead, ``until`` holds (a callable of the simulator, or
+        a place name: until that place is marked), or ``max_steps`` more firings (default:
+        the machine's bound); the :class:`RunResult` of the whole run so far."""
+        machine = self.machine
+        bound = machine.max_steps if max_steps is None else max_steps
+        if isinstance(until, str):
+            if until not in machine.places:
+                raise InputError(f"until: unknown place {until!r}")
+            place = machine.places.index(until)
+            until = lambda sim: sim._m[place] > 0  # noqa: E731
+        end = None
+        for n in range(bound + 1):
+            if until is not None and until(self):
+                end = "until"
+                break
+            t = self._pick()
+            if t is None:
+                end = end_of_run(True, bool(machine._outcomes))
+                break
+            if n == bound:
+                end = end_of_run(False, bool(machine._outcomes))
+                if machine._outcomes:
+                    raise machine._bound_error(self.fired, bound)
+                break
+            self._fire(t)
+        result = machine.result_of(self._m, [t.k for t in self._fired], end)
+        if not self._record:
+            return result
+        trace = Trace(net=machine.net.name, steps=tuple(self.history), outcome=result.outcome,
+                      outcome_place=result.outcome_place,
+                      inputs={k: self.env[k] for k in machine.inputs},
+                      params={k: self.env[k] for k in machine.params}, initial=self._start)
+        return dataclasses.replace(result, trace=trace)

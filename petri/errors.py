@@ -16,6 +16,8 @@ __all__ = [
     "InputError",
     "BinderNotFound",
     "BackendError",
+    "ConflictError",
+    "StepBoundError",
 ]
 
 
@@ -101,3 +103,37 @@ class BinderNotFound(PetriError, LookupError):
 class BackendError(PetriError, LookupError):
     """A backend (numpy, numba) that cannot express a net: refused when compiling, so it
     never answers differently from the interpreter."""
+
+
+class ConflictError(RunError):
+    """Several transitions enabled at the lowest priority of a net with ``choice: error``.
+
+    ``transitions`` holds their paths (at least two), ``marking`` the marking they were
+    enabled at (a :class:`~petri.model.Marking`).
+    """
+
+    def __init__(self, message: str, *, transitions: tuple[str, ...] = (), marking=None) -> None:
+        super().__init__(message)
+        self.transitions = tuple(transitions)
+        self.marking = marking
+
+    def __reduce__(self):
+        return (_rebuild_fields, (type(self), str(self), {"transitions": self.transitions,
+                                                          "marking": self.marking}))
+
+
+class StepBoundError(RunError):
+    """A run of a net with outcome places that was still going after ``steps`` firings;
+    ``cycle`` holds the transition paths it repeats."""
+
+    def __init__(self, message: str, *, steps: int = 0, cycle: tuple[str, ...] = ()) -> None:
+        super().__init__(message)
+        self.steps = steps
+        self.cycle = tuple(cycle)
+
+    def __reduce__(self):
+        return (_rebuild_fields, (type(self), str(self), {"steps": self.steps, "cycle": self.cycle}))
+
+
+def _rebuild_fields(cls, message, fields):
+    return cls(message, **fields)

@@ -9,13 +9,38 @@ count. The root follows the standalone-run rule: one token is added on each
 """
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping
 
 from petri.errors import LoadError
 from petri.model import (DataPlace, FlatNet, FlatTransition, Net, ParamRange, Place,
                           format_number, frozen_map)
 
-__all__ = ["flatten"]
+__all__ = ["flatten", "flat_size", "MAX_FLAT_SIZE"]
+
+MAX_FLAT_SIZE = 200_000
+"""Most places plus transitions a flattened net may have (sub-nets used twice in each of 30
+nested files would make 2**30)."""
+
+
+def flat_size(net: Net, _memo: dict[int, int] | None = None) -> int:
+    """The number of places and transitions of ``net`` once flattened (computed without
+    flattening: each distinct sub-net is counted once, then multiplied by its uses).
+
+    >>> from petri.loader import load
+    >>> flat_size(load('''
+    ... net: a
+    ... places: {p: {}, q: {}}
+    ... transitions: [{id: t, in: [p], out: [q]}]
+    ... '''))
+    3
+    """
+    memo = {} if _memo is None else _memo
+    key = id(net)
+    if key not in memo:
+        own = len(net.places) + len(net.transitions)
+        memo[key] = own + sum(flat_size(s.net, memo) - len(s.bind) for s in net.substitutions)
+    return memo[key]
 
 
 def flatten(net: Net) -> FlatNet:
@@ -34,6 +59,11 @@ def flatten(net: Net) -> FlatNet:
     >>> flat.transitions[0].path, flat.outcome_places, dict(flat.initial_marking)
     ('solo/go', ('done',), {'enter': 1})
     """
+    size = flat_size(net)
+    if size > MAX_FLAT_SIZE:
+        raise LoadError(f"net {net.name!r} flattens to {size} places and transitions, above the "
+                        f"limit of {MAX_FLAT_SIZE} (petri.flatten.MAX_FLAT_SIZE); sub-nets used "
+                        "several times multiply", file=net.source)
     builder = _Flattener()
     builder.collect_params(net)
     builder.expand(net, "", {}, net.name, root=True)
@@ -46,6 +76,7 @@ def flatten(net: Net) -> FlatNet:
         data=frozen_map(builder.data),
         source=net.source,
         param_ranges=frozen_map(builder.ranges),
+        choice=net.choice,
     )
 
 
@@ -94,9 +125,9 @@ class _Flattener:
                 tokens += 1
             if root and name in net.ports_out and outcome is None:
                 outcome = name
-            self.places[q(name)] = Place(q(name), tokens, outcome, p.doc, p.loc)
+            self.places[q(name)] = Place(q(name), tokens, outcome, p.doc, p.loc, p.capacity)
         for name, d in net.data.items():
-            self.data[qual + name] = DataPlace(qual + name, d.read, d.key, d.loc)
+            self.data[qual + name] = dataclasses.replace(d, name=qual + name)
         for t in net.transitions:
             names: dict[str, str] = {}
             if t.guard is not None:
@@ -115,6 +146,7 @@ class _Flattener:
                     stage=t.stage,
                     names=frozen_map(names),
                     loc=t.loc,
+                    inhibit=frozen_map(_merge(t.inhibit, q, min)),
                 )
             )
         for sub in net.substitutions:
@@ -130,8 +162,10 @@ class _Flattener:
                     "name; expected distinct names", d.loc)
 
 
-def _merge(arcs: Mapping[str, int], q) -> dict[str, int]:
+def _merge(arcs: Mapping[str, int], q, join=lambda a, b: a + b) -> dict[str, int]:
+    """Arcs to flat places: two places fused into one add their weights (inhibitor
+    thresholds: the smaller one applies)."""
     out: dict[str, int] = {}
     for place, w in arcs.items():
-        out[q(place)] = out.get(q(place), 0) + w
+        out[q(place)] = join(out[q(place)], w) if q(place) in out else w
     return out

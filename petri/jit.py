@@ -194,7 +194,7 @@ def net_source(machine: Machine, name: str = "net") -> JitSource | None:
     if not name.isidentifier():
         raise ValueError(f"not an identifier: {name!r}")  # pragma: no cover
     tables: NetTables = machine.codegen_tables()
-    if not acyclic_state_machine(tables):
+    if not acyclic_state_machine(tables) or not machine.net.outcome_places:
         return None
     trie = token_trie(tables, MAX_PATHS)
     if trie is None:
@@ -238,6 +238,10 @@ def net_source(machine: Machine, name: str = "net") -> JitSource | None:
                     body.append(f"{ind}    {bad}")
                     guard = "g"
                 body.append(f"{ind}if {guard}:")
+                if pos and tables.choice == "first":
+                    body.append(f"{ind}    if k < 0:")
+                    body.append(f"{ind}        k = {int(t.k)}")
+                    continue
                 if pos:
                     body.append(f"{ind}    if k >= 0:")
                     body.append(f"{ind}        {bad}")

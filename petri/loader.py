@@ -28,11 +28,14 @@ from petri.yamlio import DEFAULT_LIMITS, Limits, YList, YMap, load_yaml, loc_of,
 __all__ = ["load", "load_schema", "schema_path", "validate_schema", "KEYS"]
 
 KEYS: Mapping[str, frozenset[str]] = {
-    "net": frozenset({"net", "doc", "functions", "ports", "params", "reads", "places", "transitions"}),
+    "net": frozenset({"net", "doc", "choice", "functions", "ports", "params", "reads", "places",
+                      "transitions"}),
     "ports": frozenset({"in", "out"}),
     "param": frozenset({"default", "min", "max", "doc"}),
-    "place": frozenset({"tokens", "outcome", "doc"}),
-    "transition": frozenset({"id", "doc", "stage", "in", "out", "guard", "priority", "subnet", "bind"}),
+    "read": frozenset({"read", "min", "max", "doc"}),
+    "place": frozenset({"tokens", "capacity", "outcome", "doc"}),
+    "transition": frozenset({"id", "doc", "stage", "in", "out", "inhibit", "guard", "priority",
+                             "subnet", "bind"}),
 }
 """The keys the loader reads, per kind of mapping (a test checks them against the schema)."""
 
@@ -346,6 +349,17 @@ class _Loader:
         return _NetBuilder(self, doc, file, folder, chain).build()
 
 
+def _finite(spec: Mapping[str, Any], side: str, what: str) -> float | None:
+    """``spec[side]`` as a finite float (None when absent); a LoadError for nan/inf."""
+    if side not in spec:
+        return None
+    value = float(spec[side])
+    if not math.isfinite(value):
+        raise LoadError.at(f"{what}: {side} must be a finite number, got {format_number(value)}",
+                           loc_of(spec, side))
+    return value
+
+
 def _check_name(name: str, what: str, loc: Location | None) -> None:
     if name in RESERVED or keyword.iskeyword(name):
         raise LoadError.at(
@@ -386,6 +400,7 @@ class _NetBuilder:
             doc=str(doc.get("doc", "")),
             source=self.file,
             param_ranges=frozen_map(ranges),
+            choice=str(doc.get("choice", "error")),
         )
 
     def params(self) -> tuple[dict[str, float], dict[str, ParamRange]]:
@@ -398,6 +413,9 @@ class _NetBuilder:
             _check_name(name, "param", kloc)
             if not isinstance(value, Mapping):
                 out[name] = float(value)
+                if not math.isfinite(out[name]):
+                    raise LoadError.at(f"param {name!r}: the default must be a finite number, "
+                                       f"got {format_number(out[name])}", loc_of(raw, name))
                 continue
             bounds = {}
             for side, open_end in (("min", -math.inf), ("max", math.inf)):
@@ -412,6 +430,9 @@ class _NetBuilder:
                     f"{format_number(bounds['min'])}; expected min <= max", loc_of(value, "max"))
             rng = ParamRange(bounds["min"], bounds["max"], str(value.get("doc", "")), kloc)
             default = float(value["default"])
+            if not math.isfinite(default):
+                raise LoadError.at(f"param {name!r}: the default must be a finite number, "
+                                   f"got {format_number(default)}", loc_of(value, "default"))
             if default not in rng:
                 raise LoadError.at(
                     f"param {name!r}: default {format_number(default)} is outside its range "
@@ -431,8 +452,16 @@ class _NetBuilder:
                 raise LoadError.at(
                     f"duplicate name {name!r}: it is both a param and a data place; "
                     "expected distinct names", kloc)
+            low = high = None
+            if isinstance(read, Mapping):
+                low, high = (_finite(read, side, f"data place {name!r}") for side in ("min", "max"))
+                if low is not None and high is not None and low > high:
+                    raise LoadError.at(
+                        f"data place {name!r}: max {format_number(high)} is below min "
+                        f"{format_number(low)}; expected min <= max", loc_of(read, "max"))
+                read = read["read"]
             if read is None:
-                data[name] = DataPlace(name, None, name, kloc)
+                data[name] = DataPlace(name, None, name, kloc, low, high)
                 continue
             vloc = loc_of(raw, name)
             parts = split_keyed_read(read)
@@ -442,7 +471,8 @@ class _NetBuilder:
                     "m(Sp&Pa), or null to bind the value by the place's name", vloc)
             func, arg = parts
             functions.add(func)
-            data[name] = DataPlace(name, str(read).strip(), self.key(func, arg, vloc), kloc)
+            data[name] = DataPlace(name, str(read).strip(), self.key(func, arg, vloc), kloc,
+                                   low, high)
         return data, functions
 
     def key(self, func: str, arg: str, loc: Location | None) -> str:
@@ -467,12 +497,18 @@ class _NetBuilder:
                     + "; expected distinct names", kloc)
             spec = spec or {}
             outcome = spec.get("outcome")
+            tokens, capacity = int(spec.get("tokens", 0)), spec.get("capacity")
+            if capacity is not None and tokens > capacity:
+                raise LoadError.at(f"place {name!r} starts with {tokens} tokens, above its "
+                                   f"capacity {capacity}; expected at most {capacity}",
+                                   loc_of(spec, "tokens"))
             out[name] = Place(
                 name,
-                tokens=int(spec.get("tokens", 0)),
+                tokens=tokens,
                 outcome=None if outcome is None else str(outcome),
                 doc=str(spec.get("doc", "")),
                 loc=kloc,
+                capacity=None if capacity is None else int(capacity),
             )
         return out
 
@@ -515,8 +551,9 @@ class _NetBuilder:
                     f"{tid!r}; read it in the guard instead", loc)
             if name not in places:
                 valid = ", ".join(places) or "no places declared"
-                if side == "in":
-                    msg = f"unknown place {name!r} in the input arcs of transition {tid!r}"
+                if side != "out":
+                    kind = "input" if side == "in" else "inhibitor"
+                    msg = f"unknown place {name!r} in the {kind} arcs of transition {tid!r}"
                 else:
                     msg = f"arc to nowhere: transition {tid!r} outputs to {name!r}, which is not a place"
                 raise LoadError.at(f"{msg}; expected one of: {valid}", loc)
@@ -558,6 +595,7 @@ class _NetBuilder:
                     f"transition {tid!r} has no input place: expected at least one place in 'in'",
                     loc_of(t, "in"))
             outputs = self.arcs(t, "out", places, data)
+            inhibit = self.arcs(t, "inhibit", places, data)
             guard = None
             if t.get("guard") is not None:
                 text = t["guard"]
@@ -585,6 +623,7 @@ class _NetBuilder:
                     stage=None if t.get("stage") is None else str(t["stage"]),
                     doc=str(t.get("doc", "")),
                     loc=iloc,
+                    inhibit=frozen_map(inhibit),
                 )
             )
         return transitions, subs

@@ -52,13 +52,15 @@ class Location:
 
 @dataclass(frozen=True)
 class Place:
-    """A control place: initial ``tokens`` and, for an end state, an ``outcome`` label."""
+    """A control place: initial ``tokens``, for an end state an ``outcome`` label, and an
+    optional ``capacity`` (a firing that would leave more tokens is not enabled)."""
 
     name: str
     tokens: int = 0
     outcome: str | None = None
     doc: str = ""
     loc: Location | None = field(default=None, compare=False, repr=False)
+    capacity: int | None = None
 
 
 @dataclass(frozen=True)
@@ -67,13 +69,17 @@ class DataPlace:
 
     ``read`` is the text written in the YAML (``m(Sp&Pa)``), or ``None`` when the place is
     bound by its own name; ``key`` is the input name the caller supplies a value under (the
-    binder's canonical spelling of ``read``, or the place's name).
+    binder's canonical spelling of ``read``, or the place's name). ``low``/``high`` are the
+    declared range of its values (``reads: {temp: {read: null, min: 10, max: 35}}``), or
+    ``None`` when not declared (the sampler of ``check`` then uses [0, 1]).
     """
 
     name: str
     read: str | None
     key: str
     loc: Location | None = field(default=None, compare=False, repr=False)
+    low: float | None = None
+    high: float | None = None
 
 
 @dataclass(frozen=True)
@@ -82,6 +88,8 @@ class Transition:
 
     Lower ``priority`` fires first when several are enabled (default 0). ``stage`` labels a
     deciding transition (the application reports the stage of the last labelled one fired).
+    ``inhibit`` maps a place to ``n``: the transition is enabled only while the place holds
+    fewer than ``n`` tokens (``inhibit: [p]`` means n = 1: ``p`` empty).
     """
 
     id: str
@@ -92,6 +100,7 @@ class Transition:
     stage: str | None = None
     doc: str = ""
     loc: Location | None = field(default=None, compare=False, repr=False)
+    inhibit: Mapping[str, int] = field(default_factory=frozen_map)
 
 
 @dataclass(frozen=True)
@@ -153,6 +162,9 @@ class Net:
     source: str | None = field(default=None, compare=False)
     param_ranges: Mapping[str, ParamRange] = field(default_factory=frozen_map)
     """The params written in the long form ``{default, min, max, doc}``, by name."""
+    choice: str = "error"
+    """What several enabled transitions of the lowest priority do: ``error``, ``first`` (file
+    order) or ``random`` (uniform, seeded); see :data:`petri.semantics.CHOICES`."""
 
 
 @dataclass(frozen=True)
@@ -172,6 +184,8 @@ class FlatTransition:
     stage: str | None = None
     names: Mapping[str, str] = field(default_factory=frozen_map)  # guard name -> flat data/param name
     loc: Location | None = field(default=None, compare=False, repr=False)
+    inhibit: Mapping[str, int] = field(default_factory=frozen_map)
+    """Flat place -> n: enabled only while the place holds fewer than n tokens."""
 
 
 @dataclass(frozen=True)
@@ -191,6 +205,8 @@ class FlatNet:
     param_ranges: Mapping[str, ParamRange] = field(default_factory=frozen_map)
     """Each param some net of the hierarchy writes in the long form: the intersection of
     the ranges they declare."""
+    choice: str = "error"
+    """The root net's ``choice:`` (``error``, ``first`` or ``random``)."""
 
     @property
     def outcome_places(self) -> tuple[str, ...]:

@@ -1,35 +1,114 @@
-"""The firing rule of place/transition nets on canonical markings (one place for it).
+"""The firing rule of place/transition nets, written once (SPEC section 9).
 
-A transition is *token-enabled* at a marking when every input place holds at least the arc
-weight; firing it takes those tokens and adds the output weights. Guards and priorities are
-the interpreter's business (:mod:`petri.engine`, which runs the same rule on index tables
-for speed); the analysis (:mod:`petri.analysis`, :mod:`petri.sampling`) uses these
-functions on :class:`~petri.model.Marking` values.
+A transition may fire at a marking when every *token condition* of :func:`conditions` holds
+(each input place holds at least the arc weight, each inhibitor place fewer than its
+threshold, each place with a capacity has room for what the firing adds) and its guard is
+true. Among those, only the ones of the lowest priority number may fire; when there are
+several, the net's ``choice`` decides (:func:`choose`). Firing moves the tokens of
+:func:`effect`. A run ends as :func:`end_of_run` says.
+
+The interpreter (:mod:`petri.engine`) executes these functions; the generated code
+(:mod:`petri.codegen`, :mod:`petri.batch`, :mod:`petri.jit`) prints the same conditions
+(:data:`TOKEN_TESTS` spells each test the same in every backend) and hands anything it does
+not decide itself (a choice among several, the step bound) back to the interpreter.
 
 >>> from petri.model import FlatTransition, Marking
->>> t = FlatTransition("n/t", {"a": 1}, {"b": 2}, None)
+>>> t = FlatTransition("n/t", {"a": 1}, {"b": 2}, None, inhibit={"c": 1})
+>>> conditions(t, {"b": 3})
+(('a', '>=', 1), ('c', '<', 1), ('b', '<=', 1))
 >>> is_enabled(t, Marking({"a": 1})), fire(t, Marking({"a": 1}))
 (True, Marking({'b': 2}))
+>>> is_enabled(t, Marking({"a": 1, "c": 1}))
+False
 """
 from __future__ import annotations
 
-from petri.model import FlatTransition, Marking
+import operator
+import random
+from collections.abc import Callable, Mapping, Sequence
+from typing import TypeVar
 
-__all__ = ["is_enabled", "fire"]
+from petri.model import FlatNet, FlatTransition, Marking
+
+__all__ = ["CHOICES", "TOKEN_TESTS", "conditions", "effect", "capacities", "is_enabled", "fire",
+           "choose", "end_of_run"]
+
+CHOICES = ("error", "first", "random")
+"""The values of a net's ``choice:``: what several enabled transitions at the lowest priority
+do: ``error`` (a :class:`~petri.errors.ConflictError`), ``first`` (file order), ``random``
+(uniformly, from the run's seed)."""
+
+TOKEN_TESTS: Mapping[str, Callable[[int, int], bool]] = {
+    ">=": operator.ge, "<": operator.lt, "<=": operator.le}
+"""The tests of token conditions; each is spelled the same in Python, numpy and numba."""
+
+T = TypeVar("T")
 
 
-def is_enabled(transition: FlatTransition, marking: Marking) -> bool:
-    """Whether every input place of ``transition`` holds at least its arc weight."""
-    return all(marking[p] >= w for p, w in transition.inputs.items())
+def conditions(t: FlatTransition, capacity: Mapping[str, int | None] | None = None
+               ) -> tuple[tuple[str, str, int], ...]:
+    """The token conditions of ``t`` as ``(place, test, bound)``, all of which must hold.
+
+    Inputs: ``m[p] >= weight``; inhibitor arcs: ``m[p] < n``; a place with capacity ``k``
+    that the firing adds ``g > 0`` tokens to: ``m[p] <= k - g``.
+    """
+    out = [(p, ">=", int(w)) for p, w in t.inputs.items()]
+    out += [(p, "<", int(n)) for p, n in t.inhibit.items()]
+    for p, cap in (capacity or {}).items():
+        gain = t.outputs.get(p, 0) - t.inputs.get(p, 0)
+        if cap is not None and gain > 0:
+            out.append((p, "<=", int(cap) - gain))
+    return tuple(out)
 
 
-def fire(transition: FlatTransition, marking: Marking) -> Marking:
-    """The marking after ``transition`` fires at ``marking`` (which must enable it)."""
-    if not is_enabled(transition, marking):
-        raise ValueError(f"{transition.path!r} is not enabled at {dict(marking)!r}")
-    counts = marking.to_dict()
-    for p, w in transition.inputs.items():
-        counts[p] -= w
-    for p, w in transition.outputs.items():
-        counts[p] = counts.get(p, 0) + w
+def effect(t: FlatTransition) -> dict[str, int]:
+    """The change of each place's tokens when ``t`` fires (zero changes left out)."""
+    delta = {p: -int(w) for p, w in t.inputs.items()}
+    for p, w in t.outputs.items():
+        delta[p] = delta.get(p, 0) + int(w)
+    return {p: d for p, d in delta.items() if d}
+
+
+def capacities(net: FlatNet) -> dict[str, int]:
+    """The places of ``net`` that declare a capacity, with it."""
+    return {n: p.capacity for n, p in net.places.items() if p.capacity is not None}
+
+
+def is_enabled(t: FlatTransition, marking: Mapping[str, int],
+               capacity: Mapping[str, int | None] | None = None) -> bool:
+    """Whether every token condition of ``t`` holds at ``marking`` (guards aside)."""
+    return all(TOKEN_TESTS[test](marking.get(p, 0), bound)
+               for p, test, bound in conditions(t, capacity))
+
+
+def fire(t: FlatTransition, marking: Mapping[str, int],
+         capacity: Mapping[str, int | None] | None = None) -> Marking:
+    """The marking after ``t`` fires at ``marking`` (which must enable it)."""
+    if not is_enabled(t, marking, capacity):
+        raise ValueError(f"{t.path!r} is not enabled at {dict(marking)!r}")
+    counts = dict(marking)
+    for p, d in effect(t).items():
+        counts[p] = counts.get(p, 0) + d
     return Marking(counts)
+
+
+def choose(candidates: Sequence[T], choice: str, rng: random.Random | None) -> T | None:
+    """The one of ``candidates`` (the enabled transitions of the lowest priority, in file
+    order) that fires: the only one, the first (``first``), one drawn uniformly with
+    ``rng.randrange`` (``random``; drawn only when there are several), or ``None`` for a
+    conflict (``error`` with several)."""
+    if len(candidates) == 1 or choice == "first":
+        return candidates[0]
+    if choice == "random":
+        return candidates[(rng or random.Random(0)).randrange(len(candidates))]
+    return None
+
+
+def end_of_run(dead: bool, has_outcomes: bool) -> str:
+    """How a run that stopped ends: ``outcome`` (nothing enabled, the net has outcome places:
+    exactly one must be marked), ``dead`` (nothing enabled, no outcome places) or ``steps``
+    (the step bound was reached with a transition still enabled: an error for a net with
+    outcome places, a normal end for one without)."""
+    if dead:
+        return "outcome" if has_outcomes else "dead"
+    return "steps"

@@ -113,7 +113,7 @@ def test_unknown_place_lists_the_valid_ones(tmp_path):
 
 def test_unknown_key_lists_the_valid_ones(tmp_path):
     e = load_error(tmp_path, GOOD.replace("    guard: x > t", "    gaurd: x > t"))
-    assert "expected one of: bind, doc, guard, id, in, out, priority, stage, subnet" in str(e)
+    assert "expected one of: bind, doc, guard, id, in, inhibit, out, priority, stage, subnet" in str(e)
 
 
 @pytest.mark.parametrize("text", ["", "\n\n", "# only a comment\n"])
