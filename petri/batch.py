@@ -18,7 +18,7 @@ import os
 import threading
 from collections.abc import Mapping, Sequence
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -27,13 +27,13 @@ from petri.codegen import (
     NetTables, TransitionTable, acyclic_state_machine, outcome_table, place_order, token_trie,
     transitions_by_place,
 )
-from petri.engine import Machine, compile as compile_net
+from petri.engine import Machine, RunResult, compile as compile_net
 from petri.errors import BackendError, InputError, RunError
 from petri.semantics import TOKEN_TESTS
 from petri.guards import Name, Node, Printer
 from petri.model import FlatNet, Net
 
-__all__ = ["BatchMachine", "BatchResult", "DEFAULT_CHUNK"]
+__all__ = ["BatchMachine", "BatchResult", "DEFAULT_CHUNK", "BACKENDS", "run_many"]
 
 DEFAULT_CHUNK = 8192
 """Rows per chunk: small enough that a chunk's columns stay in cache."""
@@ -51,9 +51,20 @@ class BatchResult:
     outcomes: tuple[str, ...]
     stages: tuple[str | None, ...]
     paths: tuple[tuple[str, ...], ...]
+    errors: Mapping[int, RunError] = field(default_factory=dict)
+    """The rows whose run failed, by index (their codes are -1)."""
+    machine: Machine | None = field(default=None, repr=False, compare=False)
 
     def __len__(self) -> int:
         return len(self.outcome)
+
+    def result(self, i: int) -> RunResult:
+        """Row ``i`` as a :class:`~petri.engine.RunResult` (final marking replayed from the
+        fired path), or its :class:`~petri.errors.RunError` raised."""
+        if i in self.errors:
+            raise self.errors[i]
+        assert self.machine is not None
+        return self.machine.replay(self.paths[self.path[i]])
 
     def row(self, i: int) -> tuple[str, tuple[str, ...], str | None]:
         """Row ``i`` as ``Machine.run_vector`` gives it: ``(outcome, fired, stage)``."""
@@ -217,8 +228,13 @@ class BatchMachine:
             return i
 
     # -- running ------------------------------------------------------------------------
-    def run(self, values: np.ndarray) -> BatchResult:
-        """Decide every row of ``values`` (shape ``(N, len(inputs))``, ``inputs`` order)."""
+    def run(self, values: np.ndarray, *, errors: dict[int, RunError] | None = None
+            ) -> BatchResult:
+        """Decide every row of ``values`` (shape ``(N, len(inputs))``, ``inputs`` order).
+
+        A row whose run fails raises its :class:`~petri.errors.RunError` (naming the row),
+        or, with ``errors`` given, is recorded there by row index (its codes are then -1, 0).
+        """
         v = np.asarray(values, dtype=float)
         if v.ndim != 2 or v.shape[1] != len(self.inputs):
             raise InputError(f"values must have shape (rows, {len(self.inputs)}) over "
@@ -227,7 +243,8 @@ class BatchMachine:
 
         def one(a: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
             cols = np.ascontiguousarray(v[a:a + self.chunk].T)
-            return self.run_columns(list(cols), offset=a, rows=v[a:a + self.chunk])
+            return self.run_columns(list(cols), offset=a, rows=v[a:a + self.chunk],
+                                    errors=errors)
 
         if self.threads > 1 and len(starts) > 1:
             with ThreadPoolExecutor(self.threads) as pool:
@@ -236,21 +253,22 @@ class BatchMachine:
             parts = [one(a) for a in starts]
         if not parts:
             empty = np.zeros(0, dtype=np.int32)
-            return self.result_of(empty, empty)
+            return self.result_of(empty, empty, errors)
         return self.result_of(np.concatenate([p[0] for p in parts]),
-                            np.concatenate([p[1] for p in parts]))
+                              np.concatenate([p[1] for p in parts]), errors)
 
     @property
     def fired_sequences(self) -> tuple[tuple[int, ...], ...]:
         """The fired sequences (transition indices) seen so far; path codes index this table."""
         return tuple(self._paths)
 
-    def result_of(self, outcome: np.ndarray, path: np.ndarray) -> BatchResult:
+    def result_of(self, outcome: np.ndarray, path: np.ndarray,
+                  errors: Mapping[int, RunError] | None = None) -> BatchResult:
         """The :class:`BatchResult` of outcome and path indices from :meth:`run_columns`."""
         stages, stage_of = self._stages()
         return BatchResult(outcome, stage_of[path], path, self.outcomes, stages,
                            tuple(tuple(self.machine.net.transitions[k].path for k in f)
-                                 for f in self._paths))
+                                 for f in self._paths), dict(errors or {}), self.machine)
 
     def _stages(self) -> tuple[tuple[str | None, ...], np.ndarray]:
         flat = self.machine.net
@@ -265,7 +283,8 @@ class BatchMachine:
         return tuple(stages), np.array(of, dtype=np.int16)
 
     def run_columns(self, cols: Sequence[np.ndarray], *, offset: int = 0,
-                    rows: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+                    rows: np.ndarray | None = None,
+                    errors: dict[int, RunError] | None = None) -> tuple[np.ndarray, np.ndarray]:
         """One chunk given as input columns: ``(outcome index, path index)`` per row.
 
         Paths index the machine's table of fired sequences (see :meth:`run`); ``offset``
@@ -282,7 +301,7 @@ class BatchMachine:
         else:
             outcome, path = self._fire_steps(guards, bad, n)
         if bad.any():
-            self._redo(np.flatnonzero(bad), cols, rows, offset, outcome, path)
+            self._redo(np.flatnonzero(bad), cols, rows, offset, outcome, path, errors)
         return outcome, path
 
     def _fire_token(self, guards: list[np.ndarray], bad: np.ndarray, n: int):
@@ -378,13 +397,82 @@ class BatchMachine:
         return outcome, path
 
     def _redo(self, rows_idx: np.ndarray, cols, rows, offset: int,
-              outcome: np.ndarray, path: np.ndarray) -> None:
-        """Re-run unusual rows on the single-run path; its RunError names the first row."""
+              outcome: np.ndarray, path: np.ndarray,
+              errors: dict[int, RunError] | None = None) -> None:
+        """Re-run unusual rows on the single-run path; its RunError names the first row
+        (or goes into ``errors``)."""
         for i in rows_idx:
             x = [float(c[i]) for c in cols] if rows is None else [float(v) for v in rows[i]]
             try:
                 label, fired, _ = self.bound.run_vector(x)
             except RunError as exc:
-                raise type(exc)(f"row {offset + int(i)}: {exc}") from None
+                if errors is None:
+                    raise type(exc)(f"row {offset + int(i)}: {exc}") from None
+                errors[offset + int(i)] = exc
+                outcome[i], path[i] = -1, self._path_id(())
+                continue
             outcome[i] = self.outcomes.index(label)
             path[i] = self._path_id(tuple(self._k_of_path[p] for p in fired))
+
+
+BACKENDS = ("auto", "interpreter", "compiled", "numpy", "numba")
+"""The backends of :func:`run_many`: ``auto`` is numpy when it accepts the net, else compiled."""
+
+
+def run_many(machine: Machine, rows: Any, *, params: Mapping[str, Any] | None = None,
+             backend: str = "auto") -> tuple[list[RunResult | RunError], str]:
+    """Run ``machine`` once per row of ``rows`` (``(N, inputs)`` numbers, ``inputs`` order)
+    on ``backend``; per row its :class:`~petri.engine.RunResult` or its
+    :class:`~petri.errors.RunError`, and the backend used. Every backend gives equal results
+    (the fast ones replay their fired paths); ``numpy`` and ``numba`` refuse a net they
+    cannot express with :class:`~petri.errors.BackendError`.
+
+    >>> from petri.loader import load
+    >>> m = compile_net(load(_TINY_NET))
+    >>> results, used = run_many(m, [[0.7], [0.2]])
+    >>> used, [r.outcome for r in results]
+    ('numpy', ['high', 'low'])
+    """
+    if backend not in BACKENDS:
+        raise InputError(f"unknown backend {backend!r}: expected one of {', '.join(BACKENDS)}")
+    v = np.asarray(rows, dtype=float).reshape(-1, len(machine.inputs))
+    if backend == "auto":
+        try:
+            return run_many(machine, v, params=params, backend="numpy")
+        except BackendError:
+            backend = "compiled"
+    errors: dict[int, RunError] = {}
+    if backend in ("interpreter", "compiled"):
+        run = machine.interpret if backend == "interpreter" else machine.run
+        out: list[RunResult | RunError] = []
+        for x in v:
+            try:
+                out.append(run(dict(zip(machine.inputs, x.tolist())), params))
+            except RunError as exc:
+                out.append(exc)
+        return out, backend
+    if backend == "numpy":
+        batch = BatchMachine(machine, params).run(v, errors=errors)
+    else:
+        from petri import jit
+
+        if not jit.available():
+            raise BackendError("the numba backend needs numba, which is not installed")
+        net = jit.JitNet(machine)
+        outcome, path = net.run(v, params, errors=errors)
+        ts = machine.net.transitions
+        paths = tuple(tuple(ts[k].path for k in f) for f in net.paths)
+        batch = BatchResult(outcome, np.zeros(len(v), dtype=np.int16), path, net.outcomes,
+                            (None,), paths, errors, machine)
+    return [errors[i] if i in errors else batch.result(i) for i in range(len(v))], backend
+
+
+_TINY_NET = """
+net: tiny
+params: {t: 0.5}
+reads: {x: null}
+places: {start: {tokens: 1}, hi: {outcome: high}, lo: {outcome: low}}
+transitions:
+  - {id: up, in: [start], out: [hi], guard: x > t}
+  - {id: down, in: [start], out: [lo], priority: 1}
+"""

@@ -105,12 +105,14 @@ def _rekey(flat: FlatNet, binder: Binder) -> FlatNet:
 
 
 def compile(
-    net: Net | FlatNet, binder: Binder | None = None, *, max_steps: int = DEFAULT_MAX_STEPS
+    net: Net | FlatNet, binder: Binder | None = None, *, max_steps: int = DEFAULT_MAX_STEPS,
+    choice: str | None = None, seed: int = 0,
 ) -> "Machine":  # noqa: A001 - petri.compile is the public name
     """Compile a net (flattened first when hierarchical) into a :class:`Machine`.
 
     ``binder``, when given, recomputes the input keys of keyed reads (for a net loaded
-    without one).
+    without one). ``max_steps`` bounds each run's firings, ``choice`` overrides the net's
+    ``choice:`` and ``seed`` is the default seed of runs (``choice: random``).
 
     Examples
     --------
@@ -139,18 +141,23 @@ def compile(
         raise InputError(f"binder must be a petri Binder, got {type(binder).__name__}")
     if isinstance(max_steps, bool) or not isinstance(max_steps, int) or max_steps < 0:
         raise InputError(f"max_steps must be an integer >= 0, got {max_steps!r}")
+    if choice is not None and choice not in CHOICES:
+        raise InputError(f"unknown choice {choice!r}: expected one of {', '.join(CHOICES)}")
     flat = flatten(net) if isinstance(net, Net) else net
     if binder is not None:
         flat = _rekey(flat, binder)
-    return Machine(flat, max_steps=max_steps)
+    if choice is not None:
+        flat = dataclasses.replace(flat, choice=choice)
+    return Machine(flat, max_steps=max_steps, seed=seed)
 
 
 class Machine:
     """A compiled net: index tables and guard closures built once, :meth:`run` many times."""
 
-    def __init__(self, net: FlatNet, *, max_steps: int = DEFAULT_MAX_STEPS) -> None:
+    def __init__(self, net: FlatNet, *, max_steps: int = DEFAULT_MAX_STEPS, seed: int = 0) -> None:
         self.net = net
         self.max_steps = max_steps
+        self.seed = seed
         self._places = tuple(net.places)
         index = {name: i for i, name in enumerate(self._places)}
         self._initial = tuple(net.places[n].tokens for n in self._places)
@@ -263,7 +270,7 @@ class Machine:
         *,
         max_steps: int | None = None,
         choice: str | None = None,
-        seed: int = 0,
+        seed: int | None = None,
     ) -> RunResult:
         """Run the net on ``values`` (input key -> number; extra keys are ignored).
 
@@ -276,7 +283,8 @@ class Machine:
         """
         values = {} if values is None else values
         if trace or (max_steps is not None and max_steps != self.max_steps) or \
-                (choice is not None and choice != self.choice) or seed != 0:
+                (choice is not None and choice != self.choice) or \
+                (seed is not None and seed != self.seed):
             return self.interpret(values, params, trace, max_steps=max_steps, choice=choice,
                                   seed=seed)
         return self._fast.run(values, params)
@@ -331,10 +339,11 @@ class Machine:
         *,
         max_steps: int | None = None,
         choice: str | None = None,
-        seed: int = 0,
+        seed: int | None = None,
     ) -> RunResult:
         """Run on the reference interpreter (the semantics the generated code follows)."""
-        sim = Simulator(self, values, params, choice=choice, seed=seed, record=trace)
+        sim = Simulator(self, values, params, choice=choice,
+                        seed=self.seed if seed is None else seed, record=trace)
         try:
             return sim.run(max_steps=self.max_steps if max_steps is None else max_steps)
         except MemoryError:

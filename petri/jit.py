@@ -45,7 +45,7 @@ from petri.codegen import (
     token_trie, transitions_by_place,
 )
 from petri.engine import Machine, compile as compile_net
-from petri.errors import RunError
+from petri.errors import BackendError, RunError
 from petri.guards import Binary, Name, Node, Printer, walk
 from petri.model import FlatNet, Net
 
@@ -302,15 +302,17 @@ class JitNet:
         self.machine = net if isinstance(net, Machine) else compile_net(net)
         src = net_source(self.machine)
         if src is None:
-            raise ValueError(f"net {self.machine.net.name!r} is not an acyclic state machine; "
-                             "use petri.batch.BatchMachine")
+            raise BackendError(f"the numba backend runs acyclic state machines with outcome "
+                               f"places only (one token, each place visited once); net "
+                               f"{self.machine.net.name!r} is not one; use petri.batch.BatchMachine")
         self.jit = src
         self.outcomes = src.outcomes
         self.paths = src.paths
         self.module = load_module(HEADER + src.source + _ROWS)
         self.function = self.module.net
 
-    def run(self, values: Any, params: Mapping[str, Any] | None = None):
+    def run(self, values: Any, params: Mapping[str, Any] | None = None, *,
+            errors: dict[int, RunError] | None = None):
         """``(outcome codes, path codes)`` of every row of ``values`` ``(N, inputs)``."""
         import numpy as np
         v = np.ascontiguousarray(values, dtype=np.float64)
@@ -323,17 +325,23 @@ class JitNet:
         path = np.empty(len(v), dtype=np.int32)
         if len(v):
             self.module.run_rows(v, p, outcome, path)
-        self.redo(np.flatnonzero(outcome < 0), v, bound, outcome, path)
+        self.redo(np.flatnonzero(outcome < 0), v, bound, outcome, path, errors)
         return outcome, path
 
-    def redo(self, rows: Sequence[int], values: Any, bound: Any, outcome: Any, path: Any) -> None:
-        """Re-run the sentinel ``rows`` of ``values`` on ``bound.run_vector``."""
+    def redo(self, rows: Sequence[int], values: Any, bound: Any, outcome: Any, path: Any,
+             errors: dict[int, RunError] | None = None) -> None:
+        """Re-run the sentinel ``rows`` of ``values`` on ``bound.run_vector`` (a RunError
+        names its row, or goes into ``errors``)."""
         k_of = {t.path: k for k, t in enumerate(self.machine.net.transitions)}
         index = {f: i for i, f in enumerate(self.paths)}
         for i in rows:
             try:
                 label, fired, _ = bound.run_vector([float(x) for x in values[i]])
             except RunError as exc:
-                raise type(exc)(f"row {int(i)}: {exc}") from None
+                if errors is None:
+                    raise type(exc)(f"row {int(i)}: {exc}") from None
+                errors[int(i)] = exc
+                outcome[i], path[i] = -1, 0
+                continue
             outcome[i] = self.outcomes.index(label)
             path[i] = index[tuple(k_of[f] for f in fired)]

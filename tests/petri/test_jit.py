@@ -33,7 +33,7 @@ def _outcome(fn, *args):
 
 def test_only_acyclic_state_machines_are_compiled():
     assert "decision.yaml" in ACYCLIC and "core_loop.yaml" not in ACYCLIC
-    with pytest.raises(ValueError, match="BatchMachine"):
+    with pytest.raises(petri.BackendError, match="BatchMachine"):
         jit.JitNet(MACHINES["core_loop.yaml"])
 
 
