@@ -1,20 +1,36 @@
-"""Incidence matrix and P-invariants of a flat net (exact rational arithmetic).
+"""Incidence matrix, and the minimal semi-positive P- and T-invariants of a flat net.
 
-A P-invariant is a weighting ``y`` of the places with ``y · C = 0``, ``C`` the incidence
-matrix (places x transitions, ``C[p, t] = out(t, p) - in(t, p)``): the weighted token sum
-``y · M`` is the same in every reachable marking ``M``. Read arcs of data places do not move
-tokens, so data places are not part of the matrix.
+A P-invariant is a weighting ``y >= 0`` of the places with ``y · C = 0``, ``C`` the
+incidence matrix (places x transitions, ``C[p, t] = out(t, p) - in(t, p)``): the weighted
+token sum ``y · M`` is the same in every reachable marking ``M`` (for a mutex,
+``crit1 + crit2 + lock = 1``). A T-invariant is ``x >= 0`` with ``C · x = 0``: firing each
+transition ``x[t]`` times leads back to the same marking. Read arcs of data places and
+inhibitor arcs do not move tokens, so they are not part of the matrix.
+
+The invariants are computed with the Farkas algorithm (Martinez and Silva, 1982) on integer
+rows: the columns of ``C`` are eliminated one at a time, cheapest first, by positive
+combinations of a row with a positive and a row with a negative entry, each scaled down by
+its gcd, and a combination is kept only when its support contains no other row's support
+(so every result is a minimal support invariant). Work is bounded: more than
+:data:`MAX_ROWS` intermediate rows is an :class:`InvariantLimit`, a one-line refusal.
 """
 from __future__ import annotations
 
-from fractions import Fraction
-from math import gcd, lcm
-
+from collections.abc import Mapping, Sequence
 import numpy as np
 
+from petri.errors import PetriError
 from petri.model import FlatNet
 
-__all__ = ["incidence_matrix", "left_null_space", "p_invariants"]
+__all__ = ["incidence_matrix", "farkas", "p_invariants", "t_invariants", "invariant_text",
+           "InvariantLimit", "MAX_ROWS"]
+
+MAX_ROWS = 20_000
+"""Most intermediate rows the Farkas algorithm keeps before it refuses."""
+
+
+class InvariantLimit(PetriError, ValueError):
+    """The invariants would take more than :data:`MAX_ROWS` intermediate rows to compute."""
 
 
 def incidence_matrix(flat: FlatNet) -> tuple[tuple[str, ...], tuple[str, ...], np.ndarray]:
@@ -44,62 +60,95 @@ def incidence_matrix(flat: FlatNet) -> tuple[tuple[str, ...], tuple[str, ...], n
     return places, transitions, matrix
 
 
-def left_null_space(matrix: np.ndarray) -> list[list[int]]:
-    """An integer basis of ``{y : y @ matrix = 0}``, by exact Gauss-Jordan elimination.
+def farkas(matrix: np.ndarray, *, max_rows: int = MAX_ROWS) -> list[dict[int, int]]:
+    """The minimal-support semi-positive solutions ``y >= 0`` of ``y @ matrix = 0``.
 
-    Each basis vector is scaled to coprime integers with a positive first non-zero entry.
+    Each solution is ``{row index: weight}`` with coprime positive integer weights, sorted
+    by support. Rows are numpy ``int64`` while the numbers stay small and Python integers
+    (``object``) beyond, so weights never overflow.
 
     Examples
     --------
-    >>> left_null_space(np.array([[-1], [1]]))
-    [[1, 1]]
-    >>> left_null_space(np.array([[1, 0], [0, 1]]))
+    >>> farkas(np.array([[-1], [1]]))
+    [{0: 1, 1: 1}]
+    >>> farkas(np.array([[1, 0], [0, 1]]))
     []
+    >>> farkas(np.array([[-1, 1], [1, -1], [-2, 2], [0, 0]]))
+    [{0: 1, 1: 1}, {1: 2, 2: 1}, {3: 1}]
     """
     a = np.asarray(matrix)
-    rows, cols = a.shape if a.ndim == 2 else (a.shape[0], 0)
-    # Solve matrix.T @ y = 0: reduce the (cols x rows) system to row echelon form.
-    m = [[Fraction(int(a[r, c])) for r in range(rows)] for c in range(cols)]
-    pivots: list[int] = []
-    lead = 0
-    for col in range(rows):
-        pivot = next((i for i in range(lead, len(m)) if m[i][col] != 0), None)
-        if pivot is None:
-            continue
-        m[lead], m[pivot] = m[pivot], m[lead]
-        head = m[lead][col]
-        m[lead] = [v / head for v in m[lead]]
-        for i in range(len(m)):
-            if i != lead and m[i][col] != 0:
-                factor = m[i][col]
-                m[i] = [v - factor * w for v, w in zip(m[i], m[lead])]
-        pivots.append(col)
-        lead += 1
-        if lead == len(m):
-            break
-    free = [c for c in range(rows) if c not in pivots]
-    basis: list[list[int]] = []
-    for f in free:
-        y = [Fraction(0)] * rows
-        y[f] = Fraction(1)
-        for i, p in enumerate(pivots):
-            y[p] = -m[i][f]
-        basis.append(_integral(y))
-    return basis
+    n = a.shape[0]
+    rest = a.reshape(n, -1).astype(np.int64) if n else np.zeros((0, 0), np.int64)
+    rest = rest[:, np.any(rest != 0, axis=0)]
+    weights = np.eye(n, dtype=np.int64)
+    supports = [1 << i for i in range(n)]
+    while rest.shape[1]:
+        sign = np.sign(rest)
+        pos_n, neg_n = (sign > 0).sum(axis=0), (sign < 0).sum(axis=0)
+        col = int(np.argmin(pos_n * neg_n - pos_n - neg_n))
+        pos, neg = np.flatnonzero(sign[:, col] > 0), np.flatnonzero(sign[:, col] < 0)
+        keep = np.flatnonzero(sign[:, col] == 0)
+        if len(pos) * len(neg) > max_rows * 50:
+            raise InvariantLimit(_limit_message(max_rows))
+        pairs = []
+        for i in pos:
+            for j in neg:
+                support = supports[i] | supports[j]
+                if any((s & ~support) == 0 for k, s in enumerate(supports) if k != i and k != j):
+                    continue  # contains another row's support: not minimal
+                pairs.append((i, j, support))
+        if pairs:
+            i_s = np.array([p[0] for p in pairs])
+            j_s = np.array([p[1] for p in pairs])
+            fi = -rest[j_s, col][:, None]
+            fj = rest[i_s, col][:, None]
+            new_rest = fi * rest[i_s] + fj * rest[j_s]
+            new_w = fi * weights[i_s] + fj * weights[j_s]
+            g = np.gcd.reduce(np.concatenate([new_rest, new_w], axis=1), axis=1)[:, None]
+            g[g == 0] = 1
+            new_rest, new_w = new_rest // g, new_w // g
+            rest = np.concatenate([rest[keep], new_rest])
+            weights = np.concatenate([weights[keep], new_w])
+            supports = [supports[k] for k in keep] + [p[2] for p in pairs]
+        else:
+            rest, weights = rest[keep], weights[keep]
+            supports = [supports[k] for k in keep]
+        order = _minimal(supports, len(keep))
+        rest, weights = rest[order], weights[order]
+        supports = [supports[k] for k in order]
+        rest = np.delete(rest, col, axis=1)
+        if len(supports) > max_rows:
+            raise InvariantLimit(_limit_message(max_rows))
+        if weights.dtype != object and weights.size and (
+                np.abs(weights).max() > 1 << 30 or (rest.size and np.abs(rest).max() > 1 << 30)):
+            rest, weights = rest.astype(object), weights.astype(object)
+    out = [{int(i): int(weights[r, i]) for i in np.flatnonzero(weights[r])}
+           for r in range(len(supports))]
+    return sorted(out, key=sorted)
 
 
-def _integral(vector: list[Fraction]) -> list[int]:
-    """Scale a rational vector to coprime integers, first non-zero entry positive."""
-    scale = lcm(*(v.denominator for v in vector)) if vector else 1
-    ints = [int(v * scale) for v in vector]
-    divisor = gcd(*ints) or 1
-    ints = [v // divisor for v in ints]
-    first = next((v for v in ints if v), 1)
-    return [-v for v in ints] if first < 0 else ints
+def _minimal(supports: list[int], old: int) -> list[int]:
+    """Indices of the supports that contain no other (one of each equal support), in order.
+
+    The first ``old`` supports are already minimal among themselves; only pairs with one of
+    the others are compared (the work stays linear in the rows per new row).
+    """
+    fresh: list[int] = []
+    for k in sorted(range(old, len(supports)), key=lambda k: (supports[k].bit_count(), k)):
+        s = supports[k]
+        if not any((supports[j] & ~s) == 0 for j in fresh):
+            fresh.append(k)
+    kept = [k for k in range(old) if not any((supports[j] & ~supports[k]) == 0 for j in fresh)]
+    return kept + sorted(fresh)
 
 
-def p_invariants(flat: FlatNet) -> list[dict[str, int]]:
-    """A basis of the P-invariants of ``flat``, each as ``{place: weight}`` (zeros dropped).
+def _limit_message(max_rows: int) -> str:
+    return (f"invariants: more than {max_rows} intermediate rows in the Farkas algorithm; "
+            "the net has too many minimal invariants to list (raise max_rows to try harder)")
+
+
+def p_invariants(flat: FlatNet, *, max_rows: int = MAX_ROWS) -> list[dict[str, int]]:
+    """The minimal semi-positive P-invariants of ``flat``, each ``{place: weight}``.
 
     Examples
     --------
@@ -110,7 +159,39 @@ def p_invariants(flat: FlatNet) -> list[dict[str, int]]:
     [{'a': 1, 'b': 1}]
     """
     places, _, matrix = incidence_matrix(flat)
-    return [
-        {p: w for p, w in zip(places, vector) if w}
-        for vector in left_null_space(matrix)
-    ]
+    return [{places[i]: w for i, w in y.items()} for y in farkas(matrix, max_rows=max_rows)]
+
+
+def t_invariants(flat: FlatNet, *, max_rows: int = MAX_ROWS) -> list[dict[str, int]]:
+    """The minimal semi-positive T-invariants of ``flat``, each ``{transition path: count}``.
+
+    Examples
+    --------
+    >>> from petri.model import FlatNet, FlatTransition, Place
+    >>> flat = FlatNet("n", {"a": Place("a", 1), "b": Place("b")},
+    ...                (FlatTransition("n/go", {"a": 1}, {"b": 1}, None),
+    ...                 FlatTransition("n/back", {"b": 1}, {"a": 1}, None)), {}, {})
+    >>> t_invariants(flat)
+    [{'n/go': 1, 'n/back': 1}]
+    """
+    _, transitions, matrix = incidence_matrix(flat)
+    return [{transitions[i]: w for i, w in y.items()} for y in farkas(matrix.T, max_rows=max_rows)]
+
+
+def invariant_text(invariant: Mapping[str, int], marking: Mapping[str, int] | None = None,
+                   names: Sequence[str] | None = None) -> str:
+    """A P-invariant as an equation with the token count it keeps: ``crit1 + crit2 + lock = 1``.
+
+    ``marking`` (place -> tokens, default none) gives the right-hand side; without it the
+    sum is shown alone.
+
+    >>> invariant_text({"crit1": 1, "crit2": 1, "lock": 1}, {"lock": 1})
+    'crit1 + crit2 + lock = 1'
+    >>> invariant_text({"a": 2, "b": 1})
+    '2*a + b'
+    """
+    terms = " + ".join(p if w == 1 else f"{w}*{p}" for p, w in invariant.items())
+    if marking is None:
+        return terms
+    total = sum(w * int(marking.get(p, 0)) for p, w in invariant.items())
+    return f"{terms} = {total}"

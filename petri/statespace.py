@@ -1,0 +1,544 @@
+"""The state space of a net for given inputs: reachability graph, coverability, properties.
+
+For fixed input values and params every guard is a constant, so the net is a plain P/T net
+with priorities: in a marking, the token-enabled transitions whose guard holds and whose
+priority number is the lowest among them fire, each giving one edge (every choice is
+explored, whatever the net's ``choice:`` says). :func:`statespace` explores that graph
+breadth first with the compiled kernel of :mod:`petri.statespace_jit` (packed markings, an
+open-addressing hash table, the BFS order as the queue) and, where boundedness is not known
+from the P-invariants, Karp-Miller acceleration (ω markings) so that an unbounded net ends
+with its unbounded places named instead of running forever.
+
+Reported (:class:`StateSpace`): states, edges (one per state and fired transition; a firing
+back to the same marking counts), deadlocks, dead transitions, per-place bounds, safeness,
+reversibility, and the graph itself as networkx, DOT, JSON or GraphML.
+
+Examples
+--------
+>>> from petri.loader import load
+>>> net = load('''
+... net: mutex
+... places: {idle1: {tokens: 1}, idle2: {tokens: 1}, crit1: {}, crit2: {}, lock: {tokens: 1}}
+... transitions:
+...   - {id: enter1, in: [idle1, lock], out: [crit1]}
+...   - {id: leave1, in: [crit1], out: [idle1, lock]}
+...   - {id: enter2, in: [idle2, lock], out: [crit2]}
+...   - {id: leave2, in: [crit2], out: [idle2, lock]}
+... ''')
+>>> space = statespace(net)
+>>> space.states, space.edges, space.deadlocks, space.safe, space.reversible
+(3, 4, 0, True, True)
+>>> space.bounds["mutex/crit1"]
+1
+"""
+from __future__ import annotations
+
+import json
+import os
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from petri._common import as_flat
+from petri.errors import InputError, PetriError
+from petri.model import FlatNet, Marking, Net
+
+__all__ = ["StateSpace", "StateSpaceError", "DEFAULT_MAX_STATES", "statespace", "tables",
+           "Tables", "guard_mask", "MAYBE"]
+
+DEFAULT_MAX_STATES = 10_000_000
+"""Default bound on the states one exploration stores."""
+
+MAYBE = 2
+"""A guard mask entry meaning "may be true or false" (the control skeleton of ``check``)."""
+
+_DEFAULT_BITS = 8
+_MAX_BITS = 62
+
+
+class StateSpaceError(PetriError, ValueError):
+    """A state space that cannot be computed (a net the explorer cannot represent)."""
+
+
+# --------------------------------------------------------------------------- the net as tables
+
+
+def inhibitors(transition: Any) -> Mapping[str, int]:
+    """The inhibitor arcs of a flat transition: place -> threshold (enabled while fewer).
+
+    The model's ``inhibit`` field where it has one (SPEC section 9), else none.
+    """
+    return dict(getattr(transition, "inhibit", None) or {})
+
+
+def capacity(place: Any) -> int | None:
+    """The capacity of a place (``None``: unlimited)."""
+    value = getattr(place, "capacity", None)
+    return None if value is None else int(value)
+
+
+@dataclass(frozen=True)
+class Tables:
+    """A flat net as the explorer's index tables (CSR arcs, priorities, capacities)."""
+
+    places: tuple[str, ...]
+    transitions: tuple[str, ...]
+    initial: np.ndarray
+    in_ptr: np.ndarray
+    in_place: np.ndarray
+    in_w: np.ndarray
+    out_ptr: np.ndarray
+    out_place: np.ndarray
+    out_w: np.ndarray
+    inh_ptr: np.ndarray
+    inh_place: np.ndarray
+    inh_n: np.ndarray
+    cap: np.ndarray
+    prio: np.ndarray
+    order: np.ndarray
+
+    def rule(self) -> np.ndarray:
+        """The firing rule's tables as one ``int64`` array (what
+        :func:`petri.statespace_jit.enabled` and ``fire`` read; one array keeps their calls
+        cheap): ``[T, P, arcs offset, capacities offset]``, then per transition the starts
+        of its input, inhibitor and output arcs and their end, then ``(place, weight)``
+        pairs, then one capacity per place (negative: none)."""
+        n_t, n_p = len(self.transitions), len(self.places)
+        segments, arcs = [], []
+        for k in range(n_t):
+            segments.append(len(arcs))
+            arcs += zip(self.in_place[self.in_ptr[k]:self.in_ptr[k + 1]],
+                        self.in_w[self.in_ptr[k]:self.in_ptr[k + 1]])
+            segments.append(len(arcs))
+            arcs += zip(self.inh_place[self.inh_ptr[k]:self.inh_ptr[k + 1]],
+                        self.inh_n[self.inh_ptr[k]:self.inh_ptr[k + 1]])
+            segments.append(len(arcs))
+            arcs += zip(self.out_place[self.out_ptr[k]:self.out_ptr[k + 1]],
+                        self.out_w[self.out_ptr[k]:self.out_ptr[k + 1]])
+            segments.append(len(arcs))
+        arcs_at = 4 + 4 * n_t
+        caps_at = arcs_at + 2 * len(arcs)
+        flat_arcs = [int(v) for pair in arcs for v in pair]
+        return np.array([n_t, n_p, arcs_at, caps_at, *segments, *flat_arcs, *self.cap.tolist()],
+                        np.int64)
+
+
+def _csr(rows: Sequence[Mapping[str, int]], index: Mapping[str, int]):
+    ptr = np.zeros(len(rows) + 1, np.int64)
+    places: list[int] = []
+    weights: list[int] = []
+    for k, row in enumerate(rows):
+        for p, w in row.items():
+            places.append(index[p])
+            weights.append(int(w))
+        ptr[k + 1] = len(places)
+    return ptr, np.array(places, np.int64), np.array(weights, np.int64)
+
+
+def tables(flat: FlatNet) -> Tables:
+    """The index tables of ``flat`` (places and transitions in file order).
+
+    >>> from petri.model import FlatNet, FlatTransition, Place
+    >>> t = tables(FlatNet("n", {"a": Place("a", 1), "b": Place("b")},
+    ...                    (FlatTransition("n/t", {"a": 1}, {"b": 2}, None),), {}, {}))
+    >>> t.places, t.initial.tolist(), t.out_w.tolist()
+    (('a', 'b'), [1, 0], [2])
+    """
+    places = tuple(flat.places)
+    index = {p: i for i, p in enumerate(places)}
+    ts = flat.transitions
+    in_ptr, in_place, in_w = _csr([t.inputs for t in ts], index)
+    out_ptr, out_place, out_w = _csr([t.outputs for t in ts], index)
+    inh_ptr, inh_place, inh_n = _csr([inhibitors(t) for t in ts], index)
+    cap = np.array([-1 if capacity(flat.places[p]) is None else capacity(flat.places[p])
+                    for p in places], np.int64)
+    prio = np.array([t.priority for t in ts], np.int64)
+    order = np.array(sorted(range(len(ts)), key=lambda k: (ts[k].priority, k)), np.int64)
+    initial = np.array([flat.places[p].tokens for p in places], np.int64)
+    return Tables(places, tuple(t.path for t in ts), initial, in_ptr, in_place, in_w,
+                  out_ptr, out_place, out_w, inh_ptr, inh_place, inh_n, cap, prio, order)
+
+
+def guard_mask(net_or_flat: Net | FlatNet, values: Mapping[str, Any] | None = None,
+               params: Mapping[str, Any] | None = None, *, binder: Any = None) -> np.ndarray:
+    """Each transition's guard for these inputs (1 true, 0 false), evaluated by the engine.
+
+    Guards read only data places and params, which no firing changes, so for given inputs
+    a guard is a constant; the explorer gets this mask instead of any guard code. An input
+    the net reads and ``values`` leaves out counts 0. A guard that fails (division by zero)
+    is an :class:`~petri.errors.RunError`, as in a run.
+    """
+    from petri.engine import compile as compile_machine
+
+    machine = compile_machine(as_flat(net_or_flat), binder=binder)
+    given = dict(values or {})
+    unknown = [k for k in given if k not in machine.inputs]
+    if unknown:
+        raise InputError(f"unknown input {unknown[0]!r} for net {machine.net.name!r}; "
+                         f"expected one of: {', '.join(machine.inputs) or 'none (it reads no input)'}")
+    env = machine._env({k: given.get(k, 0.0) for k in machine.inputs}, params)
+    return np.array([1 if machine._guard(t, env) else 0 for t in machine._transitions], np.int8)
+
+
+# --------------------------------------------------------------------------- packing
+
+
+def _structural_bounds(flat: FlatNet, places: Sequence[str]) -> dict[str, int]:
+    """Bounds that the P-invariants prove: ``y·M0 / y_p`` for a place in an invariant's support."""
+    from petri.invariants import InvariantLimit, p_invariants
+
+    try:
+        invariants = p_invariants(flat)
+    except InvariantLimit:
+        return {}
+    m0 = {p: flat.places[p].tokens for p in places}
+    out: dict[str, int] = {}
+    for y in invariants:
+        total = sum(w * m0[p] for p, w in y.items())
+        for p, w in y.items():
+            out[p] = min(out.get(p, total // w), total // w)
+    return out
+
+
+def _layout(bits: Sequence[int]) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+    """Fields of ``bits[p]`` bits packed into 64-bit words (no field straddles two)."""
+    word = np.zeros(len(bits), np.int64)
+    shift = np.zeros(len(bits), np.int64)
+    w, used = 0, 0
+    for p, b in enumerate(bits):
+        if used + b > 64:
+            w, used = w + 1, 0
+        word[p], shift[p] = w, used
+        used += b
+    fmask = np.array([(1 << b) - 1 for b in bits], np.uint64)
+    return word, shift, fmask, w + 1
+
+
+# --------------------------------------------------------------------------- the result
+
+
+@dataclass
+class StateSpace:
+    """The explored state space of a net for given inputs (see :func:`statespace`).
+
+    Counts are exact when ``complete``; otherwise (``max_states`` cut the search) they are
+    lower bounds. For an unbounded net ``bounded`` is false, ``unbounded_places`` names the
+    places that grow without bound (ω in the coverability graph), and ``states``/``edges``
+    are ``None``. Place and transition names are paths as in traces (``net/place``).
+    """
+
+    net: str
+    places: tuple[str, ...]
+    transitions: tuple[str, ...]
+    states: int | None
+    edges: int | None
+    deadlocks: int
+    dead_transitions: tuple[str, ...]
+    bounded: bool | None
+    unbounded_places: tuple[str, ...]
+    bounds: dict[str, int | None]
+    safe: bool | None
+    reversible: bool | None
+    complete: bool
+    explorer: str = "compiled"
+    _packed: Any = field(default=None, repr=False)
+    _row: Any = field(default=None, repr=False)
+    _dst: Any = field(default=None, repr=False)
+    _via: Any = field(default=None, repr=False)
+
+    def to_json(self) -> dict[str, Any]:
+        """The keys of SPEC section 9 (``unbounded_places`` only for an unbounded net)."""
+        out: dict[str, Any] = {
+            "states": self.states, "edges": self.edges, "deadlocks": self.deadlocks,
+            "dead_transitions": list(self.dead_transitions), "bounded": self.bounded,
+            "bounds": self.bounds, "safe": self.safe, "reversible": self.reversible,
+            "complete": self.complete,
+        }
+        if self.bounded is False:
+            out["unbounded_places"] = list(self.unbounded_places)
+        return out
+
+    def lines(self) -> list[str]:
+        """A short human-readable summary."""
+        lower = "" if self.complete else " (at least: --max-states cut the search)"
+        if self.bounded is False:
+            head = f"{self.net}: unbounded: {', '.join(self.unbounded_places)} grow without bound"
+        else:
+            head = f"{self.net}: {self.states:,} states, {self.edges:,} edges{lower}"
+        out = [head, f"deadlocks: {self.deadlocks:,}",
+               "dead transitions: " + (", ".join(self.dead_transitions) or "none")]
+        if self.bounded is not False:
+            out.append(f"bounded: {_word(self.bounded)}, safe: {_word(self.safe)}, "
+                       f"reversible: {_word(self.reversible)}")
+        out.append("bounds: " + ", ".join(f"{p} {'ω' if b is None else b}"
+                                           for p, b in self.bounds.items()))
+        return out
+
+    # -- the graph -----------------------------------------------------------
+
+    def markings(self) -> np.ndarray:
+        """Every state's marking, one row per state in BFS order (columns: :attr:`places`);
+        ω is ``-1``. Raises :class:`StateSpaceError` when the graph was not kept."""
+        if self._packed is None:
+            raise StateSpaceError("the graph was not kept: call statespace(..., keep_graph=True)")
+        words, word, shift, fmask = self._packed
+        fields = (words[:, word] >> shift.astype(np.uint64)) & fmask
+        out = fields.astype(np.int64)
+        out[fields == fmask] = -1
+        return out
+
+    def edge_list(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(source, target, transition index)`` arrays, one entry per edge."""
+        if self._row is None:
+            raise StateSpaceError("the graph was not kept: call statespace(..., keep_graph=True)")
+        src = np.repeat(np.arange(len(self._row) - 1), np.diff(self._row))
+        n = len(src)
+        return src, self._dst[:n], self._via[:n]
+
+    def marking(self, state: int) -> dict[str, int | float]:
+        """The marking of ``state`` as ``{place path: tokens}`` (non-zero only; ω as inf)."""
+        row = self.markings()[state]
+        return {p: (float("inf") if v < 0 else int(v)) for p, v in zip(self.places, row) if v}
+
+    def graph(self):
+        """The reachability graph as a networkx ``MultiDiGraph``: nodes are state numbers
+        (0 the initial marking) with a ``marking`` attribute, edges carry ``transition``."""
+        import networkx as nx
+
+        g = nx.MultiDiGraph(name=self.net)
+        marks = self.markings()
+        for s, row in enumerate(marks):
+            g.add_node(s, marking=_label(self.places, row))
+        src, dst, via = self.edge_list()
+        g.add_edges_from((int(a), int(b), {"transition": self.transitions[int(t)]})
+                         for a, b, t in zip(src, dst, via))
+        return g
+
+    def to_dot(self) -> str:
+        """The graph in Graphviz DOT (nodes labelled with their non-zero markings)."""
+        lines = [f"digraph {json.dumps(self.net)} {{", "  node [shape=box, fontsize=10];"]
+        for s, row in enumerate(self.markings()):
+            style = ", style=bold" if s == 0 else ""
+            lines.append(f"  s{s} [label={json.dumps(_label(self.places, row) or '(empty)')}{style}];")
+        src, dst, via = self.edge_list()
+        for a, b, t in zip(src, dst, via):
+            lines.append(f"  s{a} -> s{b} [label={json.dumps(self.transitions[int(t)])}];")
+        lines.append("}")
+        return "\n".join(lines) + "\n"
+
+    def graph_json(self) -> dict[str, Any]:
+        """The graph as JSON data: ``states`` (markings), ``edges`` (source, target, transition)."""
+        marks = self.markings()
+        src, dst, via = self.edge_list()
+        return {
+            **self.to_json(),
+            "places": list(self.places),
+            "markings": [{p: (None if v < 0 else int(v)) for p, v in zip(self.places, row) if v}
+                         for row in marks],
+            "graph_edges": [[int(a), int(b), self.transitions[int(t)]]
+                            for a, b, t in zip(src, dst, via)],
+        }
+
+    def write_graph(self, path: str | os.PathLike[str]) -> str:
+        """The graph's text in the format named by ``path``'s suffix (``.dot``, ``.json``,
+        ``.graphml``)."""
+        suffix = os.path.splitext(str(path))[1].lower()
+        if suffix in (".dot", ".gv"):
+            return self.to_dot()
+        if suffix == ".json":
+            return json.dumps(self.graph_json()) + "\n"
+        if suffix == ".graphml":
+            import io
+
+            import networkx as nx
+
+            buffer = io.BytesIO()
+            nx.write_graphml(self.graph(), buffer)
+            return buffer.getvalue().decode("utf-8")
+        raise StateSpaceError(f"graph file {path}: unknown format {suffix or '(no suffix)'!r}; "
+                              "expected .dot, .json or .graphml")
+
+
+def _word(value: bool | None) -> str:
+    return "unknown" if value is None else ("yes" if value else "no")
+
+
+def _label(places: Sequence[str], row: Sequence[int]) -> str:
+    return " ".join(f"{p.rsplit('/', 1)[-1]}={'ω' if v < 0 else int(v)}"
+                    if v != 1 else p.rsplit('/', 1)[-1] for p, v in zip(places, row) if v)
+
+
+# --------------------------------------------------------------------------- exploring
+
+
+def statespace(
+    net_or_flat: Net | FlatNet,
+    values: Mapping[str, Any] | None = None,
+    params: Mapping[str, Any] | None = None,
+    *,
+    max_states: int = DEFAULT_MAX_STATES,
+    keep_graph: bool = False,
+    binder: Any = None,
+    mask: Sequence[int] | None = None,
+    compiled: bool = True,
+) -> StateSpace:
+    """Explore the reachability (or, for an unbounded net, coverability) graph of a net.
+
+    Parameters
+    ----------
+    net_or_flat
+        The net (hierarchical or flat).
+    values, params
+        Input values by key (absent inputs count 0) and param overrides; together they fix
+        every guard (:func:`guard_mask`).
+    max_states
+        Stop after this many states (``complete`` is then false and counts are lower bounds).
+    keep_graph
+        Keep the markings and edges for :meth:`StateSpace.graph` and the exports.
+    mask
+        Instead of inputs: one entry per transition, 1 (guard true), 0 (false) or
+        :data:`MAYBE` (may fire, but never pre-empts a higher priority number).
+    compiled
+        Use the numba kernel (default); ``False`` runs the same kernel as plain Python.
+    """
+    flat = as_flat(net_or_flat)
+    if not isinstance(max_states, int) or isinstance(max_states, bool) or max_states < 1:
+        raise StateSpaceError(f"max_states must be a whole number >= 1, got {max_states!r}")
+    t = tables(flat)
+    guard = (np.asarray(mask, np.int8) if mask is not None
+             else guard_mask(flat, values, params, binder=binder))
+    if guard.shape != (len(t.transitions),):
+        raise StateSpaceError(f"mask: expected {len(t.transitions)} entries, got {guard.shape}")
+    kernel = None
+    if compiled:
+        try:
+            from petri import statespace_jit as kernel
+        except ImportError:  # pragma: no cover - numba missing: the same kernel as Python
+            compiled = False
+    if not compiled:
+        from petri.statespace_jit import plain
+
+        kernel = plain()
+
+    known = _structural_bounds(flat, t.places)
+    bits = []
+    for i, p in enumerate(t.places):
+        bound = known.get(p)
+        if t.cap[i] >= 0:
+            bound = int(t.cap[i]) if bound is None else min(bound, int(t.cap[i]))
+        need = _DEFAULT_BITS if bound is None else max(1, (bound + 1).bit_length())
+        bits.append(max(need, (int(t.initial[i]) + 1).bit_length()))
+    accelerate = any(p not in known and t.cap[i] < 0 for i, p in enumerate(t.places))
+    grow_ok, consumer_prio = _growth_tables(flat, t)
+    rule = t.rule()
+    while True:
+        word, shift, fmask, nwords = _layout(bits)
+        with np.errstate(over="ignore"):  # plain Python: uint64 arithmetic wraps on purpose
+            result = kernel.explore_kernel(
+            t.initial, word, shift, fmask, nwords, rule, t.prio, t.order, guard, grow_ok, consumer_prio, accelerate, max_states, *_packed_delta(t, word, shift, nwords))
+        status, bad, words, row, dst, via, bounds, fired, deadlocks, done = result
+        if status != 2:
+            break
+        if bits[bad] >= _MAX_BITS:
+            raise StateSpaceError(f"place {_path(flat, t.places[bad])!r} holds more than "
+                                  f"2**{_MAX_BITS - 1} tokens: the explorer cannot count them")
+        bits[bad] = min(_MAX_BITS, bits[bad] * 2)
+    return _result(flat, t, kernel, status, words, row, dst, via, bounds, fired, deadlocks,
+                   (word, shift, fmask), keep_graph, compiled)
+
+
+def _packed_delta(t: Tables, word: np.ndarray, shift: np.ndarray, nwords: int):
+    """Each transition's net token change (incidence column) as a CSR list and as words to
+    add to a packed marking (two's complement: a field never borrows, since firing keeps
+    every count within its field)."""
+    rows = []
+    for k in range(len(t.transitions)):
+        change: dict[int, int] = {}
+        for a in range(t.in_ptr[k], t.in_ptr[k + 1]):
+            change[int(t.in_place[a])] = change.get(int(t.in_place[a]), 0) - int(t.in_w[a])
+        for a in range(t.out_ptr[k], t.out_ptr[k + 1]):
+            change[int(t.out_place[a])] = change.get(int(t.out_place[a]), 0) + int(t.out_w[a])
+        rows.append({p: d for p, d in change.items() if d})
+    ptr = np.zeros(len(rows) + 1, np.int64)
+    places, values = [], []
+    dword = np.zeros((len(rows), nwords), np.uint64)
+    for k, row in enumerate(rows):
+        acc = [0] * nwords
+        for p, d in row.items():
+            places.append(p)
+            values.append(d)
+            acc[word[p]] += d << int(shift[p])
+        ptr[k + 1] = len(places)
+        dword[k] = [v % (1 << 64) for v in acc]
+    return ptr, np.array(places, np.int64), np.array(values, np.int64), dword
+
+
+def _growth_tables(flat: FlatNet, t: Tables) -> tuple[np.ndarray, np.ndarray]:
+    """Per place: may it be accelerated to ω (no capacity, no inhibitor arc), and the lowest
+    priority number of a transition consuming from it."""
+    n = len(t.places)
+    grow_ok = t.cap < 0
+    for a in t.inh_place:
+        grow_ok[a] = False
+    consumer = np.full(n, np.iinfo(np.int64).max, np.int64)
+    for k in range(len(t.transitions)):
+        for a in range(t.in_ptr[k], t.in_ptr[k + 1]):
+            p = t.in_place[a]
+            consumer[p] = min(consumer[p], t.prio[k])
+    return grow_ok.astype(np.bool_), consumer
+
+
+def _path(flat: FlatNet, place: str) -> str:
+    return f"{flat.name}/{place}"
+
+
+def _result(flat, t, kernel, status, words, row, dst, via, bounds, fired, deadlocks, layout,
+            keep_graph, compiled) -> StateSpace:
+    from petri.statespace_jit import OMEGA
+
+    complete = status == 0
+    places = tuple(_path(flat, p) for p in t.places)
+    omega = [i for i, b in enumerate(bounds) if b == OMEGA]
+    bounded: bool | None = not omega if (complete or omega) else (
+        True if not _unknown_bounds(flat, t) else None)
+    count = int(len(words))
+    n_edges = int(len(dst))
+    reversible = None
+    if complete and not omega:
+        reversible = bool(kernel.reverse_kernel(row, dst, count))
+    bound_map = {p: (None if b == OMEGA else int(b)) for p, b in zip(places, bounds)}
+    safe = None if bounded is None else (bounded and all(b <= 1 for b in bounds))
+    if complete and not omega:
+        safe = all(int(b) <= 1 for b in bounds)
+    return StateSpace(
+        net=flat.name,
+        places=places,
+        transitions=t.transitions,
+        states=None if omega else count,
+        edges=None if omega else n_edges,
+        deadlocks=int(deadlocks),
+        dead_transitions=tuple(p for p, f in zip(t.transitions, fired) if not f),
+        bounded=bounded,
+        unbounded_places=tuple(places[i] for i in omega),
+        bounds=bound_map,
+        safe=safe if bounded is not False else False,
+        reversible=reversible,
+        complete=complete,
+        explorer="compiled" if compiled else "python",
+        _packed=(words, *layout) if keep_graph else None,
+        _row=row if keep_graph else None,
+        _dst=dst if keep_graph else None,
+        _via=via if keep_graph else None,
+    )
+
+
+def _unknown_bounds(flat: FlatNet, t: Tables) -> bool:
+    known = _structural_bounds(flat, t.places)
+    return any(p not in known and t.cap[i] < 0 for i, p in enumerate(t.places))
+
+
+def initial_marking(flat: FlatNet) -> Marking:
+    """The initial marking of ``flat`` (a convenience for tests and docs)."""
+    return flat.initial_marking

@@ -1,0 +1,361 @@
+"""The compiled explorer behind :mod:`petri.statespace`: breadth-first search over packed markings.
+
+One table-driven kernel serves every net (so numba compiles it once and caches the machine
+code; nothing is generated per net): markings are packed into ``W`` ``uint64`` words (a bit
+field per place, its width chosen by :mod:`petri.statespace`), states are stored in BFS order
+in one growing array (the array *is* the queue), an open-addressing hash table maps a packed
+marking to its state number, and the successors of each state are written as one CSR row
+(``row[s]:row[s+1]`` in ``dst``/``via``), which gives the graph, its counts and reversibility.
+
+The field value ``2**bits - 1`` stands for ω (Karp-Miller: a place that grows without
+bound); unpacked, it is :data:`OMEGA`. With ``accelerate`` set, a new marking that strictly
+covers an ancestor on its BFS-tree path, where that growth provably repeats (the grown places
+have no capacity, no inhibitor arc, and no consumer of a lower priority number than the steps
+that grew them), gets ω on the grown places, as in Murata's coverability tree.
+
+The firing rule (token enabling with inhibitor arcs and capacities, and firing) is
+:func:`enabled` / :func:`fire` below, on the index tables of :func:`petri.statespace.tables`;
+guards are constant for given inputs and arrive as a mask. The module is one source run two
+ways: imported normally its functions are numba-compiled (``cache=True``); loaded by
+:func:`plain` they stay Python (the fallback, and the reference the tests compare against).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["OMEGA", "STATUS", "enabled", "fire", "explore_kernel", "reverse_kernel", "plain"]
+
+PLAIN = globals().get("PLAIN", False)
+"""True in the copy :func:`plain` loads: no numba."""
+
+if PLAIN:
+    def _jit(f):
+        return f
+else:
+    from numba import njit as _njit
+
+    _jit = _njit(cache=True, nogil=True)
+
+OMEGA = np.int64(1) << np.int64(62)
+"""The unpacked token count that stands for ω (more than any place can hold)."""
+
+STATUS = {0: "complete", 1: "max-states", 2: "overflow"}
+"""What ``explore_kernel``'s status code means."""
+
+_EMPTY = -1
+_NO_PRIORITY = np.int64(1) << np.int64(62)
+_HEADER = 4
+"""Entries before the per-transition arc segments in a rule array."""
+
+
+@_jit
+def enabled(m, k, rule):
+    """Whether transition ``k`` may fire at ``m`` by tokens (guards aside): every input
+    place holds its arc weight, every inhibitor place fewer than its threshold, and no
+    output place would exceed its capacity (a negative capacity: none). ``rule`` is the
+    net's :func:`petri.statespace.rule_array`."""
+    base = _HEADER + 4 * k
+    arcs = rule[2]
+    caps = rule[3]
+    s0, s1, s2, s3 = rule[base], rule[base + 1], rule[base + 2], rule[base + 3]
+    for a in range(s0, s1):
+        if m[rule[arcs + 2 * a]] < rule[arcs + 2 * a + 1]:
+            return False
+    for a in range(s1, s2):
+        if m[rule[arcs + 2 * a]] >= rule[arcs + 2 * a + 1]:
+            return False
+    for a in range(s2, s3):
+        p = rule[arcs + 2 * a]
+        if rule[caps + p] >= 0:
+            after = m[p] + rule[arcs + 2 * a + 1]
+            for b in range(s0, s1):
+                if rule[arcs + 2 * b] == p:
+                    after -= rule[arcs + 2 * b + 1]
+            if after > rule[caps + p]:
+                return False
+    return True
+
+
+@_jit
+def fire(m, k, rule):
+    """Fire transition ``k`` on ``m`` in place: take the input weights, add the output
+    weights (a place at ω stays ω)."""
+    base = _HEADER + 4 * k
+    arcs = rule[2]
+    for a in range(rule[base], rule[base + 1]):
+        p = rule[arcs + 2 * a]
+        if m[p] != OMEGA:
+            m[p] -= rule[arcs + 2 * a + 1]
+    for a in range(rule[base + 2], rule[base + 3]):
+        p = rule[arcs + 2 * a]
+        if m[p] != OMEGA:
+            m[p] += rule[arcs + 2 * a + 1]
+
+
+@_jit
+def mix(words):
+    h = np.uint64(0x9E3779B97F4A7C15)
+    for x in words:
+        z = h ^ x
+        z = (z ^ (z >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
+        z = (z ^ (z >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
+        h = z ^ (z >> np.uint64(31))
+    return h
+
+@_jit
+def unpack(words, word, shift, fmask, m):
+    for p in range(m.shape[0]):
+        v = np.int64((words[word[p]] >> np.uint64(shift[p])) & fmask[p])
+        m[p] = OMEGA if v == np.int64(fmask[p]) else v
+
+@_jit
+def pack(m, word, shift, fmask, out):
+    """Pack ``m`` into ``out``; returns the first place too big for its field, else -1."""
+    out[:] = 0
+    for p in range(m.shape[0]):
+        v = m[p]
+        if v == OMEGA:
+            f = fmask[p]
+        else:
+            if v >= np.int64(fmask[p]):
+                return p
+            f = np.uint64(v)
+        out[word[p]] |= f << np.uint64(shift[p])
+    return -1
+
+@_jit
+def find(table, key, h):
+    """The slot of ``key`` in ``table``: the row holding it (column 0: its state + 1, then
+    the key's words), or the empty row (column 0 is 0) where it belongs."""
+    n = table.shape[0] - 1
+    i = np.int64(h & np.uint64(n))
+    w = key.shape[0]
+    while True:
+        if table[i, 0] == 0:
+            return i
+        same = True
+        for j in range(w):
+            if table[i, j + 1] != key[j]:
+                same = False
+                break
+        if same:
+            return i
+        i = (i + 1) & n
+
+
+@_jit
+def rehash(states, count, size):
+    """A table of ``size`` rows (a power of two) holding the first ``count`` states."""
+    table = np.zeros((size, states.shape[1] + 1), np.uint64)
+    for s in range(count):
+        i = find(table, states[s], mix(states[s]))
+        table[i, 0] = np.uint64(s + 1)
+        table[i, 1:] = states[s]
+    return table
+
+
+@_jit
+def explore_kernel(m0, word, shift, fmask, nwords, rule, prio, order, guard_ok,
+                   grow_ok, consumer_prio, accelerate, max_states, d_ptr, d_place, d_val, dword):
+    n_places = m0.shape[0]
+    n_trans = prio.shape[0]
+    size = 1024
+    states = np.zeros((size, nwords), np.uint64)
+    parent = np.full(size, -1, np.int64)
+    parent_t = np.full(size, -1, np.int64)
+    table = np.zeros((2 * size, nwords + 1), np.uint64)
+    row = np.zeros(size + 1, np.int64)
+    edge_size = 4096
+    dst = np.zeros(edge_size, np.int64)
+    via = np.zeros(edge_size, np.int32)
+    bounds = np.zeros(n_places, np.int64)
+    fired = np.zeros(n_trans, np.bool_)
+    m = np.zeros(n_places, np.int64)
+    m2 = np.zeros(n_places, np.int64)
+    anc = np.zeros(n_places, np.int64)
+    key = np.zeros(nwords, np.uint64)
+    chosen = np.zeros(n_trans, np.int64)
+    deadlocks = 0
+    n_edges = 0
+    status = 0
+    bad_place = -1
+
+    over = pack(m0, word, shift, fmask, key)
+    if over >= 0:
+        return (2, over, states[:0], row[:1], dst[:0], via[:0], bounds, fired, 0, 0)
+    states[0] = key
+    slot = find(table, key, mix(key))
+    table[slot, 0] = 1
+    table[slot, 1:] = key
+    for p in range(n_places):
+        bounds[p] = m0[p]
+    count = 1
+    head = 0
+    while head < count:
+        unpack(states[head], word, shift, fmask, m)
+        fast = not accelerate
+        if fast:
+            for p in range(n_places):
+                if m[p] == OMEGA:
+                    fast = False
+                    break
+        n_chosen = 0
+        best = _NO_PRIORITY
+        for j in range(n_trans):
+            k = order[j]
+            if prio[k] > best:
+                break
+            g = guard_ok[k]
+            if g != 0 and enabled(m, k, rule):
+                chosen[n_chosen] = k
+                n_chosen += 1
+                if g == 1:  # certainly fires: nothing of a higher number can
+                    best = prio[k]
+        if n_chosen == 0:
+            deadlocks += 1
+        for c in range(n_chosen):
+            k = chosen[c]
+            over = -1
+            if fast:  # no ω here, no acceleration: add the packed delta of k
+                for a in range(d_ptr[k], d_ptr[k + 1]):
+                    p = d_place[a]
+                    if d_val[a] > 0 and m[p] + d_val[a] >= np.int64(fmask[p]):
+                        over = p
+                for w in range(nwords):
+                    key[w] = states[head, w] + dword[k, w]
+            else:
+                m2[:] = m
+                fire(m2, k, rule)
+                if accelerate:
+                    a = head
+                    step_prio = prio[k]
+                    while a >= 0:
+                        unpack(states[a], word, shift, fmask, anc)
+                        covers = True
+                        strict = False
+                        for p in range(n_places):
+                            if m2[p] < anc[p]:
+                                covers = False
+                                break
+                            if m2[p] > anc[p]:
+                                strict = True
+                        if covers and strict:
+                            sound = True
+                            for p in range(n_places):
+                                if m2[p] > anc[p] and m2[p] != OMEGA and (
+                                        not grow_ok[p] or consumer_prio[p] < step_prio):
+                                    sound = False
+                                    break
+                            if sound:
+                                for p in range(n_places):
+                                    if m2[p] > anc[p]:
+                                        m2[p] = OMEGA
+                        if parent_t[a] >= 0 and prio[parent_t[a]] > step_prio:
+                            step_prio = prio[parent_t[a]]
+                        a = parent[a]
+                over = pack(m2, word, shift, fmask, key)
+            if over >= 0:
+                status = 2
+                bad_place = over
+                break
+            h = mix(key)
+            slot = find(table, key, h)
+            target = np.int64(table[slot, 0]) - 1
+            if target == _EMPTY:
+                if count >= max_states:
+                    status = 1
+                    break
+                if count == size:
+                    size *= 2
+                    grown = np.zeros((size, nwords), np.uint64)
+                    grown[:count] = states[:count]
+                    states = grown
+                    g1 = np.full(size, -1, np.int64)
+                    g1[:count] = parent[:count]
+                    parent = g1
+                    g2 = np.full(size, -1, np.int64)
+                    g2[:count] = parent_t[:count]
+                    parent_t = g2
+                    g3 = np.zeros(size + 1, np.int64)
+                    g3[:count + 1] = row[:count + 1]
+                    row = g3
+                target = count
+                states[count] = key
+                parent[count] = head
+                parent_t[count] = k
+                if fast:
+                    for a in range(d_ptr[k], d_ptr[k + 1]):
+                        p = d_place[a]
+                        if m[p] + d_val[a] > bounds[p]:
+                            bounds[p] = m[p] + d_val[a]
+                else:
+                    for p in range(n_places):
+                        if m2[p] > bounds[p]:
+                            bounds[p] = m2[p]
+                count += 1
+                if 2 * count > table.shape[0]:
+                    table = rehash(states, count, 2 * table.shape[0])
+                else:
+                    table[slot, 0] = np.uint64(target + 1)
+                    table[slot, 1:] = key
+            if n_edges == edge_size:
+                edge_size *= 2
+                d2 = np.zeros(edge_size, np.int64)
+                d2[:n_edges] = dst[:n_edges]
+                dst = d2
+                v2 = np.zeros(edge_size, np.int32)
+                v2[:n_edges] = via[:n_edges]
+                via = v2
+            dst[n_edges] = target
+            via[n_edges] = k
+            n_edges += 1
+            fired[k] = True
+        if status != 0:
+            break
+        head += 1
+        row[head] = n_edges
+    return (status, bad_place, states[:count], row[:head + 1], dst[:n_edges],
+            via[:n_edges], bounds, fired, deadlocks, head)
+
+@_jit
+def reverse_kernel(row, dst, count):
+    """Whether state 0 is reachable from every state (the reverse graph from 0 reaches all)."""
+    indeg = np.zeros(count + 1, np.int64)
+    for e in range(dst.shape[0]):
+        indeg[dst[e] + 1] += 1
+    for s in range(count):
+        indeg[s + 1] += indeg[s]
+    src = np.zeros(dst.shape[0], np.int64)
+    fill = indeg[:count].copy()
+    for s in range(count):
+        for e in range(row[s], row[s + 1]):
+            d = dst[e]
+            src[fill[d]] = s
+            fill[d] += 1
+    seen = np.zeros(count, np.bool_)
+    queue = np.zeros(count, np.int64)
+    seen[0] = True
+    n = 1
+    h = 0
+    while h < n:
+        s = queue[h]
+        h += 1
+        for e in range(indeg[s], indeg[s + 1]):
+            u = src[e]
+            if not seen[u]:
+                seen[u] = True
+                queue[n] = u
+                n += 1
+    return n == count
+
+
+
+def plain():
+    """This module loaded a second time without numba: the same functions as plain Python."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("petri._statespace_plain", __file__)
+    module = importlib.util.module_from_spec(spec)
+    module.PLAIN = True
+    spec.loader.exec_module(module)
+    return module
