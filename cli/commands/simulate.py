@@ -1,6 +1,6 @@
 """``dsmt-grasp simulate``: the paper's scenario through the pipeline (SPEC sections 2, 5, 7).
 
-A thin layer over :func:`cli.simulate.simulate` and :func:`cli.simulate.write_outputs`:
+A thin layer over :func:`cli.report.simulate.simulate` and :func:`cli.report.simulate.write_outputs`:
 writes ``timeline.csv``, the plots like the paper's Figures 8-12, ``trace.svg`` (the net with
 the firing trace of the frame at ``--trace-at``: by default the paper's 4.08 s, or the last
 frame when the run ends before it) and ``report.md`` into ``--out``, every file atomically. A progress bar is drawn on stderr when stderr is a terminal.
@@ -12,7 +12,7 @@ import sys
 from pathlib import Path
 
 from cli.argtypes import number_flag
-from cli.params import add_run_arguments, pipeline_from_args
+from cli.pipeline.params import add_run_arguments, pipeline_from_args
 from cli.errors import EXIT_OK, CliError, UsageError
 
 __all__ = ["NAME", "HELP", "EXAMPLE", "TRACE_AT", "add_arguments", "run"]
@@ -45,9 +45,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from cli.atomic import atomic_folder
     from cli.progress import Progress
-    from cli.scenario import frame_count
-    from cli.simulate import simulate, write_outputs
+    from cli.pipeline.scenario import frame_count
+    from cli.report.simulate import simulate, write_outputs
 
     try:
         frames = frame_count(args.t_end, args.dt)
@@ -69,7 +70,10 @@ def run(args: argparse.Namespace) -> int:
         result = simulate(pipeline, t_end=args.t_end, dt=args.dt, dwell=args.dwell,
                           trace_at=trace_at)
         bar.advance("frames decided")
-        written = write_outputs(result, out, plots=not args.no_plots, progress=bar.advance)
+        with atomic_folder(out) as staging:   # a killed run leaves --out as it was
+            written = write_outputs(result, staging, plots=not args.no_plots,
+                                    progress=bar.advance)
+        written = [out / p.name for p in written]
     except OSError as exc:
         raise CliError(f"simulate: --out {out}: cannot write: {exc.strerror or exc}") from None
     finally:

@@ -15,7 +15,7 @@ import sys
 
 from cli.errors import EXIT_OK, EXIT_PARTIAL
 from cli.commands.decide import parse_tolerance
-from cli.params import add_run_arguments, pipeline_from_args
+from cli.pipeline.params import add_run_arguments, pipeline_from_args
 
 __all__ = ["NAME", "HELP", "EXAMPLE", "add_arguments", "run"]
 
@@ -33,7 +33,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace, stdin: io.BufferedIOBase | None = None,
         stdout: io.TextIOBase | None = None) -> int:
-    from cli import frames_io
+    from cli.io import frames as frames_io
 
     pipeline = pipeline_from_args(args)
     sequence = pipeline.sequence(dwell=args.dwell)

@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 import cli.atomic
-from cli import frames_io
+from cli.io import frames as frames_io
 from cli.main import main
 
 LINE = b'{"t": 0, "observers": [[0.9, 0.1, 0.2], [0.8, 0.2, 0.1]]}\n'
@@ -59,7 +59,7 @@ def test_an_interrupted_write_leaves_the_old_file_and_no_temporary(argv, target,
     seen = interrupt_before_rename(monkeypatch)
     status = run([a.replace("{d}", str(tmp_path)) for a in argv], monkeypatch)
     assert status == 130  # interrupted
-    assert seen and seen[0].parent == path.parent  # it was writing beside the target
+    assert seen and tmp_path in seen[0].parents  # it was writing beside the target (or its folder)
     assert path.read_text() == "OLD\n"
     assert leftovers(tmp_path) == []
 
@@ -83,9 +83,9 @@ def test_decide_output_interrupted_midway_leaves_no_file(tmp_path, monkeypatch):
 
 
 def test_a_simulation_interrupted_midway_through_the_timeline_leaves_no_timeline(tmp_path, monkeypatch):
-    import cli.timeline
+    import cli.report.timeline
 
-    real = cli.timeline._num
+    real = cli.report.timeline._num
     count = {"cells": 0}
 
     def num(x):
@@ -94,7 +94,7 @@ def test_a_simulation_interrupted_midway_through_the_timeline_leaves_no_timeline
             raise Interrupted()
         return real(x)
 
-    monkeypatch.setattr(cli.timeline, "_num", num)
+    monkeypatch.setattr(cli.report.timeline, "_num", num)
     status = run(["simulate", "--t-end", "0.5", "--trace-at", "0", "--no-plots", "--out", str(tmp_path / "sim")], monkeypatch)
     assert status == 130
     assert not (tmp_path / "sim" / "timeline.csv").exists() and leftovers(tmp_path) == []
