@@ -65,100 +65,97 @@ class StateSpaceError(PetriError, ValueError):
 # --------------------------------------------------------------------------- the net as tables
 
 
-def inhibitors(transition: Any) -> Mapping[str, int]:
-    """The inhibitor arcs of a flat transition: place -> threshold (enabled while fewer).
-
-    The model's ``inhibit`` field where it has one (SPEC section 9), else none.
-    """
-    return dict(getattr(transition, "inhibit", None) or {})
-
-
-def capacity(place: Any) -> int | None:
-    """The capacity of a place (``None``: unlimited)."""
-    value = getattr(place, "capacity", None)
-    return None if value is None else int(value)
-
-
 @dataclass(frozen=True)
 class Tables:
-    """A flat net as the explorer's index tables (CSR arcs, priorities, capacities)."""
+    """A flat net as the explorer reads it: the firing rule as one ``int64`` array (see
+    :func:`rule_array`), priorities, the priority scan order, the initial marking, and per
+    place whether it has an upper test (capacity or inhibitor) and the lowest priority
+    number of a transition that consumes from it."""
 
     places: tuple[str, ...]
     transitions: tuple[str, ...]
     initial: np.ndarray
-    in_ptr: np.ndarray
-    in_place: np.ndarray
-    in_w: np.ndarray
-    out_ptr: np.ndarray
-    out_place: np.ndarray
-    out_w: np.ndarray
-    inh_ptr: np.ndarray
-    inh_place: np.ndarray
-    inh_n: np.ndarray
-    cap: np.ndarray
+    rule: np.ndarray
+    effects: tuple[dict[int, int], ...]
     prio: np.ndarray
     order: np.ndarray
-
-    def rule(self) -> np.ndarray:
-        """The firing rule's tables as one ``int64`` array (what
-        :func:`petri.statespace_jit.enabled` and ``fire`` read; one array keeps their calls
-        cheap): ``[T, P, arcs offset, capacities offset]``, then per transition the starts
-        of its input, inhibitor and output arcs and their end, then ``(place, weight)``
-        pairs, then one capacity per place (negative: none)."""
-        n_t, n_p = len(self.transitions), len(self.places)
-        segments, arcs = [], []
-        for k in range(n_t):
-            segments.append(len(arcs))
-            arcs += zip(self.in_place[self.in_ptr[k]:self.in_ptr[k + 1]],
-                        self.in_w[self.in_ptr[k]:self.in_ptr[k + 1]])
-            segments.append(len(arcs))
-            arcs += zip(self.inh_place[self.inh_ptr[k]:self.inh_ptr[k + 1]],
-                        self.inh_n[self.inh_ptr[k]:self.inh_ptr[k + 1]])
-            segments.append(len(arcs))
-            arcs += zip(self.out_place[self.out_ptr[k]:self.out_ptr[k + 1]],
-                        self.out_w[self.out_ptr[k]:self.out_ptr[k + 1]])
-            segments.append(len(arcs))
-        arcs_at = 4 + 4 * n_t
-        caps_at = arcs_at + 2 * len(arcs)
-        flat_arcs = [int(v) for pair in arcs for v in pair]
-        return np.array([n_t, n_p, arcs_at, caps_at, *segments, *flat_arcs, *self.cap.tolist()],
-                        np.int64)
+    capped: np.ndarray
+    consumer_prio: np.ndarray
 
 
-def _csr(rows: Sequence[Mapping[str, int]], index: Mapping[str, int]):
-    ptr = np.zeros(len(rows) + 1, np.int64)
-    places: list[int] = []
-    weights: list[int] = []
-    for k, row in enumerate(rows):
-        for p, w in row.items():
-            places.append(index[p])
-            weights.append(int(w))
-        ptr[k + 1] = len(places)
-    return ptr, np.array(places, np.int64), np.array(weights, np.int64)
+def rule_array(flat: FlatNet) -> tuple[np.ndarray, tuple[dict[int, int], ...], np.ndarray]:
+    """The firing rule of ``flat`` (:func:`petri.semantics.conditions` and
+    :func:`~petri.semantics.effect`, the one definition) as one ``int64`` array, which keeps
+    the compiled explorer's calls cheap: ``[T, P, conditions at, effects at]``, then per
+    transition the start and end of its conditions and of its effects, then the conditions
+    as ``(place, test number, bound)`` triples (:data:`~petri.statespace_jit.TESTS`), then the
+    effects as ``(place, change)`` pairs. Also the effects by place index, and per place
+    whether some condition bounds it from above.
+
+    >>> from petri.model import FlatNet, FlatTransition, Place
+    >>> rule, effects, capped = rule_array(FlatNet("n", {"a": Place("a", 1), "b": Place("b")},
+    ...     (FlatTransition("n/t", {"a": 1}, {"b": 2}, None, inhibit={"b": 3}),), {}, {}))
+    >>> rule.tolist(), effects, capped.tolist()
+    ([1, 2, 8, 14, 0, 2, 0, 2, 0, 0, 1, 1, 1, 3, 0, -1, 1, 2], ({0: -1, 1: 2},), [False, True])
+    """
+    from petri.semantics import TOKEN_TESTS, capacities, conditions, effect
+    from petri.statespace_jit import TESTS
+
+    places = tuple(flat.places)
+    index = {p: i for i, p in enumerate(places)}
+    caps = capacities(flat)
+    segments: list[int] = []
+    conds: list[int] = []
+    effs: list[int] = []
+    effects = []
+    capped = np.zeros(len(places), np.bool_)
+    for t in flat.transitions:
+        segments.append(len(conds) // 3)
+        for p, test, bound in conditions(t, caps):
+            if test not in TESTS or test not in TOKEN_TESTS:
+                raise StateSpaceError(f"transition {t.path!r}: token test {test!r} is not one "
+                                      f"the explorer knows ({', '.join(TESTS)})")
+            conds += [index[p], TESTS.index(test), int(bound)]
+            if test != ">=":
+                capped[index[p]] = True
+        segments.append(len(conds) // 3)
+        segments.append(len(effs) // 2)
+        change = {index[p]: int(d) for p, d in effect(t).items()}
+        for p, d in change.items():
+            effs += [p, d]
+        effects.append(change)
+        segments.append(len(effs) // 2)
+    for p in caps:
+        capped[index[p]] = True
+    cond_at = 4 + len(segments)
+    eff_at = cond_at + len(conds)
+    rule = np.array([len(flat.transitions), len(places), cond_at, eff_at, *segments, *conds, *effs],
+                    np.int64)
+    return rule, tuple(effects), capped
 
 
 def tables(flat: FlatNet) -> Tables:
-    """The index tables of ``flat`` (places and transitions in file order).
+    """The explorer's tables of ``flat`` (places and transitions in file order).
 
     >>> from petri.model import FlatNet, FlatTransition, Place
     >>> t = tables(FlatNet("n", {"a": Place("a", 1), "b": Place("b")},
     ...                    (FlatTransition("n/t", {"a": 1}, {"b": 2}, None),), {}, {}))
-    >>> t.places, t.initial.tolist(), t.out_w.tolist()
-    (('a', 'b'), [1, 0], [2])
+    >>> t.places, t.initial.tolist(), t.effects
+    (('a', 'b'), [1, 0], ({0: -1, 1: 2},))
     """
     places = tuple(flat.places)
     index = {p: i for i, p in enumerate(places)}
     ts = flat.transitions
-    in_ptr, in_place, in_w = _csr([t.inputs for t in ts], index)
-    out_ptr, out_place, out_w = _csr([t.outputs for t in ts], index)
-    inh_ptr, inh_place, inh_n = _csr([inhibitors(t) for t in ts], index)
-    cap = np.array([-1 if capacity(flat.places[p]) is None else capacity(flat.places[p])
-                    for p in places], np.int64)
+    rule, effects, capped = rule_array(flat)
     prio = np.array([t.priority for t in ts], np.int64)
     order = np.array(sorted(range(len(ts)), key=lambda k: (ts[k].priority, k)), np.int64)
     initial = np.array([flat.places[p].tokens for p in places], np.int64)
-    return Tables(places, tuple(t.path for t in ts), initial, in_ptr, in_place, in_w,
-                  out_ptr, out_place, out_w, inh_ptr, inh_place, inh_n, cap, prio, order)
+    consumer = np.full(len(places), np.iinfo(np.int64).max, np.int64)
+    for k, t in enumerate(ts):
+        for p in t.inputs:
+            consumer[index[p]] = min(consumer[index[p]], t.priority)
+    return Tables(places, tuple(t.path for t in ts), initial, rule, effects, prio, order,
+                  capped, consumer)
 
 
 def guard_mask(net_or_flat: Net | FlatNet, values: Mapping[str, Any] | None = None,
@@ -423,21 +420,23 @@ def statespace(
         kernel = plain()
 
     known = _structural_bounds(flat, t.places)
+    caps = {i: flat.places[p].capacity for i, p in enumerate(t.places)
+            if flat.places[p].capacity is not None}
     bits = []
     for i, p in enumerate(t.places):
         bound = known.get(p)
-        if t.cap[i] >= 0:
-            bound = int(t.cap[i]) if bound is None else min(bound, int(t.cap[i]))
+        if i in caps:
+            bound = caps[i] if bound is None else min(bound, caps[i])
         need = _DEFAULT_BITS if bound is None else max(1, (bound + 1).bit_length())
         bits.append(max(need, (int(t.initial[i]) + 1).bit_length()))
-    accelerate = any(p not in known and t.cap[i] < 0 for i, p in enumerate(t.places))
-    grow_ok, consumer_prio = _growth_tables(flat, t)
-    rule = t.rule()
+    unknown = [p for i, p in enumerate(t.places) if p not in known and i not in caps]
+    grow_ok = ~t.capped
     while True:
         word, shift, fmask, nwords = _layout(bits)
         with np.errstate(over="ignore"):  # plain Python: uint64 arithmetic wraps on purpose
             result = kernel.explore_kernel(
-            t.initial, word, shift, fmask, nwords, rule, t.prio, t.order, guard, grow_ok, consumer_prio, accelerate, max_states, *_packed_delta(t, word, shift, nwords))
+                t.initial, word, shift, fmask, nwords, t.rule, t.prio, t.order, guard, grow_ok,
+                t.consumer_prio, bool(unknown), max_states, _packed_effects(t, word, shift, nwords))
         status, bad, words, row, dst, via, bounds, fired, deadlocks, done = result
         if status != 2:
             break
@@ -446,48 +445,19 @@ def statespace(
                                   f"2**{_MAX_BITS - 1} tokens: the explorer cannot count them")
         bits[bad] = min(_MAX_BITS, bits[bad] * 2)
     return _result(flat, t, kernel, status, words, row, dst, via, bounds, fired, deadlocks,
-                   (word, shift, fmask), keep_graph, compiled)
+                   (word, shift, fmask), keep_graph, compiled, bool(unknown))
 
 
-def _packed_delta(t: Tables, word: np.ndarray, shift: np.ndarray, nwords: int):
-    """Each transition's net token change (incidence column) as a CSR list and as words to
-    add to a packed marking (two's complement: a field never borrows, since firing keeps
-    every count within its field)."""
-    rows = []
-    for k in range(len(t.transitions)):
-        change: dict[int, int] = {}
-        for a in range(t.in_ptr[k], t.in_ptr[k + 1]):
-            change[int(t.in_place[a])] = change.get(int(t.in_place[a]), 0) - int(t.in_w[a])
-        for a in range(t.out_ptr[k], t.out_ptr[k + 1]):
-            change[int(t.out_place[a])] = change.get(int(t.out_place[a]), 0) + int(t.out_w[a])
-        rows.append({p: d for p, d in change.items() if d})
-    ptr = np.zeros(len(rows) + 1, np.int64)
-    places, values = [], []
-    dword = np.zeros((len(rows), nwords), np.uint64)
-    for k, row in enumerate(rows):
+def _packed_effects(t: Tables, word: np.ndarray, shift: np.ndarray, nwords: int) -> np.ndarray:
+    """Each transition's effect as words to add to a packed marking (two's complement: a
+    field never borrows, since an enabled firing keeps every count within its field)."""
+    dword = np.zeros((len(t.effects), nwords), np.uint64)
+    for k, change in enumerate(t.effects):
         acc = [0] * nwords
-        for p, d in row.items():
-            places.append(p)
-            values.append(d)
+        for p, d in change.items():
             acc[word[p]] += d << int(shift[p])
-        ptr[k + 1] = len(places)
         dword[k] = [v % (1 << 64) for v in acc]
-    return ptr, np.array(places, np.int64), np.array(values, np.int64), dword
-
-
-def _growth_tables(flat: FlatNet, t: Tables) -> tuple[np.ndarray, np.ndarray]:
-    """Per place: may it be accelerated to ω (no capacity, no inhibitor arc), and the lowest
-    priority number of a transition consuming from it."""
-    n = len(t.places)
-    grow_ok = t.cap < 0
-    for a in t.inh_place:
-        grow_ok[a] = False
-    consumer = np.full(n, np.iinfo(np.int64).max, np.int64)
-    for k in range(len(t.transitions)):
-        for a in range(t.in_ptr[k], t.in_ptr[k + 1]):
-            p = t.in_place[a]
-            consumer[p] = min(consumer[p], t.prio[k])
-    return grow_ok.astype(np.bool_), consumer
+    return dword
 
 
 def _path(flat: FlatNet, place: str) -> str:
@@ -495,14 +465,14 @@ def _path(flat: FlatNet, place: str) -> str:
 
 
 def _result(flat, t, kernel, status, words, row, dst, via, bounds, fired, deadlocks, layout,
-            keep_graph, compiled) -> StateSpace:
+            keep_graph, compiled, unknown_bounds) -> StateSpace:
     from petri.statespace_jit import OMEGA
 
     complete = status == 0
     places = tuple(_path(flat, p) for p in t.places)
     omega = [i for i, b in enumerate(bounds) if b == OMEGA]
     bounded: bool | None = not omega if (complete or omega) else (
-        True if not _unknown_bounds(flat, t) else None)
+        None if unknown_bounds else True)
     count = int(len(words))
     n_edges = int(len(dst))
     reversible = None
@@ -532,11 +502,6 @@ def _result(flat, t, kernel, status, words, row, dst, via, bounds, fired, deadlo
         _dst=dst if keep_graph else None,
         _via=via if keep_graph else None,
     )
-
-
-def _unknown_bounds(flat: FlatNet, t: Tables) -> bool:
-    known = _structural_bounds(flat, t.places)
-    return any(p not in known and t.cap[i] < 0 for i, p in enumerate(t.places))
 
 
 def initial_marking(flat: FlatNet) -> Marking:

@@ -13,9 +13,9 @@ covers an ancestor on its BFS-tree path, where that growth provably repeats (the
 have no capacity, no inhibitor arc, and no consumer of a lower priority number than the steps
 that grew them), gets ω on the grown places, as in Murata's coverability tree.
 
-The firing rule (token enabling with inhibitor arcs and capacities, and firing) is
-:func:`enabled` / :func:`fire` below, on the index tables of :func:`petri.statespace.tables`;
-guards are constant for given inputs and arrive as a mask. The module is one source run two
+The firing rule is :mod:`petri.semantics`' (one definition): its token conditions and
+effects are tabulated by :func:`petri.statespace.rule_array`, which :func:`enabled` and
+:func:`fire` below only read; guards are constant for given inputs and arrive as a mask. The module is one source run two
 ways: imported normally its functions are numba-compiled (``cache=True``); loaded by
 :func:`plain` they stay Python (the fallback, and the reference the tests compare against).
 """
@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["OMEGA", "STATUS", "enabled", "fire", "explore_kernel", "reverse_kernel", "plain"]
+__all__ = ["OMEGA", "STATUS", "TESTS", "enabled", "fire", "explore_kernel", "reverse_kernel", "plain"]
 
 PLAIN = globals().get("PLAIN", False)
 """True in the copy :func:`plain` loads: no numba."""
@@ -45,51 +45,45 @@ STATUS = {0: "complete", 1: "max-states", 2: "overflow"}
 _EMPTY = -1
 _NO_PRIORITY = np.int64(1) << np.int64(62)
 _HEADER = 4
-"""Entries before the per-transition arc segments in a rule array."""
+"""Entries before the per-transition segments in a rule array."""
+TESTS = (">=", "<", "<=")
+"""The token tests of :data:`petri.semantics.TOKEN_TESTS`, numbered as the rule array has them."""
 
 
 @_jit
 def enabled(m, k, rule):
-    """Whether transition ``k`` may fire at ``m`` by tokens (guards aside): every input
-    place holds its arc weight, every inhibitor place fewer than its threshold, and no
-    output place would exceed its capacity (a negative capacity: none). ``rule`` is the
-    net's :func:`petri.statespace.rule_array`."""
+    """Whether every token condition of transition ``k`` holds at ``m`` (guards aside).
+
+    ``rule`` is :func:`petri.statespace.rule_array`: the conditions of
+    :func:`petri.semantics.conditions` as ``(place, test, bound)`` with the tests numbered as
+    in :data:`TESTS`. ω passes ``>=`` and fails ``<`` and ``<=`` (no ω place has those)."""
     base = _HEADER + 4 * k
-    arcs = rule[2]
-    caps = rule[3]
-    s0, s1, s2, s3 = rule[base], rule[base + 1], rule[base + 2], rule[base + 3]
-    for a in range(s0, s1):
-        if m[rule[arcs + 2 * a]] < rule[arcs + 2 * a + 1]:
-            return False
-    for a in range(s1, s2):
-        if m[rule[arcs + 2 * a]] >= rule[arcs + 2 * a + 1]:
-            return False
-    for a in range(s2, s3):
-        p = rule[arcs + 2 * a]
-        if rule[caps + p] >= 0:
-            after = m[p] + rule[arcs + 2 * a + 1]
-            for b in range(s0, s1):
-                if rule[arcs + 2 * b] == p:
-                    after -= rule[arcs + 2 * b + 1]
-            if after > rule[caps + p]:
+    at = rule[2]
+    for c in range(rule[base], rule[base + 1]):
+        v = m[rule[at + 3 * c]]
+        test = rule[at + 3 * c + 1]
+        bound = rule[at + 3 * c + 2]
+        if test == 0:
+            if v < bound:
                 return False
+        elif test == 1:
+            if v >= bound:
+                return False
+        elif v > bound:
+            return False
     return True
 
 
 @_jit
 def fire(m, k, rule):
-    """Fire transition ``k`` on ``m`` in place: take the input weights, add the output
-    weights (a place at ω stays ω)."""
+    """Fire transition ``k`` on ``m`` in place: add :func:`petri.semantics.effect` (a place
+    at ω stays ω)."""
     base = _HEADER + 4 * k
-    arcs = rule[2]
-    for a in range(rule[base], rule[base + 1]):
-        p = rule[arcs + 2 * a]
+    at = rule[3]
+    for e in range(rule[base + 2], rule[base + 3]):
+        p = rule[at + 2 * e]
         if m[p] != OMEGA:
-            m[p] -= rule[arcs + 2 * a + 1]
-    for a in range(rule[base + 2], rule[base + 3]):
-        p = rule[arcs + 2 * a]
-        if m[p] != OMEGA:
-            m[p] += rule[arcs + 2 * a + 1]
+            m[p] += rule[at + 2 * e + 1]
 
 
 @_jit
@@ -156,9 +150,10 @@ def rehash(states, count, size):
 
 @_jit
 def explore_kernel(m0, word, shift, fmask, nwords, rule, prio, order, guard_ok,
-                   grow_ok, consumer_prio, accelerate, max_states, d_ptr, d_place, d_val, dword):
+                   grow_ok, consumer_prio, accelerate, max_states, dword):
     n_places = m0.shape[0]
     n_trans = prio.shape[0]
+    eff_at = rule[3]
     size = 1024
     states = np.zeros((size, nwords), np.uint64)
     parent = np.full(size, -1, np.int64)
@@ -217,9 +212,10 @@ def explore_kernel(m0, word, shift, fmask, nwords, rule, prio, order, guard_ok,
             k = chosen[c]
             over = -1
             if fast:  # no ω here, no acceleration: add the packed delta of k
-                for a in range(d_ptr[k], d_ptr[k + 1]):
-                    p = d_place[a]
-                    if d_val[a] > 0 and m[p] + d_val[a] >= np.int64(fmask[p]):
+                for e in range(rule[_HEADER + 4 * k + 2], rule[_HEADER + 4 * k + 3]):
+                    p = rule[eff_at + 2 * e]
+                    d = rule[eff_at + 2 * e + 1]
+                    if d > 0 and m[p] + d >= np.int64(fmask[p]):
                         over = p
                 for w in range(nwords):
                     key[w] = states[head, w] + dword[k, w]
@@ -284,10 +280,10 @@ def explore_kernel(m0, word, shift, fmask, nwords, rule, prio, order, guard_ok,
                 parent[count] = head
                 parent_t[count] = k
                 if fast:
-                    for a in range(d_ptr[k], d_ptr[k + 1]):
-                        p = d_place[a]
-                        if m[p] + d_val[a] > bounds[p]:
-                            bounds[p] = m[p] + d_val[a]
+                    for e in range(rule[_HEADER + 4 * k + 2], rule[_HEADER + 4 * k + 3]):
+                        p = rule[eff_at + 2 * e]
+                        if m[p] + rule[eff_at + 2 * e + 1] > bounds[p]:
+                            bounds[p] = m[p] + rule[eff_at + 2 * e + 1]
                 else:
                     for p in range(n_places):
                         if m2[p] > bounds[p]:
