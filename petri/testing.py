@@ -47,7 +47,7 @@ NetResolver = Callable[[str], "Path | None"]
 """Turns a ``net:`` value that is not a file next to the test into a path (or ``None``)."""
 
 _TOP_KEYS = {"net", "binder", "params", "cases", "doc"}
-_CASE_KEYS = {"name", "inputs", "params", "outcome", "fired", "doc"}
+_CASE_KEYS = {"name", "inputs", "params", "outcome", "fired", "doc", "end", "steps"}
 
 
 @dataclass(frozen=True)
@@ -57,9 +57,13 @@ class Case:
     name: str
     inputs: Mapping[str, float]
     params: Mapping[str, float]
-    outcome: str
+    outcome: str | None
     fired: tuple[str, ...] | None = None
     loc: Location | None = field(default=None, compare=False)
+    end: str | None = None
+    """For a net without outcome places: the expected end (``dead`` or ``steps``)."""
+    steps: int | None = None
+    """Run at most this many firings (``end: steps`` when the net is still live then)."""
 
 
 @dataclass(frozen=True)
@@ -243,9 +247,13 @@ def _parse_case(doc: Any, index: int, items_loc: Location | None, path: Path) ->
         raise _error(f"case {index + 1} must be a mapping with name, inputs, outcome", items_loc, path)
     _check_keys(doc, _CASE_KEYS, f"case {index + 1}", path)
     where = getattr(doc, "loc", items_loc)
-    for key in ("name", "outcome"):
+    for key in ("name", "outcome") if doc.get("end") is None else ("name", "end"):
         if not isinstance(doc.get(key), str) or not doc.get(key):
             raise _error(f"case {index + 1} needs {key!r} (text)", loc_of(doc, key), path)
+    steps = doc.get("steps")
+    if steps is not None and (not isinstance(steps, int) or isinstance(steps, bool) or steps < 0):
+        raise _error(f"case {index + 1}: 'steps' must be a whole number >= 0",
+                     loc_of(doc, "steps"), path)
     name = str(doc["name"])
     fired = doc.get("fired")
     if fired is not None and (not isinstance(fired, list) or not all(isinstance(x, str) for x in fired)):
@@ -255,9 +263,11 @@ def _parse_case(doc: Any, index: int, items_loc: Location | None, path: Path) ->
         name=name,
         inputs=_numbers(doc, "inputs", f"case {name!r}: input", path),
         params=_numbers(doc, "params", f"case {name!r}: param", path),
-        outcome=str(doc["outcome"]),
+        outcome=None if doc.get("outcome") is None else str(doc["outcome"]),
         fired=tuple(str(x) for x in fired) if fired is not None else None,
         loc=where,
+        end=None if doc.get("end") is None else str(doc["end"]),
+        steps=steps,
     )
 
 
@@ -313,7 +323,7 @@ def load_test_file(path: str | os.PathLike[str], *, resolve_net: NetResolver | N
     for i, item in enumerate(cases_doc):
         case = _parse_case(item, i, loc_of(cases_doc, i), path)
         cases.append(Case(case.name, case.inputs, {**defaults, **case.params}, case.outcome,
-                          case.fired, case.loc))
+                          case.fired, case.loc, case.end, case.steps))
     machine = compile_machine(load(net_path, binder=binder), binder=binder)
     flat = machine.net
     return NetTestFile(
@@ -378,12 +388,15 @@ def run_case(test: NetTestFile, index: int) -> CaseResult:
     case = test.cases[index]
     try:
         values = _bind(test, case)
-        result = test.machine.run(values, params=case.params or None, trace=False)
+        result = test.machine.run(values, params=case.params or None, trace=False,
+                                  max_steps=case.steps)
     except PetriError as exc:
         return CaseResult(case.name, False, f"error: {exc}")
     fired = tuple(result.fired)
     problems = []
-    if result.outcome != case.outcome:
+    if case.end is not None and result.end != case.end:
+        problems.append(f"end: expected {case.end!r}, got {result.end!r}")
+    if (case.end is None or case.outcome is not None) and result.outcome != case.outcome:
         problems.append(f"outcome: expected {case.outcome!r}, got {result.outcome!r}")
     if case.fired is not None and tuple(case.fired) != fired:
         problems.append("fired: expected (-) vs got (+):\n" + _fired_diff(case.fired, fired))

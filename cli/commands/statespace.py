@@ -45,7 +45,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _values(items: list[str]) -> dict[str, float]:
-    from cli.params import parse_assignments
+    from cli.pipeline.params import parse_assignments
 
     try:
         return parse_assignments(items)
@@ -60,7 +60,7 @@ def run(args: argparse.Namespace) -> int:
 
     from cli.atomic import atomic_write_text
     from cli.netref import load_net
-    from cli.params import collect, validate
+    from cli.pipeline.params import collect, validate
 
     net = load_net(args.net)
     flat = petri.flatten(net) if isinstance(net, petri.Net) else net
