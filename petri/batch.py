@@ -18,7 +18,7 @@ import os
 import threading
 from collections.abc import Mapping, Sequence
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -27,12 +27,13 @@ from petri.codegen import (
     NetTables, TransitionTable, acyclic_state_machine, outcome_table, place_order, token_trie,
     transitions_by_place,
 )
-from petri.engine import Machine, compile as compile_net
-from petri.errors import InputError, RunError
-from petri.guards import Binary, Bool, BoolOp, Call, Compare, KeyedRead, Name, Node, Not, Num, Unary
+from petri.engine import Machine, RunResult, compile as compile_net
+from petri.errors import BackendError, InputError, RunError
+from petri.semantics import TOKEN_TESTS
+from petri.guards import Name, Node, Printer
 from petri.model import FlatNet, Net
 
-__all__ = ["BatchMachine", "BatchResult", "DEFAULT_CHUNK"]
+__all__ = ["BatchMachine", "BatchResult", "DEFAULT_CHUNK", "BACKENDS", "run_many"]
 
 DEFAULT_CHUNK = 8192
 """Rows per chunk: small enough that a chunk's columns stay in cache."""
@@ -50,9 +51,20 @@ class BatchResult:
     outcomes: tuple[str, ...]
     stages: tuple[str | None, ...]
     paths: tuple[tuple[str, ...], ...]
+    errors: Mapping[int, RunError] = field(default_factory=dict)
+    """The rows whose run failed, by index (their codes are -1)."""
+    machine: Machine | None = field(default=None, repr=False, compare=False)
 
     def __len__(self) -> int:
         return len(self.outcome)
+
+    def result(self, i: int) -> RunResult:
+        """Row ``i`` as a :class:`~petri.engine.RunResult` (final marking replayed from the
+        fired path), or its :class:`~petri.errors.RunError` raised."""
+        if i in self.errors:
+            raise self.errors[i]
+        assert self.machine is not None
+        return self.machine.replay(self.paths[self.path[i]])
 
     def row(self, i: int) -> tuple[str, tuple[str, ...], str | None]:
         """Row ``i`` as ``Machine.run_vector`` gives it: ``(outcome, fired, stage)``."""
@@ -61,95 +73,37 @@ class BatchResult:
 
 
 # ----------------------------------------------------------------------------- guards
-_ARITH = {"+": "+", "-": "-", "*": "*"}
-_CMP = {"<": "<", "<=": "<=", ">": ">", ">=": ">=", "==": "==", "!=": "!="}
+class NumpyPrinter(Printer):
+    """All guards of a net as one numpy function (the operator table's ``numpy`` column),
+    each distinct sub-expression computed once, params baked in as numbers."""
 
-
-class _GuardCompiler:
-    """Emits numpy source for all guards of a net with shared sub-expressions computed once."""
+    backend = "numpy"
 
     def __init__(self, params: Sequence[float]) -> None:
+        super().__init__(self._leaf)
         self.params = params
         self.lines: list[str] = []
-        self.memo: dict[Any, str] = {}
+        self.memo: dict[str, str] = {}
         self.consts: list[float] = []
+        self.table: Mapping[str, tuple[str, int]] = {}
 
-    def const(self, value: float | bool) -> str:
-        if isinstance(value, bool):
-            return "True" if value else "False"
+    def number(self, value: float) -> str:
         value = float(value)
         if np.isfinite(value):
             return repr(value)
         self.consts.append(value)
         return f"k{len(self.consts) - 1}"
 
-    def emit(self, key: Any, expr: str) -> str:
-        name = self.memo.get(key)
+    def _leaf(self, node: Node) -> str:
+        kind, i = self.table[node.id if isinstance(node, Name) else node.text]  # type: ignore[union-attr]
+        return f"c[{int(i)}]" if kind == "v" else self.number(self.params[i])
+
+    def wrap(self, text: str) -> str:
+        name = self.memo.get(text)
         if name is None:
-            name = f"t{len(self.memo)}"
-            self.memo[key] = name
-            self.lines.append(f"    {name} = {expr}")
+            name = self.memo[text] = f"t{len(self.memo)}"
+            self.lines.append(f"    {name} = {text}")
         return name
-
-    def node(self, node: Node, leaf: Mapping[str, tuple[str, int]]) -> tuple[Any, str]:
-        """(structural key, expression text) of ``node``; leaves and repeats reuse names."""
-        sub = lambda n: self.node(n, leaf)  # noqa: E731
-        match node:
-            case Bool(value=v):
-                return ("c", v), self.const(v)
-            case Num(value=v):
-                return ("c", float(v)), self.const(v)
-            case Name(id=text) | KeyedRead(raw_arg=text):
-                kind, i = leaf[text if isinstance(node, Name) else node.text]
-                if kind == "v":
-                    return ("v", i), f"c[{int(i)}]"
-                v = float(self.params[i])
-                return ("c", v), self.const(v)
-            case Unary(op="-", operand=o):
-                k, e = sub(o)
-                return self._op(("neg", k), f"(-{e})")
-            case Unary(operand=o):
-                return sub(o)
-            case Binary(op="/", left=a, right=b):
-                (ka, ea), (kb, eb) = sub(a), sub(b)
-                return self._op(("/", ka, kb), f"_div({ea}, {eb}, bad)")
-            case Binary(op=op, left=a, right=b):
-                (ka, ea), (kb, eb) = sub(a), sub(b)
-                return self._op((op, ka, kb), f"({ea} {_ARITH[op]} {eb})")
-            case Compare(operands=xs, ops=ops):
-                parts = [sub(x) for x in xs]
-                terms = []
-                for op, (ka, ea), (kb, eb) in zip(ops, parts, parts[1:]):
-                    terms.append(self._op((op, ka, kb), f"({ea} {_CMP[op]} {eb})"))
-                return self._all("&", terms)
-            case BoolOp(op=op, values=xs):
-                return self._all("&" if op == "and" else "|", [sub(x) for x in xs])
-            case Not(operand=o):
-                k, e = sub(o)
-                return self._op(("not", k), f"_not({e})")
-            case Call(func="abs", args=(x,)):
-                k, e = sub(x)
-                return self._op(("abs", k), f"_abs({e})")
-            case Call(func=func, args=xs):
-                cmp = ">" if func == "max" else "<"
-                acc = sub(xs[0])
-                for x in xs[1:]:
-                    kx, ex = sub(x)
-                    # builtin max/min semantics: the first wins ties, NaN as the builtin
-                    acc = self._op((func, acc[0], kx), f"_where({ex} {cmp} {acc[1]}, {ex}, {acc[1]})")
-                return acc
-        raise TypeError(f"not a guard node: {type(node).__name__}")  # pragma: no cover
-
-    def _op(self, key: Any, expr: str) -> tuple[Any, str]:
-        return key, self.emit(key, expr)
-
-    def _all(self, op: str, terms: list[tuple[Any, str]]) -> tuple[Any, str]:
-        if len(terms) == 1:
-            return terms[0]
-        acc = terms[0]
-        for k, e in terms[1:]:
-            acc = self._op((op, acc[0], k), f"({acc[1]} {op} {e})")
-        return acc
 
 
 def _div(a: Any, b: Any, bad: np.ndarray) -> Any:
@@ -162,17 +116,14 @@ def _div(a: Any, b: Any, bad: np.ndarray) -> Any:
 
 
 def _compile_guards(tables: NetTables, params: Sequence[float]):
-    gc = _GuardCompiler(params)
+    gc = NumpyPrinter(params)
     names = []
     for t in tables.transitions:
-        if t.guard is None:
-            names.append("True")
-        else:
-            names.append(gc.node(t.guard, t.leaf)[1])
+        gc.table = t.leaf
+        names.append("True" if t.guard is None else gc.expr(t.guard))
     source = "def guards(c, bad):\n" + "\n".join(gc.lines) + (
         "\n" if gc.lines else "") + f"    return ({', '.join(names)}{',' if names else ''})\n"
-    namespace: dict[str, Any] = {"__builtins__": {}, "_div": _div, "_where": np.where,
-                                 "_not": np.logical_not, "_abs": np.abs}
+    namespace: dict[str, Any] = {"__builtins__": {}, "_div": _div, "_np": np}
     namespace.update({f"k{i}": v for i, v in enumerate(gc.consts)})
     exec(compile(source, "<petri generated batch guards>", "exec"), namespace)  # noqa: S102
     return namespace["guards"]
@@ -218,6 +169,9 @@ class BatchMachine:
         self.threads = max(1, min(2, os.cpu_count() or 1) if threads is None else int(threads))
         tables = self.machine.codegen_tables()
         self._tables = tables
+        if not self.machine.net.outcome_places:
+            raise BackendError(f"the numpy backend runs nets with outcome places only; net "
+                               f"{self.machine.net.name!r} has none")
         self._guards = _compile_guards(tables, tuple(self.bound.params.values()))
         places = self.machine.places
         flat = self.machine.net
@@ -274,8 +228,13 @@ class BatchMachine:
             return i
 
     # -- running ------------------------------------------------------------------------
-    def run(self, values: np.ndarray) -> BatchResult:
-        """Decide every row of ``values`` (shape ``(N, len(inputs))``, ``inputs`` order)."""
+    def run(self, values: np.ndarray, *, errors: dict[int, RunError] | None = None
+            ) -> BatchResult:
+        """Decide every row of ``values`` (shape ``(N, len(inputs))``, ``inputs`` order).
+
+        A row whose run fails raises its :class:`~petri.errors.RunError` (naming the row),
+        or, with ``errors`` given, is recorded there by row index (its codes are then -1, 0).
+        """
         v = np.asarray(values, dtype=float)
         if v.ndim != 2 or v.shape[1] != len(self.inputs):
             raise InputError(f"values must have shape (rows, {len(self.inputs)}) over "
@@ -284,7 +243,8 @@ class BatchMachine:
 
         def one(a: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
             cols = np.ascontiguousarray(v[a:a + self.chunk].T)
-            return self.run_columns(list(cols), offset=a, rows=v[a:a + self.chunk])
+            return self.run_columns(list(cols), offset=a, rows=v[a:a + self.chunk],
+                                    errors=errors)
 
         if self.threads > 1 and len(starts) > 1:
             with ThreadPoolExecutor(self.threads) as pool:
@@ -293,21 +253,22 @@ class BatchMachine:
             parts = [one(a) for a in starts]
         if not parts:
             empty = np.zeros(0, dtype=np.int32)
-            return self.result_of(empty, empty)
+            return self.result_of(empty, empty, errors)
         return self.result_of(np.concatenate([p[0] for p in parts]),
-                            np.concatenate([p[1] for p in parts]))
+                              np.concatenate([p[1] for p in parts]), errors)
 
     @property
     def fired_sequences(self) -> tuple[tuple[int, ...], ...]:
         """The fired sequences (transition indices) seen so far; path codes index this table."""
         return tuple(self._paths)
 
-    def result_of(self, outcome: np.ndarray, path: np.ndarray) -> BatchResult:
+    def result_of(self, outcome: np.ndarray, path: np.ndarray,
+                  errors: Mapping[int, RunError] | None = None) -> BatchResult:
         """The :class:`BatchResult` of outcome and path indices from :meth:`run_columns`."""
         stages, stage_of = self._stages()
         return BatchResult(outcome, stage_of[path], path, self.outcomes, stages,
                            tuple(tuple(self.machine.net.transitions[k].path for k in f)
-                                 for f in self._paths))
+                                 for f in self._paths), dict(errors or {}), self.machine)
 
     def _stages(self) -> tuple[tuple[str | None, ...], np.ndarray]:
         flat = self.machine.net
@@ -322,7 +283,8 @@ class BatchMachine:
         return tuple(stages), np.array(of, dtype=np.int16)
 
     def run_columns(self, cols: Sequence[np.ndarray], *, offset: int = 0,
-                    rows: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+                    rows: np.ndarray | None = None,
+                    errors: dict[int, RunError] | None = None) -> tuple[np.ndarray, np.ndarray]:
         """One chunk given as input columns: ``(outcome index, path index)`` per row.
 
         Paths index the machine's table of fired sequences (see :meth:`run`); ``offset``
@@ -339,7 +301,7 @@ class BatchMachine:
         else:
             outcome, path = self._fire_steps(guards, bad, n)
         if bad.any():
-            self._redo(np.flatnonzero(bad), cols, rows, offset, outcome, path)
+            self._redo(np.flatnonzero(bad), cols, rows, offset, outcome, path, errors)
         return outcome, path
 
     def _fire_token(self, guards: list[np.ndarray], bad: np.ndarray, n: int):
@@ -361,8 +323,9 @@ class BatchMachine:
                     e = at & guards[k]  # rows at p where k is enabled
                     if seen is None:
                         seen = e
-                    else:  # equal priority: two enabled is a conflict (redone one by one)
-                        bad |= seen & e
+                    else:  # equal priority: the single path decides (unless choice: first)
+                        if self._tables.choice != "first":
+                            bad |= seen & e
                         e &= ~seen
                         seen = seen | e
                     if unique is not None:
@@ -395,11 +358,12 @@ class BatchMachine:
                 count = np.zeros(n, dtype=np.uint8)
                 for t in level:
                     e = guards[t.k] & ~found
-                    for i, w in t.inputs:
-                        e &= marking[i] >= w
+                    for i, op, b in t.tests:  # petri.semantics.conditions
+                        e &= TOKEN_TESTS[op](marking[i], b)
                     count += e
                     choice[e & (choice < 0)] = t.k
-                bad |= count > 1
+                if tables.choice != "first":  # several: the single path decides
+                    bad |= count > 1
                 found |= count > 0
             if not found.any():
                 break
@@ -433,13 +397,82 @@ class BatchMachine:
         return outcome, path
 
     def _redo(self, rows_idx: np.ndarray, cols, rows, offset: int,
-              outcome: np.ndarray, path: np.ndarray) -> None:
-        """Re-run unusual rows on the single-run path; its RunError names the first row."""
+              outcome: np.ndarray, path: np.ndarray,
+              errors: dict[int, RunError] | None = None) -> None:
+        """Re-run unusual rows on the single-run path; its RunError names the first row
+        (or goes into ``errors``)."""
         for i in rows_idx:
             x = [float(c[i]) for c in cols] if rows is None else [float(v) for v in rows[i]]
             try:
                 label, fired, _ = self.bound.run_vector(x)
             except RunError as exc:
-                raise type(exc)(f"row {offset + int(i)}: {exc}") from None
+                if errors is None:
+                    raise type(exc)(f"row {offset + int(i)}: {exc}") from None
+                errors[offset + int(i)] = exc
+                outcome[i], path[i] = -1, self._path_id(())
+                continue
             outcome[i] = self.outcomes.index(label)
             path[i] = self._path_id(tuple(self._k_of_path[p] for p in fired))
+
+
+BACKENDS = ("auto", "interpreter", "compiled", "numpy", "numba")
+"""The backends of :func:`run_many`: ``auto`` is numpy when it accepts the net, else compiled."""
+
+
+def run_many(machine: Machine, rows: Any, *, params: Mapping[str, Any] | None = None,
+             backend: str = "auto") -> tuple[list[RunResult | RunError], str]:
+    """Run ``machine`` once per row of ``rows`` (``(N, inputs)`` numbers, ``inputs`` order)
+    on ``backend``; per row its :class:`~petri.engine.RunResult` or its
+    :class:`~petri.errors.RunError`, and the backend used. Every backend gives equal results
+    (the fast ones replay their fired paths); ``numpy`` and ``numba`` refuse a net they
+    cannot express with :class:`~petri.errors.BackendError`.
+
+    >>> from petri.loader import load
+    >>> m = compile_net(load(_TINY_NET))
+    >>> results, used = run_many(m, [[0.7], [0.2]])
+    >>> used, [r.outcome for r in results]
+    ('numpy', ['high', 'low'])
+    """
+    if backend not in BACKENDS:
+        raise InputError(f"unknown backend {backend!r}: expected one of {', '.join(BACKENDS)}")
+    v = np.asarray(rows, dtype=float).reshape(-1, len(machine.inputs))
+    if backend == "auto":
+        try:
+            return run_many(machine, v, params=params, backend="numpy")
+        except BackendError:
+            backend = "compiled"
+    errors: dict[int, RunError] = {}
+    if backend in ("interpreter", "compiled"):
+        run = machine.interpret if backend == "interpreter" else machine.run
+        out: list[RunResult | RunError] = []
+        for x in v:
+            try:
+                out.append(run(dict(zip(machine.inputs, x.tolist())), params))
+            except RunError as exc:
+                out.append(exc)
+        return out, backend
+    if backend == "numpy":
+        batch = BatchMachine(machine, params).run(v, errors=errors)
+    else:
+        from petri import jit
+
+        if not jit.available():
+            raise BackendError("the numba backend needs numba, which is not installed")
+        net = jit.JitNet(machine)
+        outcome, path = net.run(v, params, errors=errors)
+        ts = machine.net.transitions
+        paths = tuple(tuple(ts[k].path for k in f) for f in net.paths)
+        batch = BatchResult(outcome, np.zeros(len(v), dtype=np.int16), path, net.outcomes,
+                            (None,), paths, errors, machine)
+    return [errors[i] if i in errors else batch.result(i) for i in range(len(v))], backend
+
+
+_TINY_NET = """
+net: tiny
+params: {t: 0.5}
+reads: {x: null}
+places: {start: {tokens: 1}, hi: {outcome: high}, lo: {outcome: low}}
+transitions:
+  - {id: up, in: [start], out: [hi], guard: x > t}
+  - {id: down, in: [start], out: [lo], priority: 1}
+"""

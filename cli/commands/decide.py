@@ -23,7 +23,7 @@ from typing import Any
 from cli.io.masses import read_mass_arg
 from cli.argtypes import flag_type, number_flag, parse_truths
 from cli.errors import EXIT_OK, EXIT_PARTIAL, CliError, UsageError
-from cli.params import add_run_arguments, pipeline_from_args
+from cli.pipeline.params import add_run_arguments, pipeline_from_args
 
 __all__ = ["NAME", "HELP", "EXAMPLE", "add_arguments", "run", "parse_obs", "parse_tolerance", "format_human", "decide_file", "read_masses"]
 
@@ -33,6 +33,7 @@ EXAMPLE = ("  dsmt-grasp decide --obs 0.9,0.1,0.2 --obs 0.8,0.2,0.1\n"
            "  dsmt-grasp decide --json --obs 0.5008,0.5024,0.4984 --obs 0.4968,0.4952,0.504 --previous Cy\n"
            "  dsmt-grasp decide --masses '{\"Sp\": 0.6, \"Sp|Pa\": 0.4}' --trace trace.svg\n"
            "  dsmt-grasp decide --input simulation/timeline.csv --output decisions.jsonl --dwell 3\n"
+           "  dsmt-grasp decide --input simulation/timeline.csv --output out.csv --viewer viewer.html\n"
            "  dsmt-grasp decide --input log.parquet --output decisions.parquet --columns masses\n"
            "  dsmt-grasp decide --input 'logs/*.csv' --output out/ --format parquet --dask")
 
@@ -69,11 +70,19 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     logs.add_argument("--dask", metavar="ADDRESS", nargs="?", const="", default=None,
                       help="with a glob: decide the files on Dask, on a local cluster, or on the "
                            "scheduler at ADDRESS (tcp://host:8786)")
+    parser.add_argument("--viewer", metavar="FILE.html",
+                        help="with --input: also write a self-contained page to step through the "
+                             "frames (timeline, the net with each frame's fired path)")
     parser.add_argument("--previous", metavar="SHAPE", choices=None, default=None,
                         help="the decision in force before (Sp, Pa or Cy): kept when the gate holds")
     parser.add_argument("--json", action="store_true", help="print the result as JSON (SPEC section 7 keys)")
     parser.add_argument("--trace", metavar="FILE",
                         help="write the firing trace: .json (data) or .svg/.png/.pdf/.dot (a picture)")
+    parser.add_argument("--read-arcs", action="store_true",
+                        help="with a --trace picture: draw the dashed read arcs of the fired transitions")
+    parser.add_argument("--all-subnets", action="store_true",
+                        help="with a --trace picture: draw the sub-nets in which nothing fired "
+                             "in full (by default each is one grey box)")
     parser.add_argument("--tolerance", metavar="TOL", type=parse_tolerance, default=1e-6,
                         help="given masses must sum to 1 within TOL (default 1e-6)")
     add_run_arguments(parser, dwell=True)
@@ -87,6 +96,8 @@ def run(args: argparse.Namespace) -> int:
                          + (f"; got --{' and --'.join(modes)}" if modes else ""))
     if args.input is None and args.output != "-":
         raise UsageError("decide: --output goes with --input (one result per input frame)")
+    if args.input is None and args.viewer:
+        raise UsageError("decide: --viewer goes with --input (a page to step through its frames)")
     if args.input is not None and (args.trace or args.json):
         raise UsageError("decide: --trace and --json go with --obs or --masses; "
                          "--input writes JSON Lines (or CSV) already")
@@ -107,7 +118,7 @@ def run(args: argparse.Namespace) -> int:
     if args.input is not None:
         return decide_file(pipeline, args.input, args.output, dwell=args.dwell,
                            previous=args.previous, tolerance=args.tolerance,
-                           columns=args.columns or "decision")
+                           columns=args.columns or "decision", viewer=args.viewer)
     want_trace = bool(args.trace)
     if args.obs is not None:
         decision = pipeline.decide(args.obs, previous=args.previous, trace=want_trace)
@@ -121,7 +132,8 @@ def run(args: argparse.Namespace) -> int:
         except ValueError as exc:  # the masses' own problem (sum, element, value)
             raise CliError(f"{where}: {exc}") from None
     if args.trace:
-        _write_trace(pipeline, decision, args.trace)
+        _write_trace(pipeline, decision, args.trace, show_reads=args.read_arcs,
+                     collapse_unfired=not args.all_subnets)
     if args.json:
         print(json.dumps(decision.to_json(), indent=2, ensure_ascii=False))
     else:
@@ -140,6 +152,8 @@ def _check_log_flags(args: argparse.Namespace) -> None:
         raise UsageError("decide: --format and --dask go with a glob or folder --input "
                          "(e.g. --input 'logs/*.csv' --output out/); one file's format is its "
                          "--output extension")
+    if many and getattr(args, "viewer", None):
+        raise UsageError("decide: --viewer goes with one --input file, not a glob")
     if args.columns and not many and output_format(args.output) == "jsonl":
         raise UsageError("decide: --columns applies to CSV and Parquet output; JSON Lines "
                          "keeps the full result (SPEC section 7)")
@@ -147,14 +161,28 @@ def _check_log_flags(args: argparse.Namespace) -> None:
 
 def decide_file(pipeline: Any, source: str, target: str, dwell: int = 1,
                 previous: str | None = None, tolerance: float = 1e-6,
-                columns: str = "decision", fmt: str | None = None) -> int:
+                columns: str = "decision", fmt: str | None = None,
+                viewer: str | None = None) -> int:
     """Decide every frame of ``source`` into ``target`` (one result per row, in order, on the
     columnar path of :mod:`cli.io.logs`); exit status 1 when some rows were bad,
-    :class:`CliError` (2) for an unreadable file."""
+    :class:`CliError` (2) for an unreadable file. ``viewer``: also write ``viewer.html`` of
+    the frames there (SPEC section 13)."""
+    from cli.atomic import refuse_same_file
     from cli.io.logs import LogOptions, decide_log
 
+    refuse_same_file(target, "--output", [("--input", source)])
+    page = None
+    if viewer:
+        from cli.report.viewer import viewer_for_pipeline
+
+        refuse_same_file(viewer, "--viewer", [("--input", source), ("--output", target)])
+        name = "--input " + ("<stdin>" if source == "-" else source)
+        page = viewer_for_pipeline(pipeline, f"dsmt-grasp decide {name}",
+                                   {"rule": pipeline.rule, "dwell": dwell})
     options = LogOptions(dwell=dwell, previous=previous, tolerance=tolerance, columns=columns)
-    _, bad = decide_log(pipeline, source, target, options, fmt=fmt)
+    _, bad = decide_log(pipeline, source, target, options, fmt=fmt, viewer=page)
+    if page is not None:
+        _write_viewer(page, viewer)
     return EXIT_PARTIAL if bad else EXIT_OK
 
 
@@ -173,13 +201,21 @@ def _decide_many(args: argparse.Namespace) -> int:
     return EXIT_PARTIAL if bad else EXIT_OK
 
 
+def _write_viewer(page: Any, target: str) -> None:
+    try:
+        page.write(target)
+    except OSError as exc:
+        raise CliError(f"--viewer {target}: cannot write: {exc.strerror or exc}") from None
+
+
 def read_masses(text: str) -> dict[str, Any]:
     """``--masses``: inline JSON, a JSON/YAML file, or ``-`` (stdin); a plain mapping or one
     under ``fused``/``masses`` (the shared reader of ``fuse --mass``)."""
     return dict(read_mass_arg(text, flag="--masses"))
 
 
-def _write_trace(pipeline: Any, decision: Any, target: str) -> None:
+def _write_trace(pipeline: Any, decision: Any, target: str, show_reads: bool = False,
+                 collapse_unfired: bool = True) -> None:
     path = Path(target)
     if path.suffix.lower() == ".json":
         from cli.atomic import atomic_write_text
@@ -194,9 +230,10 @@ def _write_trace(pipeline: Any, decision: Any, target: str) -> None:
     if path.suffix.lower() not in render.FORMATS:
         raise UsageError(f"--trace {target}: unknown file type {path.suffix or '(none)'!r}; "
                          f"expected .json or one of {', '.join(render.FORMATS)}")
-    from cli.tracepic import write_picture
+    from cli.report.tracepic import write_picture
 
-    graph = render.render_trace(pipeline.net, decision.trace, values=pipeline.bind(decision.fused))
+    graph = render.render_trace(pipeline.net, decision.trace, values=pipeline.bind(decision.fused),
+                                show_reads=show_reads, collapse_unfired=collapse_unfired)
     write_picture(graph, path, flag="--trace")
 
 
@@ -208,7 +245,8 @@ def format_human(decision: Any, top: int = 5) -> str:
         grasp = decision.grasp or {}
         chosen = (f"{decision.decision} ({decision.shape}): {grasp.get('type')} grasp, "
                   f"{grasp.get('family')} family")
-    held = "  (gate holds: too uncertain, the previous decision stays)" if decision.outcome == "hold" else ""
+    held = (f"  ({decision.step or 'the net'} holds: the previous decision stays)"
+            if decision.outcome == "hold" else "")
     ranked = sorted(decision.fused.items(), key=lambda kv: -kv[1])[:top]
     masses = "  ".join(f"m({k})={v:.4f}" for k, v in ranked if v > 0) or "-"
     return "\n".join([

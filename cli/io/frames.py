@@ -32,7 +32,7 @@ from dataclasses import dataclass
 from typing import IO, Any, BinaryIO
 
 from cli.jsonutil import unique_keys
-from cli.errors import CliError
+from cli.errors import CliError, excerpt
 
 __all__ = [
     "MAX_LINE_BYTES",
@@ -53,10 +53,13 @@ __all__ = [
     "JsonlWriter",
     "answer",
     "decide_record",
+    "decide_error",
 ]
 
-#: The longest physical line read (bytes); a longer one is skipped with an error answer.
-MAX_LINE_BYTES = 32 * 1024 * 1024
+#: The longest physical line read (bytes); a longer one is skipped with an error answer and
+#: never held in memory. 1 MiB is tens of thousands of observers; parsing a JSON line costs
+#: about 70 times its size in memory (a 28 MB line took 2 GB), so this bounds a line's cost.
+MAX_LINE_BYTES = 1024 * 1024
 
 _BOM = b"\xef\xbb\xbf"
 _KEYS = ("t", "observers", "masses", "reset")
@@ -69,8 +72,6 @@ def _not_a_truth(hypotheses: Sequence[str]) -> str:
     n = len(hypotheses)
     return (f"a number in [0, 1]; leave all {_COUNT_WORDS[n] if n < 10 else n} cells empty "
             "for a missing observer")
-#: The deepest parentheses a mass key may nest (deeper is a bad row, not a recursion).
-MAX_KEY_DEPTH = 64
 
 
 class FramesFormatError(CliError, ValueError):
@@ -119,7 +120,8 @@ def physical_lines(stream: BinaryIO, limit: int | None = None) -> Iterator[tuple
                 more = stream.readline(1 << 20)
                 if not more or more.endswith(b"\n"):
                     break
-            yield number, None, f"line {number} is longer than {limit} bytes"
+            yield number, None, (f"line {number} is longer than {limit} bytes, the limit on one "
+                                 "line (cli.io.frames.MAX_LINE_BYTES); skipped")
             continue
         if number == 1 and chunk.startswith(_BOM):
             chunk = chunk[len(_BOM):]
@@ -135,33 +137,47 @@ def physical_lines(stream: BinaryIO, limit: int | None = None) -> Iterator[tuple
 
 # -- JSON Lines -----------------------------------------------------------------------------
 class _NonFinite:
-    """A ``NaN``/``Infinity`` read from a JSON line, kept until the field it sits in is known."""
+    """A number of a JSON line that no float holds (``NaN``, ``Infinity``, ``1e400``, a
+    400-digit integer), kept until the field it sits in is known, so the message names it."""
 
-    __slots__ = ("name",)
+    __slots__ = ("name", "problem")
 
-    def __init__(self, name: str) -> None:
+    def __init__(self, name: str, problem: str = "is not a number") -> None:
         self.name = name
+        self.problem = problem
 
     def __repr__(self) -> str:
         return self.name
 
 
+#: Digits of the longest integer read from a JSON line as a number (floats end near 1e308).
+_MAX_INT_DIGITS = 300
+
+
+def _json_int(text: str) -> Any:
+    digits = len(text) - text.startswith("-")
+    if digits > _MAX_INT_DIGITS:
+        return _NonFinite(f"an integer of {digits} digits", "is too large")
+    return int(text)
+
+
+def _json_float(text: str) -> Any:
+    value = float(text)
+    if math.isfinite(value):
+        return value
+    return _NonFinite(excerpt(text).strip("'"), "is too large for a float")
+
+
 def _refuse_non_finite(value: Any, what: str, expected: str = "a finite number") -> None:
-    """Raise naming ``what`` when ``value`` is (or holds) a JSON ``NaN``/``Infinity``."""
+    """Raise naming ``what`` when ``value`` is (or holds) a JSON number no float holds."""
     if isinstance(value, _NonFinite):
-        raise ValueError(f"{what}: {value.name} is not a number; expected {expected}")
-    if isinstance(value, int) and not isinstance(value, bool) and abs(value) > _FLOAT_MAX:
-        raise ValueError(f"{what}: an integer of {len(str(abs(value)))} digits is too large "
-                         f"for a number; expected {expected}")
+        raise ValueError(f"{what}: {value.name} {value.problem}; expected {expected}")
     if isinstance(value, list):
         for index, item in enumerate(value, 1):
             _refuse_non_finite(item, f"{what}, item {index}", expected)
     elif isinstance(value, dict):
         for key, item in value.items():
             _refuse_non_finite(item, f"{what}, {key}", expected)
-
-
-_FLOAT_MAX = 1.7976931348623157e308
 
 
 def _check_observers(observers: list[Any], hypotheses: Sequence[str] = _HYPOTHESES) -> None:
@@ -178,7 +194,7 @@ def _check_observers(observers: list[Any], hypotheses: Sequence[str] = _HYPOTHES
 def _finite(value: Any, what: str) -> float:
     _refuse_non_finite(value, what)
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ValueError(f"{what} is {json.dumps(value)[:40]}; expected a number")
+        raise ValueError(f"{what} is {excerpt(json.dumps(value))}; expected a number")
     number = float(value)
     if not math.isfinite(number):
         raise ValueError(f"{what} is {value!r}; expected a finite number")
@@ -195,10 +211,11 @@ def parse_json_frame(text: str, line: int, hypotheses: Sequence[str] = _HYPOTHES
     """
     try:
         return _parse_json_frame(text, line, hypotheses)
-    except RecursionError:
-        return FrameRecord(line, error="the JSON nests too deeply; expected a flat frame object")
-    except (ValueError, TypeError, OverflowError) as exc:
+    except (ValueError, TypeError) as exc:
         return FrameRecord(line, error=_one_line(str(exc)))
+    except Exception as exc:  # noqa: BLE001 - a line never ends the stream
+        return FrameRecord(line, error=_one_line(f"cannot read this line ({type(exc).__name__}: "
+                                                 f"{exc}); expected a JSON frame object"))
 
 
 def _parse_json_frame(text: str, line: int, hypotheses: Sequence[str]) -> FrameRecord:
@@ -206,9 +223,14 @@ def _parse_json_frame(text: str, line: int, hypotheses: Sequence[str]) -> FrameR
         raise ValueError('blank line; expected a JSON object such as '
                          '{"t": 0.0, "observers": [[0.9, 0.1, 0.2]]}')
     try:
-        doc = json.loads(text, parse_constant=_NonFinite, object_pairs_hook=unique_keys("key"))
+        doc = json.loads(text, parse_constant=_NonFinite, parse_int=_json_int,
+                         parse_float=_json_float, object_pairs_hook=unique_keys("key"))
     except json.JSONDecodeError as exc:
         raise ValueError(f"invalid JSON at column {exc.colno}: {exc.msg}") from None
+    except RecursionError:
+        raise ValueError("JSON nested too deeply (lists or objects inside each other hundreds "
+                         "of levels deep); expected a frame object such as "
+                         '{"t": 0.0, "observers": [[0.9, 0.1, 0.2]]}') from None
     if not isinstance(doc, dict):
         raise ValueError(f"expected a JSON object, got {type(doc).__name__}")
     unknown = [k for k in doc if k not in _KEYS]
@@ -227,27 +249,12 @@ def _parse_json_frame(text: str, line: int, hypotheses: Sequence[str]) -> FrameR
         if not isinstance(masses, dict):
             raise ValueError('"masses" must be an object {ELEMENT: mass}')
         _refuse_non_finite(masses, "masses", "a finite number in [0, 1]")
-        for key in masses:
-            _check_key_depth(key)
         return FrameRecord(line, t=t, masses=masses)
     observers = doc["observers"]
     if not isinstance(observers, list):
         raise ValueError('"observers" must be a list with one entry per observer')
     _check_observers(observers, hypotheses)
     return FrameRecord(line, t=t, observers=tuple(observers))
-
-
-def _check_key_depth(key: str) -> None:
-    """Refuse a mass key whose parentheses nest deeper than :data:`MAX_KEY_DEPTH`."""
-    if key.count("(") <= MAX_KEY_DEPTH:
-        return
-    depth = deepest = 0
-    for char in key:
-        depth += (char == "(") - (char == ")")
-        deepest = max(deepest, depth)
-    if deepest > MAX_KEY_DEPTH:
-        raise ValueError(f"masses: an element key nests {deepest} parentheses deep; expected "
-                         f"at most {MAX_KEY_DEPTH} (an expression such as Sp|(Pa&Cy))")
 
 
 def read_jsonl(stream: BinaryIO, hypotheses: Sequence[str] = _HYPOTHESES) -> Iterator[FrameRecord]:
@@ -445,14 +452,23 @@ class JsonlWriter:
         self.stream = stream
 
     def write(self, row: Mapping[str, Any]) -> None:
-        self.stream.write(json.dumps(row, ensure_ascii=False, allow_nan=False) + "\n")
+        try:
+            self.stream.write(json.dumps(row, ensure_ascii=False, allow_nan=False) + "\n")
+        except UnicodeEncodeError:   # a lone surrogate (or a non-UTF-8 stdout): escape it all
+            self.stream.write(json.dumps(row, ensure_ascii=True, allow_nan=False) + "\n")
         self.stream.flush()
 
 
+#: The longest message of an error row (characters); inputs are quoted as short excerpts.
+MAX_MESSAGE_CHARS = 500
+
+
 def _one_line(text: str) -> str:
-    """One line of printable text: whitespace runs to one space, lone surrogates escaped."""
+    """One line of printable text: whitespace runs to one space, lone surrogates escaped,
+    at most :data:`MAX_MESSAGE_CHARS` characters."""
     text = str(text).encode("utf-8", "backslashreplace").decode("utf-8")
-    return " ".join(text.split()) or "error"
+    line = " ".join(text.split()) or "error"
+    return line if len(line) <= MAX_MESSAGE_CHARS else line[:MAX_MESSAGE_CHARS] + "..."
 
 
 def answer(sequence: Any, record: FrameRecord, tolerance: float = 1e-6) -> dict[str, Any]:
@@ -464,26 +480,34 @@ def answer(sequence: Any, record: FrameRecord, tolerance: float = 1e-6) -> dict[
         sequence.reset()
         return reset_row(record.line)
     try:
-        decision = decide_record(sequence.pipeline, record, tolerance)
-    except ValueError as exc:
-        return error_row(record.line, str(exc))
-    if record.obj is not None:
-        if sequence.obj is not None and record.obj != sequence.obj:
-            sequence.reset()
-        sequence.obj = record.obj
-    return result_row(record.line, record.t, sequence.push_decision(decision, record.t))
+        if record.masses is not None:
+            decision = sequence.push_masses(record.masses, t=record.t, tolerance=tolerance)
+        else:
+            decision = sequence.push(record.observers, t=record.t)
+    except Exception as exc:  # noqa: BLE001 - a line never ends the stream
+        return error_row(record.line, decide_error(exc))
+    return result_row(record.line, record.t, decision)
 
 
 def decide_record(pipeline: Any, record: FrameRecord, tolerance: float = 1e-6) -> Any:
-    """The memoryless decision of one observer or masses record on the single-frame path;
-    any problem with the frame is a ``ValueError`` with a one-line message."""
-    from petri import RunError
-
+    """The memoryless decision of one observer or masses record on the single-frame path
+    (what :func:`answer` pushes); any problem is a ``ValueError`` (:func:`decide_error`)."""
     try:
         if record.masses is not None:
             return pipeline.decide_masses(record.masses, tolerance=tolerance)
         return pipeline.decide(record.observers)
-    except RunError as exc:
-        raise ValueError(str(exc)) from None
-    except (OverflowError, RecursionError) as exc:
-        raise ValueError(f"cannot decide this frame: {type(exc).__name__}: {exc}") from None
+    except Exception as exc:  # noqa: BLE001 - a row never ends the run
+        raise ValueError(decide_error(exc)) from None
+
+
+def decide_error(exc: BaseException) -> str:
+    """The error row's message for a frame that could not be decided."""
+    from petri import RunError
+
+    if isinstance(exc, (ValueError, RunError)):
+        return str(exc)
+    if isinstance(exc, RecursionError):
+        return ("the frame is nested too deeply to decide; expected observers as [sp, pa, cy] "
+                "and masses as {ELEMENT: mass}")
+    return (f"internal error deciding this line ({type(exc).__name__}: {exc}); please report "
+            "it with the line")

@@ -26,7 +26,7 @@ from cli.io.blocks import (BLOCK_BYTES, BLOCK_ROWS, FrameBlock, csv_blocks, json
 from cli.io.columnar import BlockDecider
 from cli.io.frames import detect_format
 from cli.io.writers import (COLUMN_SETS, FORMATS, CsvBlockWriter, JsonlBlockWriter,
-                            ParquetBlockWriter)
+                            ParquetBlockWriter, result_rows)
 
 __all__ = ["LogOptions", "input_format", "output_format", "is_glob", "decide_log",
            "decide_logs", "expand_inputs"]
@@ -108,10 +108,11 @@ def _head(stream: BinaryIO) -> bytes:
 
 
 def decide_log(pipeline: Any, source: str, target: str, options: LogOptions = LogOptions(),
-               fmt: str | None = None, progress: bool = True) -> tuple[int, int]:
+               fmt: str | None = None, progress: bool = True, viewer: Any = None) -> tuple[int, int]:
     """Decide every frame of ``source`` into ``target`` (``-`` = stdin/stdout); returns
     (rows answered, bad rows). A file that cannot be read at all, or has no frame, raises
-    :class:`CliError` (exit status 2) before any output is made."""
+    :class:`CliError` (exit status 2) before any output is made. ``viewer``: a
+    :class:`cli.report.viewer.Viewer` that also receives the result rows (up to its limit)."""
     if options.columns not in COLUMN_SETS:
         raise UsageError(f"--columns {options.columns}: expected one of {', '.join(COLUMN_SETS)}")
     name = "--input " + ("<stdin>" if source == "-" else source)
@@ -136,7 +137,7 @@ def decide_log(pipeline: Any, source: str, target: str, options: LogOptions = Lo
                                "header t," + ",".join(f"obs1.{h}" for h in hypotheses)
                                + ",... or JSON Lines) or a Parquet file with rows")
             return _write(decider, _chain(first, blocks), target, out_fmt, options.columns,
-                          width, stream if progress else None)
+                          width, stream if progress else None, viewer)
 
 
 def _chain(first: FrameBlock, rest: Iterator[FrameBlock]) -> Iterator[FrameBlock]:
@@ -161,7 +162,7 @@ def _blocks(stream: BinaryIO, fmt: str, name: str, hypotheses: Any, options: Log
 
 
 def _write(decider: BlockDecider, blocks: Iterator[FrameBlock], target: str, fmt: str,
-           columns: str, width: int, stream: BinaryIO | None) -> tuple[int, int]:
+           columns: str, width: int, stream: BinaryIO | None, viewer: Any = None) -> tuple[int, int]:
     from cli.atomic import atomic_open, atomic_path
 
     rows = bad = 0
@@ -182,6 +183,8 @@ def _write(decider: BlockDecider, blocks: Iterator[FrameBlock], target: str, fmt
             for block in blocks:
                 result = decider.decide(block)
                 writer.write(result)
+                if viewer is not None:
+                    _show(viewer, decider, result)
                 rows += len(result)
                 bad += len(result.errors)
                 if bar is not None:
@@ -195,6 +198,18 @@ def _write(decider: BlockDecider, blocks: Iterator[FrameBlock], target: str, fmt
         if bar is not None:
             bar.close()
     return rows, bad
+
+
+def _show(viewer: Any, decider: BlockDecider, result: Any) -> None:
+    """Give the viewer the block's result rows, as JSON Lines would carry them, while it
+    takes more (beyond its limit it only counts them)."""
+    from cli.report.viewer import MAX_FRAMES
+
+    room = MAX_FRAMES - len(viewer)
+    for row in result_rows(decider, result, max(room, 0)):
+        viewer.add(row)
+    if room < len(result):
+        viewer.dropped += len(result) - max(room, 0)
 
 
 def _progress(stream: BinaryIO | None) -> Any:
@@ -285,7 +300,7 @@ def _decide_job(job: tuple[str, str, str], run_options: Mapping[str, Any],
     from the options once per process."""
     import argparse
 
-    from cli.params import pipeline_from_args
+    from cli.pipeline.params import pipeline_from_args
 
     key = repr(sorted(run_options.items()))
     pipeline = _PIPELINES.get(key)

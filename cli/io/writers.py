@@ -31,7 +31,7 @@ from cli.io.columnar import ERROR, FRAME, RESET, BlockDecider, ResultBlock
 from cli.io.frames import error_row
 
 __all__ = ["COLUMN_SETS", "FORMATS", "output_columns", "CsvBlockWriter", "JsonlBlockWriter",
-           "ParquetBlockWriter", "describe_shape"]
+           "ParquetBlockWriter", "describe_shape", "float_texts", "result_rows"]
 
 #: The values of ``--columns``.
 COLUMN_SETS = ("decision", "masses", "all")
@@ -381,3 +381,20 @@ class ParquetBlockWriter:
     def close(self) -> None:
         """Write the Parquet footer."""
         self.writer.close()
+
+
+def result_rows(decider: BlockDecider, block: ResultBlock, limit: int | None = None) -> list[dict]:
+    """The first ``limit`` rows of ``block`` as the JSON objects JSON Lines carries."""
+    import io
+
+    from cli.io.columnar import ResultBlock as Block
+
+    if limit is not None and limit < len(block):
+        keep = slice(0, limit)
+        block = Block(block.line[keep], block.t[keep], block.kind[keep], block.outcome[keep],
+                      block.step[keep], block.fired[keep], block.decision[keep],
+                      block.observers[keep], block.width[keep], block.fused[keep],
+                      block.truths[keep], {i: m for i, m in block.errors.items() if i < limit})
+    text = io.StringIO()
+    JsonlBlockWriter(text, decider).write(block)
+    return [json.loads(line) for line in text.getvalue().splitlines()]

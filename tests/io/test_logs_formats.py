@@ -97,7 +97,7 @@ def test_the_stream_path_answers_a_log_as_decide_input_does(capsys, tmp_path, mo
 HOSTILE = [
     ('{"t": 1%s, "observers": [[0.5, 0.2, 0.1]]}' % ("0" * 400), "401 digits"),
     ('{"t": 0, "observers": [[1%s, 0.2, 0.1]]}' % ("0" * 400), "401 digits"),
-    ('{"t": 0, "masses": {"%sSp%s": 1}}' % ("(" * 5000, ")" * 5000), "5000 parentheses deep"),
+    ('{"t": 0, "masses": {"%sSp%s": 1}}' % ("(" * 5000, ")" * 5000), "nested more than"),
     ('{"t": 0, "observers": [[0.5, 0.2, 0.1]], "\\ud800": 1}', "unknown key '\\\\ud800'"),
     ('{"t": 0, "masses": {"\\ud800": 1}}', "\\\\ud800"),
 ]

@@ -9,7 +9,7 @@ import pytest
 import yaml
 
 import petri
-from cli.binder import MassBinder
+from cli.pipeline.binder import MassBinder
 from petri.batch import BatchMachine
 from fast_nets import EDGES, MACHINES, ROOT
 
@@ -33,7 +33,7 @@ def _outcome(fn, *args):
 
 def test_only_acyclic_state_machines_are_compiled():
     assert "decision.yaml" in ACYCLIC and "core_loop.yaml" not in ACYCLIC
-    with pytest.raises(ValueError, match="BatchMachine"):
+    with pytest.raises(petri.BackendError, match="BatchMachine"):
         jit.JitNet(MACHINES["core_loop.yaml"])
 
 
