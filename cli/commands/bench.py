@@ -53,6 +53,9 @@ _ROWS = (
     ("baseline throughput", "baseline_frames_per_s", "frames/s"),
     ("batch / baseline", "batch_over_baseline", "x (target >= 50)"),
     ("batch peak memory (fresh process)", "batch_peak_mib", "MiB (target <= 1536)"),
+    ("decide --input, CSV log", "csv_rows_per_s", "rows/s, end to end (cli.bench_logs)"),
+    ("decide --input, Parquet log", "parquet_rows_per_s", "rows/s, end to end"),
+    ("decide --input, JSON Lines log", "jsonl_rows_per_s", "rows/s, end to end"),
 )
 
 
@@ -90,5 +93,8 @@ def run(args: argparse.Namespace) -> int:
     if args.frames < 1 or args.calls < 1:  # pragma: no cover - argparse checks
         raise UsageError("--frames and --calls must be >= 1")
     figures = bench.run_all(frames=args.frames, calls=args.calls)
+    from cli import bench_logs  # logs of --frames rows: read, decide, write (issue 12)
+
+    figures.update(bench_logs.figures(args.frames))
     print(json.dumps(figures) if args.json else format_table(figures))
     return EXIT_OK
