@@ -784,6 +784,8 @@ def _closure(node: Node, lookup: Callable[[Node], str]) -> Fn:
     op, args = _op_of(node)
     fs = tuple(_closure(x, lookup) for x in args)
     fn = op.python
+    if len(fs) == 1 and op.arity[1] is None:  # a variadic op of one argument is that argument
+        return fs[0]
     if len(fs) == 1:
         f = fs[0]
         return lambda env: fn(f(env))
@@ -871,13 +873,13 @@ class Printer:
 
     def apply(self, op: Op, texts: list[str], atomic: bool = False) -> str:
         """``op`` applied to argument texts, as its template for this backend says."""
+        if len(texts) == 1 and op.arity[1] is None:  # a variadic op of one argument
+            return texts[0]
         tpl = op.template(self.backend, atomic)
         if tpl is None:
             return self.unknown(op, texts)
         if "{*}" in tpl:
             return self.wrap(tpl.replace("{*}", ", ".join(texts)))
-        if len(texts) == 1 and "{1}" in tpl:  # a variadic op of one argument
-            return texts[0]
         fill = lambda *xs: tpl.format(  # noqa: E731
             *xs, t=self.temp() if "{t}" in tpl else "", p=self.prefix)
         if "{1}" not in tpl or len(texts) == 2:
