@@ -19,20 +19,19 @@ from __future__ import annotations
 
 import json
 import os
-from collections import deque
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from itertools import combinations
 from typing import Any
 
 import networkx as nx
+import numpy as np
 
 from petri._common import as_flat
 from petri.errors import PetriError
-from petri.invariants import p_invariants
-from petri.semantics import fire, is_enabled
+from petri.invariants import InvariantLimit, p_invariants
 from petri.model import FlatNet, FlatTransition, Marking, Net
-from petri.sampling import Sampler, SamplingResult, sample_net
+from petri.sampling import Sampler, SamplingResult, input_ranges, sample_net, short_inputs
+from petri.statespace import MAYBE, StateSpace, statespace
 
 __all__ = [
     "Finding",
@@ -47,7 +46,7 @@ __all__ = [
     "structural_conflicts",
 ]
 
-MAX_MARKINGS = 10_000
+MAX_MARKINGS = 1_000_000
 """Default bound on the markings the skeleton exploration visits."""
 
 
@@ -206,62 +205,76 @@ def structural_conflicts(flat: FlatNet) -> list[tuple[FlatTransition, FlatTransi
     >>> [(a.path, b.path, p) for a, b, p in structural_conflicts(FlatNet("n", {}, ts, {}, {}))]
     [('n/a', 'n/b', 'p')]
     """
+    ts = flat.transitions
+    consumers: dict[tuple[str, int], list[int]] = {}
+    for k, t in enumerate(ts):
+        for p in t.inputs:
+            consumers.setdefault((p, t.priority), []).append(k)
     out = []
-    for a, b in combinations(flat.transitions, 2):
-        if a.priority != b.priority:
-            continue
-        shared = [p for p in a.inputs if p in b.inputs]
-        if shared:
-            out.append((a, b, shared[0]))
+    for k, a in enumerate(ts):  # only transitions that share a place are compared
+        partners = sorted({j for p in a.inputs for j in consumers[(p, a.priority)] if j > k})
+        for j in partners:
+            b = ts[j]
+            out.append((a, b, next(p for p in a.inputs if p in b.inputs)))
     return out
 
 
 # --------------------------------------------------------------------------- skeleton
 
 
-def _may_fire(flat: FlatNet, m: Marking) -> list[FlatTransition]:
-    """Transitions that may fire at ``m`` with guards abstracted.
-
-    A guard-free transition that is token-enabled certainly fires before any transition
-    with a higher priority number, so those are cut.
-    """
-    enabled = [t for t in flat.transitions if is_enabled(t, m)]
-    certain = [t.priority for t in enabled if t.guard is None]
-    if certain:
-        cut = min(certain)
-        enabled = [t for t in enabled if t.priority <= cut]
-    return enabled
-
-
 @dataclass
 class Skeleton:
-    """The reachability graph of the control skeleton (nodes: markings; edges: ``path``)."""
+    """The reachability graph of the control skeleton: guards abstracted, every transition
+    with enough tokens may fire, except that a guard-free one certainly fires before any of
+    a higher priority number (:data:`petri.statespace.MAYBE` guards).
 
-    graph: nx.MultiDiGraph
-    initial: Marking
+    ``space`` is the explored :class:`~petri.statespace.StateSpace` (flat place names in
+    :attr:`places`); ``unbounded`` names the places that grow without bound (ω), else
+    ``None``.
+    """
+
+    space: StateSpace
+    flat: FlatNet
     complete: bool
-    unbounded: tuple[Marking, Marking, tuple[str, ...]] | None = None  # (earlier, later, places)
+    unbounded: tuple[str, ...] | None = None
+
+    @property
+    def initial(self) -> Marking:
+        return self.flat.initial_marking
+
+    @property
+    def graph(self) -> nx.MultiDiGraph:
+        """The graph with :class:`~petri.model.Marking` nodes and ``path`` on each edge."""
+        marks = [self._marking(row) for row in self.space.markings()]
+        g = nx.MultiDiGraph()
+        g.add_nodes_from(marks)
+        src, dst, via = self.space.edge_list()
+        g.add_edges_from((marks[a], marks[b], {"path": self.space.transitions[t]})
+                         for a, b, t in zip(src, dst, via))
+        return g
+
+    def _marking(self, row: Sequence[int]) -> Marking:
+        return Marking({p: int(v) for p, v in zip(self.flat.places, row) if v > 0})
 
     def fired(self) -> set[str]:
-        return {d for _, _, d in self.graph.edges(data="path")}
+        return set(self.space.transitions) - set(self.space.dead_transitions)
 
     def terminal(self) -> list[Marking]:
-        return [m for m in self.graph if self.graph.out_degree(m) == 0]
+        """The dead markings (nothing may fire)."""
+        row = self.space._row
+        out_degree = np.diff(row)
+        marks = self.space.markings()
+        return [self._marking(marks[s]) for s in np.flatnonzero(out_degree == 0)
+                if s < len(marks)]
 
     def bounds(self) -> dict[str, int]:
-        out: dict[str, int] = {}
-        for m in self.graph:
-            for p, n in m.items():
-                out[p] = max(out.get(p, 0), n)
-        return out
+        return {p: b for p, b in zip(self.flat.places, self.space.bounds.values()) if b}
 
 
-def skeleton(flat: FlatNet, *, max_markings: int = MAX_MARKINGS,
-             initial: Marking | None = None) -> Skeleton:
-    """Explore the control skeleton breadth first, up to ``max_markings`` markings.
-
-    Stops early at the first marking that strictly covers an earlier marking on its own
-    firing path (unbounded growth).
+def skeleton(flat: FlatNet, *, max_markings: int = MAX_MARKINGS) -> Skeleton:
+    """Explore the control skeleton, up to ``max_markings`` markings (with the compiled
+    explorer of :mod:`petri.statespace`: linear in the markings, so a place with thousands
+    of tokens is no problem); growth without bound ends the search with the growing places.
 
     Examples
     --------
@@ -269,68 +282,44 @@ def skeleton(flat: FlatNet, *, max_markings: int = MAX_MARKINGS,
     >>> loop = FlatNet("n", {"a": Place("a", 1)},
     ...                (FlatTransition("n/grow", {"a": 1}, {"a": 2}, None),), {}, {})
     >>> sk = skeleton(loop)
-    >>> sk.unbounded[2], sk.complete
-    (('a',), False)
+    >>> sk.unbounded, sk.complete
+    (('a',), True)
     """
-    m0 = flat.initial_marking if initial is None else initial
-    g = nx.MultiDiGraph()
-    g.add_node(m0)
-    parent: dict[Marking, Marking | None] = {m0: None}
-    queue = deque([m0])
-    while queue:
-        m = queue.popleft()
-        for t in _may_fire(flat, m):
-            m2 = fire(t, m)
-            new = m2 not in g
-            g.add_edge(m, m2, path=t.path)
-            if not new:
-                continue
-            parent[m2] = m
-            cover = _covered_ancestor(m2, m, parent)
-            if cover is not None:
-                grown = tuple(p for p in m2 if m2[p] > cover[p])
-                return Skeleton(g, m0, False, (cover, m2, grown))
-            if len(g) >= max_markings:
-                return Skeleton(g, m0, False)
-            queue.append(m2)
-    return Skeleton(g, m0, True)
+    mask = [1 if t.guard is None else MAYBE for t in flat.transitions]
+    space = statespace(flat, mask=mask, max_states=max_markings, keep_graph=True)
+    prefix = len(flat.name) + 1
+    grown = tuple(p[prefix:] for p in space.unbounded_places) or None
+    return Skeleton(space, flat, space.complete, grown)
 
 
-def _covered_ancestor(m: Marking, start: Marking | None, parent) -> Marking | None:
-    node = start
-    while node is not None:
-        if node != m and all(m[p] >= n for p, n in node.items()):
-            return node
-        node = parent[node]
-    return None
-
-
-def _skeleton_findings(flat: FlatNet, sk: Skeleton, max_markings: int) -> list[Finding]:
+def _skeleton_findings(flat: FlatNet, sk: Skeleton, max_markings: int) -> tuple[list[Finding], list[Finding]]:
+    """Findings and warnings of the skeleton. For a net without outcome places a dead
+    marking is a normal end and growth without bound is worth a warning, not a failure."""
     out: list[Finding] = []
-    if sk.unbounded is not None:
-        earlier, later, grown = sk.unbounded
-        out.append(Finding("unbounded",
-                           f"the skeleton is unbounded: marking {later.to_dict()} strictly covers "
-                           f"the earlier {earlier.to_dict()} on its firing path; "
-                           f"place(s) {', '.join(grown)} grow without bound", grown[0]))
-        return out
-    if not sk.complete:
-        out.append(Finding("state-space",
-                           f"the skeleton has more than {max_markings} reachable markings: "
-                           "exploration stopped, boundedness and dead ends not decided"))
-        return out
+    warn: list[Finding] = []
     outcomes = set(flat.outcome_places)
-    for m in sk.terminal():
-        marked = [p for p in m if p in outcomes]
-        if not marked:
-            out.append(Finding("dead-end",
-                               f"the skeleton can stop in {m.to_dict() or '{}'} with no token "
-                               "on an outcome place (expected every run to end in an outcome)",
-                               next(iter(m), None)))
-        elif len(marked) > 1:
-            out.append(Finding("several-outcomes",
-                               f"the skeleton can end with tokens on several outcome places: "
-                               f"{', '.join(marked)}", marked[0]))
+    if sk.unbounded is not None:
+        item = Finding("unbounded", f"the skeleton is unbounded: place(s) {', '.join(sk.unbounded)} "
+                                    "grow without bound (a Karp-Miller ω marking)", sk.unbounded[0])
+        (out if outcomes else warn).append(item)
+        return out, warn
+    if not sk.complete:
+        (out if outcomes else warn).append(Finding(
+            "state-space", f"the skeleton has more than {max_markings} reachable markings: "
+                           "exploration stopped, boundedness and dead ends not decided"))
+        return out, warn
+    if outcomes:
+        for m in sk.terminal():
+            marked = [p for p in m if p in outcomes]
+            if not marked:
+                out.append(Finding("dead-end",
+                                   f"the skeleton can stop in {m.to_dict() or '{}'} with no token "
+                                   "on an outcome place (expected every run to end in an outcome)",
+                                   next(iter(m), None)))
+            elif len(marked) > 1:
+                out.append(Finding("several-outcomes",
+                                   f"the skeleton can end with tokens on several outcome places: "
+                                   f"{', '.join(marked)}", marked[0]))
     fired = sk.fired()
     for t in flat.transitions:
         if t.path not in fired:
@@ -338,7 +327,7 @@ def _skeleton_findings(flat: FlatNet, sk: Skeleton, max_markings: int) -> list[F
                                f"transition {t.path!r} can never fire, even with every guard "
                                "true (not enough tokens, or a guard-free transition of lower "
                                "priority number always fires first)", t.path))
-    return out
+    return out, warn
 
 
 # --------------------------------------------------------------------------- check
@@ -361,8 +350,9 @@ def check(
     net_or_flat
         The net (hierarchical, as loaded) or its flat form.
     sampler
-        ``sampler(rng) -> {input key: value}``; default: uniform on [0, 1] per input, plus
-        the edge cases all 0, all 1 and all equal. A sampler with an ``edge_cases``
+        ``sampler(rng) -> {input key: value}``; default: uniform per input over its data
+        place's declared range ([0, 1] where none), plus the edge cases all low, all high
+        and all mid. A sampler with an ``edge_cases``
         attribute (a list of value mappings) has those run first.
     samples
         How many random samples to run (0: no sampling).
@@ -385,24 +375,34 @@ def check(
     flat = as_flat(net_or_flat)
     report = Report(flat.name)
     findings, warnings = structure(flat)
+    generic = not flat.outcome_places
+    if generic:  # any P/T net: a source transition is a design choice, not a fault
+        warnings += [f for f in findings if f.kind == "source-transition"]
+        findings = [f for f in findings if f.kind != "source-transition"]
     report.findings += findings
     report.warnings += warnings
 
     sk = skeleton(flat, max_markings=max_markings)
-    report.findings += _skeleton_findings(flat, sk, max_markings)
-    report.invariants = p_invariants(flat)
+    sk_findings, sk_warnings = _skeleton_findings(flat, sk, max_markings)
+    report.findings += sk_findings
+    report.warnings += sk_warnings
+    try:
+        report.invariants = p_invariants(flat)
+    except InvariantLimit as exc:
+        report.warnings.append(Finding("invariants", str(exc)))
     report.stats.update(
         places=len(flat.places),
         transitions=len(flat.transitions),
         data_places=len(flat.data),
-        markings=sk.graph.number_of_nodes(),
+        markings=sk.space.states if sk.space.states is not None else len(sk.space.markings()),
         skeleton_complete=sk.complete,
-        bounds=sk.bounds() if sk.complete else None,
+        bounds=sk.bounds() if sk.complete and sk.unbounded is None else None,
         samples=0,
         sampling_stopped=None,
     )
 
-    conflicts = structural_conflicts(flat)
+    choice = getattr(flat, "choice", "error")
+    conflicts = structural_conflicts(flat) if choice == "error" else []
     sampled: SamplingResult | None = None
     if samples > 0 or sampler is not None:
         sampled = sample_net(net_or_flat, sampler=sampler, samples=samples, seed=seed,
@@ -410,21 +410,36 @@ def check(
         report.stats["samples"] = sampled.count
         report.stats["sampling_stopped"] = sampled.stopped
         report.findings += sampled.findings
-        never = [t.path for t in flat.transitions if t.path not in sampled.enabled]
+        never = [t.path for t in flat.transitions
+                 if t.path not in sampled.enabled and t.path in sk.fired()]
         if never and sampled.count and sampled.stopped is None:
             report.findings.append(Finding(
                 "never-enabled",
                 f"{len(never)} transition(s) enabled by none of {sampled.count} samples: "
                 + ", ".join(never), never[0]))
+    reported: set[frozenset[str]] = set()
+    if sampled is not None:
+        order = {t.path: k for k, t in enumerate(flat.transitions)}
+        for pair, values in sampled.conflicts.items():
+            a, b = sorted(pair, key=order.__getitem__)
+            reported.add(pair)
+            report.findings.append(Finding(
+                "conflict",
+                f"transitions {a!r} and {b!r} are both enabled at the lowest priority in a "
+                f"sample (inputs {short_inputs(values)}); expected one (give them different "
+                "priorities or exclusive guards, or set choice: first or random)", a))
     unseen: dict[tuple[str, int], list[str]] = {}
     for a, b, place in conflicts:
         pair = frozenset((a.path, b.path))
+        if pair in reported:
+            continue
         if sampled is not None and pair in sampled.together:
+            reported.add(pair)
             report.findings.append(Finding(
                 "conflict",
                 f"transitions {a.path!r} and {b.path!r} share input place {place!r} at equal "
                 f"priority {a.priority}; a sample enabled both at once "
-                f"(inputs {sampled.together[pair]})", a.path))
+                f"(inputs {short_inputs(sampled.together[pair])})", a.path))
         else:
             group = unseen.setdefault((place, a.priority), [])
             group += [p for p in (a.path, b.path) if p not in group]

@@ -1,13 +1,21 @@
-"""Sampling the data space of a net: run the engine on many inputs, watch what it enables.
+"""Sampling the data space of a net: which transitions some input enables, what goes wrong.
 
-Each sample is a mapping ``{input key: value}`` handed to the engine's ``Machine.run``;
-a run that raises a :class:`~petri.errors.RunError` (no outcome, several, an equal-priority
-conflict, the step bound) is a counterexample. A net that reads no input runs once (every
-sample would be the same run), and sampling stops at the first run that hits the step bound
-(each further one would cost the whole bound only to repeat it). Along each run, the transitions enabled at
-every marking it passes through are recorded (token rule plus guard, the guard compiled from
-the transition's own :class:`~petri.guards.Guard`), so that ``check`` can name transitions
-no sample enabled and conflicts a sample made real.
+Each sample is a mapping ``{input key: value}``, drawn over each data place's declared range
+(``reads: {temp: {read: null, min: 10, max: 35}}``; [0, 1] where none is declared). Two
+kinds of net are sampled two ways:
+
+* a net with **outcome places** (a decision cascade) is *run* on each sample by the engine;
+  a run that raises a :class:`~petri.errors.RunError` (no outcome, several, a conflict at
+  equal priority, the step bound) is a counterexample. Along each run the transitions
+  enabled at every marking it passes through are recorded (a step bound's cycle counts as
+  enabled: its transitions did fire), so that ``check`` can name transitions no sample
+  enabled and conflicts a sample made real. A net that reads no input runs once, and
+  sampling stops at the first run that hits the step bound (each further one would cost the
+  whole bound only to repeat it).
+* a net **without outcome places** (any P/T net: a run may cycle for ever, and ending dead
+  is normal) is explored: for each distinct set of guard values the samples give, its state
+  space (:func:`petri.statespace.statespace`, bounded) says which transitions can fire, and,
+  for ``choice: error``, whether a marking enables several at the lowest priority.
 """
 from __future__ import annotations
 
@@ -18,14 +26,17 @@ from typing import Any
 
 import numpy as np
 
-from petri.errors import RunError
-from petri.semantics import is_enabled
+from petri.errors import ConflictError, RunError, StepBoundError
 from petri.model import FlatNet, Marking, Net
 
-__all__ = ["Sampler", "UniformSampler", "SamplingResult", "sample_net", "input_keys"]
+__all__ = ["Sampler", "UniformSampler", "SamplingResult", "sample_net", "input_keys",
+           "input_ranges", "short_inputs", "EXPLORE_STATES"]
 
 Sampler = Callable[[np.random.Generator], Mapping[str, float]]
 """``sampler(rng) -> {input key: value}``; keys it leaves out count 0."""
+
+EXPLORE_STATES = 100_000
+"""States explored per distinct guard mask of a net without outcome places."""
 
 
 def input_keys(flat: FlatNet) -> tuple[str, ...]:
@@ -39,29 +50,64 @@ def input_keys(flat: FlatNet) -> tuple[str, ...]:
     return tuple(dict.fromkeys(d.key for d in flat.data.values()))
 
 
+def input_ranges(flat: FlatNet) -> dict[str, tuple[float, float]]:
+    """Each input key's sampling range: the data place's declared ``[min, max]``, [0, 1]
+    where it declares neither, one unit from the bound it declares alone (the tightest when
+    several data places share a key).
+
+    >>> from petri.model import DataPlace, FlatNet
+    >>> input_ranges(FlatNet("n", {}, (), {}, {"t": DataPlace("t", None, "t", low=10, high=35),
+    ...                                        "x": DataPlace("x", None, "x", low=5)}))
+    {'t': (10.0, 35.0), 'x': (5.0, 6.0)}
+    """
+    out: dict[str, tuple[float, float]] = {}
+    for d in flat.data.values():
+        low = getattr(d, "low", None)
+        high = getattr(d, "high", None)
+        if low is None and high is None:
+            span = (0.0, 1.0)
+        elif high is None:
+            span = (float(low), float(low) + 1.0)
+        elif low is None:
+            span = (min(0.0, float(high) - 1.0), float(high))
+        else:
+            span = (float(low), float(high))
+        if d.key in out:
+            span = (max(out[d.key][0], span[0]), min(out[d.key][1], span[1]))
+        out[d.key] = span
+    return out
+
+
 class UniformSampler:
-    """Uniform values on ``[low, high]`` per input key; edge cases all-low, all-high, all-equal.
+    """Uniform values per input key on its range (default ``[low, high]`` for every key);
+    edge cases all-low, all-high, all-mid.
 
     Examples
     --------
     >>> s = UniformSampler(["a", "b"])
     >>> [dict(e) for e in s.edge_cases]
     [{'a': 0.0, 'b': 0.0}, {'a': 1.0, 'b': 1.0}, {'a': 0.5, 'b': 0.5}]
-    >>> sorted(s(np.random.default_rng(0)))
-    ['a', 'b']
+    >>> t = UniformSampler(["t"], ranges={"t": (10, 35)})
+    >>> [e["t"] for e in t.edge_cases], 10 <= t(np.random.default_rng(0))["t"] <= 35
+    ([10.0, 35.0, 22.5], True)
     """
 
-    def __init__(self, keys: Iterable[str], low: float = 0.0, high: float = 1.0) -> None:
+    def __init__(self, keys: Iterable[str], low: float = 0.0, high: float = 1.0, *,
+                 ranges: Mapping[str, tuple[float, float]] | None = None) -> None:
         self.keys = tuple(keys)
         self.low, self.high = float(low), float(high)
+        given = dict(ranges or {})
+        self.ranges = {k: tuple(map(float, given.get(k, (self.low, self.high)))) for k in self.keys}
 
     @property
     def edge_cases(self) -> list[dict[str, float]]:
-        mid = (self.low + self.high) / 2
-        return [{k: v for k in self.keys} for v in (self.low, self.high, mid)]
+        pick = (lambda r: r[0], lambda r: r[1], lambda r: (r[0] + r[1]) / 2)
+        return [{k: f(self.ranges[k]) for k in self.keys} for f in pick]
 
     def __call__(self, rng: np.random.Generator) -> dict[str, float]:
-        draws = rng.uniform(self.low, self.high, size=len(self.keys))
+        lows = np.array([self.ranges[k][0] for k in self.keys])
+        highs = np.array([self.ranges[k][1] for k in self.keys])
+        draws = rng.uniform(lows, highs) if self.keys else []
         return {k: float(v) for k, v in zip(self.keys, draws)}
 
 
@@ -71,23 +117,30 @@ class SamplingResult:
 
     ``enabled`` maps each transition path to how many samples enabled it; ``together`` maps
     a pair of transitions (frozenset of paths) to the first input that enabled both at one
-    marking; ``findings`` holds the first counterexample of each kind; ``stopped`` says why
-    sampling ended before the last sample, ``None`` when every sample ran.
+    marking; ``conflicts`` the pairs an equal-priority conflict stopped a run (or, without
+    outcome places, a reachable marking) for, with that input; ``findings`` holds the first
+    counterexample of each other kind; ``stopped`` says why sampling ended before the last
+    sample, ``None`` when every sample ran.
     """
 
     count: int = 0
     failures: int = 0
     enabled: dict[str, int] = field(default_factory=dict)
     together: dict[frozenset[str], dict[str, float]] = field(default_factory=dict)
+    conflicts: dict[frozenset[str], dict[str, float]] = field(default_factory=dict)
     findings: list[Any] = field(default_factory=list)
     stopped: str | None = None
 
 
 class _Enabling:
-    """The enabling rule over a flat net: tokens, then the guard over the run's values."""
+    """The enabling rule over a flat net: :func:`petri.semantics.is_enabled`, then the guard
+    over the run's values."""
 
     def __init__(self, flat: FlatNet) -> None:
+        from petri.semantics import capacities
+
         self.flat = flat
+        self.capacity = capacities(flat)
         self.checks = []
         for t in flat.transitions:
             fn = t.guard.compile(dict(t.names)) if t.guard is not None else None
@@ -98,16 +151,20 @@ class _Enabling:
         env.update({k: float(v) for k, v in params.items()})
         return env
 
+    def guard(self, fn: Any, env: Mapping[str, float]) -> bool:
+        try:
+            return fn is None or bool(fn(env))
+        except (ArithmeticError, KeyError, ValueError):
+            return False
+
     def enabled(self, marking: Marking, env: Mapping[str, float]) -> list[str]:
-        out = []
-        for t, fn in self.checks:
-            if is_enabled(t, marking):
-                try:
-                    if fn is None or fn(env):
-                        out.append(t.path)
-                except (ArithmeticError, KeyError):
-                    continue
-        return out
+        from petri.semantics import is_enabled
+
+        return [t.path for t, fn in self.checks
+                if is_enabled(t, marking, self.capacity) and self.guard(fn, env)]
+
+    def mask(self, env: Mapping[str, float]) -> tuple[int, ...]:
+        return tuple(int(self.guard(fn, env)) for _, fn in self.checks)
 
 
 def _markings(result: Any, initial: Marking) -> Sequence[Marking]:
@@ -118,7 +175,6 @@ def _markings(result: Any, initial: Marking) -> Sequence[Marking]:
 
 
 _KINDS = (
-    ("conflict", "conflict"),
     ("did not stop", "step-bound"),
     ("no outcome", "no-outcome"),
     ("several outcome", "several-outcomes"),
@@ -128,14 +184,31 @@ _KINDS = (
 
 
 def _kind(exc: Exception) -> str:
+    if isinstance(exc, ConflictError):
+        return "conflict"
+    if isinstance(exc, StepBoundError):
+        return "step-bound"
     text = str(exc).lower()
     return next((kind for word, kind in _KINDS if word in text), "run-error")
 
 
-def _named(exc: Exception, flat: FlatNet) -> list[str]:
-    """The transitions an engine error message names (quoted paths)."""
-    text = str(exc)
-    return [t.path for t in flat.transitions if f"'{t.path}'" in text]
+def short_inputs(values: Mapping[str, float], limit: int = 8) -> str:
+    """The non-zero inputs of a sample, rounded, at most ``limit`` of them (a message names
+    a counterexample, it does not dump every input).
+
+    >>> short_inputs({"a": 0.0, "b": 0.1234567, "c": 2.0})
+    '{b: 0.123457, c: 2}'
+    >>> short_inputs({f"x{i}": 1.0 for i in range(10)}, limit=2)
+    '{x0: 1, x1: 1, ... 8 more}'
+    >>> short_inputs({"a": 0.0})
+    '{} (every input 0)'
+    """
+    shown = [(k, v) for k, v in values.items() if v]
+    if not shown:
+        return "{} (every input 0)"
+    text = ", ".join(f"{k}: {round(v, 6):g}" for k, v in shown[:limit])
+    more = f", ... {len(shown) - limit} more" if len(shown) > limit else ""
+    return "{" + text + more + "}"
 
 
 def sample_net(
@@ -147,7 +220,8 @@ def sample_net(
     params: Mapping[str, float] | None = None,
     binder: Any = None,
 ) -> SamplingResult:
-    """Run ``samples`` random inputs (after the sampler's edge cases) through the engine.
+    """Run (or, without outcome places, explore) ``samples`` random inputs after the
+    sampler's edge cases.
 
     Examples
     --------
@@ -165,32 +239,39 @@ def sample_net(
     (23, 0, ['tiny/down', 'tiny/up'])
     """
     from petri._common import as_flat
-    from petri.analysis import Finding
     from petri.engine import compile as compile_machine
 
     machine = compile_machine(as_flat(net_or_flat), binder=binder)
     flat: FlatNet = machine.net
     keys = tuple(machine.inputs)
-    sampler = sampler if sampler is not None else UniformSampler(keys)
+    sampler = sampler if sampler is not None else UniformSampler(keys, ranges=input_ranges(flat))
     run_params = {**machine.params, **(params or {})}
     rule = _Enabling(flat)
     rng = np.random.default_rng(seed)
-    out = SamplingResult()
-    seen_kinds: set[str] = set()
-
     edge = list(getattr(sampler, "edge_cases", ()))
     total = len(edge) + samples if keys else 1
 
-    def inputs() -> Iterable[Mapping[str, float]]:
+    def inputs() -> Iterable[dict[str, float]]:
         if not keys:  # no input: every sample is the same run
             yield {}
             return
-        yield from edge
+        for drawn in edge:
+            yield {k: float(drawn.get(k, 0.0)) for k in keys}
         for _ in range(samples):
-            yield sampler(rng)
+            drawn = sampler(rng)
+            yield {k: float(drawn.get(k, 0.0)) for k in keys}
 
-    for drawn in inputs():
-        values = {k: float(drawn.get(k, 0.0)) for k in keys}
+    if not flat.outcome_places:
+        return _explore_samples(flat, rule, inputs(), run_params)
+    return _run_samples(machine, flat, rule, inputs(), run_params, params, seed, total)
+
+
+def _run_samples(machine, flat, rule, samples, run_params, params, seed, total) -> SamplingResult:
+    from petri.analysis import Finding
+
+    out = SamplingResult()
+    seen_kinds: set[str] = set()
+    for values in samples:
         out.count += 1
         env = rule.env(values, run_params)
         try:
@@ -199,23 +280,28 @@ def sample_net(
         except RunError as exc:
             out.failures += 1
             kind = _kind(exc)
-            if kind not in seen_kinds:
-                seen_kinds.add(kind)
-                out.findings.append(Finding(
-                    f"sample-{kind}", f"sample {out.count} (seed {seed}) fails: {exc}; "
-                    f"inputs {_short(values)}"))
             markings = (flat.initial_marking,)
+            if kind == "conflict":
+                named = tuple(getattr(exc, "transitions", ()))[:2]
+                if len(named) == 2:
+                    out.conflicts.setdefault(frozenset(named), values)
+                    for path in named:
+                        out.enabled[path] = out.enabled.get(path, 0) + 1
+            elif kind not in seen_kinds:
+                seen_kinds.add(kind)
+                message = str(exc)
+                if len(message) > 400:
+                    message = message[:400] + " ..."
+                out.findings.append(Finding(
+                    f"sample-{kind}", f"sample {out.count} (seed {seed}) fails: {message}; "
+                    f"inputs {short_inputs(values)}"))
+            for path in getattr(exc, "cycle", ()) or ():
+                out.enabled[path] = out.enabled.get(path, 0) + 1
             if kind == "step-bound" and out.count < total:
                 out.stopped = (f"sampling stopped at sample {out.count} of {total}: its run hit "
                                "the step bound, and further samples would only repeat that "
                                "finding at the same cost (no never-enabled finding is drawn "
                                "from so few samples)")
-            if kind == "conflict":
-                named = _named(exc, flat)
-                if len(named) == 2:
-                    out.together.setdefault(frozenset(named), values)
-                    for path in named:
-                        out.enabled[path] = out.enabled.get(path, 0) + 1
         for m in markings:
             now = rule.enabled(m, env)
             for path in now:
@@ -227,5 +313,32 @@ def sample_net(
     return out
 
 
-def _short(values: Mapping[str, float]) -> dict[str, float]:
-    return {k: round(v, 6) for k, v in values.items()}
+def _explore_samples(flat, rule, samples, run_params) -> SamplingResult:
+    """Samples of a net without outcome places: one bounded state space per guard mask."""
+    from petri.statespace import statespace
+
+    out = SamplingResult()
+    fired_by_mask: dict[tuple[int, ...], tuple[str, ...]] = {}
+    for values in samples:
+        out.count += 1
+        mask = rule.mask(rule.env(values, run_params))
+        if mask not in fired_by_mask:
+            space = statespace(flat, mask=mask, max_states=EXPLORE_STATES)
+            fired = tuple(t for t in space.transitions if t not in space.dead_transitions)
+            fired_by_mask[mask] = fired
+            if not space.complete and out.stopped is None:
+                out.stopped = (f"the state space of sample {out.count} has more than "
+                               f"{EXPLORE_STATES:,} states: transitions it did not reach are "
+                               "not reported as never enabled")
+            if space.conflict is not None and getattr(flat, "choice", "error") == "error":
+                marking = Marking(dict(zip(flat.places, (int(v) for v in space.conflict))))
+                env = rule.env(values, run_params)
+                now = rule.enabled(marking, env)
+                low = min(t.priority for t in flat.transitions if t.path in now)
+                pair = [t.path for t in flat.transitions if t.path in now and t.priority == low][:2]
+                if len(pair) == 2:
+                    out.conflicts.setdefault(frozenset(pair), values)
+                    out.failures += 1
+        for path in fired_by_mask[mask]:
+            out.enabled[path] = out.enabled.get(path, 0) + 1
+    return out

@@ -240,6 +240,9 @@ class StateSpace:
     reversible: bool | None
     complete: bool
     explorer: str = "compiled"
+    conflict: Any = None
+    """The marking (token counts in :attr:`places` order) of the first state found where
+    several transitions of the lowest priority number may fire, else ``None``."""
     _packed: Any = field(default=None, repr=False)
     _row: Any = field(default=None, repr=False)
     _dst: Any = field(default=None, repr=False)
@@ -280,11 +283,7 @@ class StateSpace:
         ω is ``-1``. Raises :class:`StateSpaceError` when the graph was not kept."""
         if self._packed is None:
             raise StateSpaceError("the graph was not kept: call statespace(..., keep_graph=True)")
-        words, word, shift, fmask = self._packed
-        fields = (words[:, word] >> shift.astype(np.uint64)) & fmask
-        out = fields.astype(np.int64)
-        out[fields == fmask] = -1
-        return out
+        return _decode(*self._packed)
 
     def edge_list(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(source, target, transition index)`` arrays, one entry per edge."""
@@ -437,15 +436,27 @@ def statespace(
             result = kernel.explore_kernel(
                 t.initial, word, shift, fmask, nwords, t.rule, t.prio, t.order, guard, grow_ok,
                 t.consumer_prio, bool(unknown), max_states, _packed_effects(t, word, shift, nwords))
-        status, bad, words, row, dst, via, bounds, fired, deadlocks, done = result
+        status, bad, words, row, dst, via, bounds, fired, deadlocks, done, conflict = result
         if status != 2:
             break
         if bits[bad] >= _MAX_BITS:
             raise StateSpaceError(f"place {_path(flat, t.places[bad])!r} holds more than "
                                   f"2**{_MAX_BITS - 1} tokens: the explorer cannot count them")
         bits[bad] = min(_MAX_BITS, bits[bad] * 2)
-    return _result(flat, t, kernel, status, words, row, dst, via, bounds, fired, deadlocks,
-                   (word, shift, fmask), keep_graph, compiled, bool(unknown))
+    space = _result(flat, t, kernel, status, words, row, dst, via, bounds, fired, deadlocks,
+                    (word, shift, fmask), keep_graph, compiled, bool(unknown))
+    if conflict >= 0:
+        layout = (word, shift, fmask)
+        space.conflict = _decode(words[conflict:conflict + 1], *layout)[0]
+    return space
+
+
+def _decode(words: np.ndarray, word: np.ndarray, shift: np.ndarray, fmask: np.ndarray) -> np.ndarray:
+    """Packed markings back as rows of token counts (ω as -1)."""
+    fields = (words[:, word] >> shift.astype(np.uint64)) & fmask
+    out = fields.astype(np.int64)
+    out[fields == fmask] = -1
+    return out
 
 
 def _packed_effects(t: Tables, word: np.ndarray, shift: np.ndarray, nwords: int) -> np.ndarray:

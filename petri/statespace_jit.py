@@ -174,10 +174,11 @@ def explore_kernel(m0, word, shift, fmask, nwords, rule, prio, order, guard_ok,
     n_edges = 0
     status = 0
     bad_place = -1
+    conflict = -1
 
     over = pack(m0, word, shift, fmask, key)
     if over >= 0:
-        return (2, over, states[:0], row[:1], dst[:0], via[:0], bounds, fired, 0, 0)
+        return (2, over, states[:0], row[:1], dst[:0], via[:0], bounds, fired, 0, 0, -1)
     states[0] = key
     slot = find(table, key, mix(key))
     table[slot, 0] = 1
@@ -208,6 +209,8 @@ def explore_kernel(m0, word, shift, fmask, nwords, rule, prio, order, guard_ok,
                     best = prio[k]
         if n_chosen == 0:
             deadlocks += 1
+        elif n_chosen > 1 and conflict < 0:
+            conflict = head
         for c in range(n_chosen):
             k = chosen[c]
             over = -1
@@ -311,7 +314,7 @@ def explore_kernel(m0, word, shift, fmask, nwords, rule, prio, order, guard_ok,
         head += 1
         row[head] = n_edges
     return (status, bad_place, states[:count], row[:head + 1], dst[:n_edges],
-            via[:n_edges], bounds, fired, deadlocks, head)
+            via[:n_edges], bounds, fired, deadlocks, head, conflict)
 
 @_jit
 def reverse_kernel(row, dst, count):

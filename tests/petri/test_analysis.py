@@ -7,7 +7,7 @@ import numpy as np
 
 from ext_nets import fixture, flat
 from petri.analysis import check, check_path, net_graph, skeleton, structural_conflicts
-from petri.invariants import incidence_matrix, left_null_space, p_invariants
+from petri.invariants import farkas, incidence_matrix, p_invariants
 from petri.loader import load
 from petri.model import FlatNet, FlatTransition, Marking, Place
 from petri.sampling import UniformSampler, sample_net
@@ -67,11 +67,9 @@ def test_unreachable_place_is_named():
 # ---------------------------------------------------------------- skeleton
 
 
-def test_unbounded_growth_is_found_as_a_strictly_covering_marking():
+def test_unbounded_growth_is_found_as_an_omega_place():
     sk = skeleton(flat("grow"))
-    earlier, later, grown = sk.unbounded
-    assert earlier == Marking({"clock": 1}) and later == Marking({"clock": 1, "count": 1})
-    assert grown == ("count",)
+    assert sk.unbounded == ("count",)
     assert "unbounded" in kinds(check(flat("grow"), samples=0))
 
 
@@ -81,7 +79,8 @@ def test_exceeding_the_marking_bound_is_reported():
     ring = tuple(FlatTransition(f"n/t{i}", {f"p{i}": 1}, {f"p{(i + 1) % 12}": 1}, None)
                  for i in range(12))
     report = check(FlatNet("n", places, ring, {}, {}), samples=0, max_markings=5)
-    assert "state-space" in kinds(report)
+    # no outcome places: an unfinished search is worth a warning, not a failure
+    assert "state-space" in [w.kind for w in report.warnings] and report.ok
 
 
 def test_a_skeleton_dead_end_that_is_not_an_outcome_is_a_finding():
@@ -125,10 +124,10 @@ def test_a_structural_conflict_sampling_never_sees_is_a_warning():
 
 def test_a_structural_conflict_a_sample_makes_real_is_a_finding_with_the_inputs():
     report = check(flat("conflict"), samples=200)
-    conflict = next(f for f in report.findings if f.kind == "conflict")
-    assert "a sample enabled both at once (inputs {'x': 0.5})" in conflict.message
-    first = next(f for f in report.findings if f.kind == "sample-conflict")
-    assert "inputs {'x': 0.5}" in first.message  # the all-equal edge case is the first counterexample
+    conflicts = [f for f in report.findings if "conflict" in f.kind]
+    assert len(conflicts) == 1, conflicts  # one overlap, reported once (issue 13)
+    # the all-equal edge case is the first counterexample
+    assert "(inputs {x: 0.5})" in conflicts[0].message
 
 
 # ---------------------------------------------------------------- sampling
@@ -138,7 +137,9 @@ def test_an_input_that_reaches_no_outcome_is_reported_with_its_values():
     report = check(flat("gaps"), samples=100)
     no_outcome = [f for f in report.findings if f.kind == "sample-no-outcome"]
     assert len(no_outcome) == 1  # only the first counterexample
-    assert "sample 1 " in no_outcome[0].message and "inputs {'x': 0.0}" in no_outcome[0].message
+    assert "sample 1 " in no_outcome[0].message
+    # inputs that are 0 are not listed (issue 13)
+    assert no_outcome[0].message.endswith("inputs {} (every input 0)")
 
 
 def test_a_transition_no_sample_enabled_is_named_with_the_sample_count():
@@ -227,11 +228,12 @@ def test_the_incidence_matrix_is_produced_minus_consumed():
     assert c.tolist() == [[0], [1], [0]]
 
 
-def test_p_invariants_are_an_integer_basis_of_the_left_null_space():
+def test_p_invariants_are_minimal_semi_positive_solutions():
     net = flat("cascade")
-    _, _, c = incidence_matrix(net)
-    basis = left_null_space(c)
-    assert all(not (np.array(y) @ c).any() for y in basis)
+    places, _, c = incidence_matrix(net)
+    for y in farkas(c):
+        vector = np.array([y.get(i, 0) for i in range(len(places))])
+        assert not (vector @ c).any() and (vector >= 0).all()
     assert p_invariants(net) == [{"start": 1, "next": 1, "held": 1, "A": 1, "B": 1}]
 
 
