@@ -28,7 +28,7 @@ import numpy as np
 
 from petri._common import as_flat
 from petri.errors import PetriError
-from petri.invariants import InvariantLimit, p_invariants
+from petri.invariants import InvariantLimit, invariant_text, p_invariants
 from petri.model import FlatNet, FlatTransition, Marking, Net
 from petri.sampling import Sampler, SamplingResult, input_ranges, sample_net, short_inputs
 from petri.statespace import MAYBE, StateSpace, statespace
@@ -113,7 +113,7 @@ class Report:
             return [f"{self.net}: does not load: {self.load_error}"]
         out = [f"finding {f}" for f in self.findings] + [f"warning {w}" for w in self.warnings]
         for inv in self.invariants:
-            out.append("invariant " + " + ".join(f"{w}*{p}" if w != 1 else p for p, w in inv.items()))
+            out.append("invariant " + invariant_text(inv, self.stats.get("initial")))
         s = self.stats
         if s.get("sampling_stopped"):
             out.append(f"note {s['sampling_stopped']}")
@@ -399,12 +399,20 @@ def check(
         bounds=sk.bounds() if sk.complete and sk.unbounded is None else None,
         samples=0,
         sampling_stopped=None,
+        initial={p: pl.tokens for p, pl in flat.places.items() if pl.tokens},
     )
 
     choice = getattr(flat, "choice", "error")
     conflicts = structural_conflicts(flat) if choice == "error" else []
     sampled: SamplingResult | None = None
-    if samples > 0 or sampler is not None:
+    exact = generic and all(t.guard is None for t in flat.transitions)
+    if exact and sk.complete:  # no guards: the skeleton is the state space, nothing to sample
+        sampled = SamplingResult(count=1, enabled=dict.fromkeys(sk.fired(), 1))
+        if sk.space.conflict is not None and choice == "error":
+            marking = Marking(dict(zip(flat.places, (int(v) for v in sk.space.conflict))))
+            low, pair = _lowest_enabled(flat, marking)
+            sampled.conflicts[frozenset(pair[:2])] = {}
+    elif samples > 0 or sampler is not None:
         sampled = sample_net(net_or_flat, sampler=sampler, samples=samples, seed=seed,
                              params=params, binder=binder)
         report.stats["samples"] = sampled.count
@@ -423,11 +431,12 @@ def check(
         for pair, values in sampled.conflicts.items():
             a, b = sorted(pair, key=order.__getitem__)
             reported.add(pair)
+            where = f"a sample (inputs {short_inputs(values)})" if values else "a reachable marking"
             report.findings.append(Finding(
                 "conflict",
-                f"transitions {a!r} and {b!r} are both enabled at the lowest priority in a "
-                f"sample (inputs {short_inputs(values)}); expected one (give them different "
-                "priorities or exclusive guards, or set choice: first or random)", a))
+                f"transitions {a!r} and {b!r} are both enabled at the lowest priority in "
+                f"{where}; expected one (give them different priorities or exclusive guards, "
+                "or set choice: first or random)", a))
     unseen: dict[tuple[str, int], list[str]] = {}
     for a, b, place in conflicts:
         pair = frozenset((a.path, b.path))
@@ -450,6 +459,16 @@ def check(
             f"{len(paths)} transitions share input place {place!r} at equal priority {priority} "
             f"({note}; their guards must exclude each other): {', '.join(paths)}", place))
     return report
+
+
+def _lowest_enabled(flat: FlatNet, marking: Marking) -> tuple[int, list[str]]:
+    """The lowest priority number token-enabled at ``marking`` and its transitions."""
+    from petri.semantics import capacities, is_enabled
+
+    caps = capacities(flat)
+    on = [t for t in flat.transitions if is_enabled(t, marking, caps)]
+    low = min(t.priority for t in on)
+    return low, [t.path for t in on if t.priority == low]
 
 
 def check_path(path: str | os.PathLike[str], *, binder: Any = None, **options: Any) -> Report:

@@ -20,7 +20,8 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 
 from petri.errors import PetriError
-from petri.model import FlatNet
+from petri._common import as_flat
+from petri.model import FlatNet, Net
 
 __all__ = ["incidence_matrix", "farkas", "p_invariants", "t_invariants", "invariant_text",
            "InvariantLimit", "MAX_ROWS"]
@@ -33,7 +34,7 @@ class InvariantLimit(PetriError, ValueError):
     """The invariants would take more than :data:`MAX_ROWS` intermediate rows to compute."""
 
 
-def incidence_matrix(flat: FlatNet) -> tuple[tuple[str, ...], tuple[str, ...], np.ndarray]:
+def incidence_matrix(flat: FlatNet | Net) -> tuple[tuple[str, ...], tuple[str, ...], np.ndarray]:
     """The incidence matrix of ``flat``: ``(places, transitions, C)``.
 
     Rows follow ``flat.places`` order, columns ``flat.transitions`` order; entries are
@@ -48,6 +49,7 @@ def incidence_matrix(flat: FlatNet) -> tuple[tuple[str, ...], tuple[str, ...], n
     >>> places, transitions, c.tolist()
     (('a', 'b'), ('n/t',), [[-1], [2]])
     """
+    flat = as_flat(flat)
     places = tuple(flat.places)
     transitions = tuple(t.path for t in flat.transitions)
     row = {p: i for i, p in enumerate(places)}
@@ -147,7 +149,7 @@ def _limit_message(max_rows: int) -> str:
             "the net has too many minimal invariants to list (raise max_rows to try harder)")
 
 
-def p_invariants(flat: FlatNet, *, max_rows: int = MAX_ROWS) -> list[dict[str, int]]:
+def p_invariants(flat: FlatNet | Net, *, max_rows: int = MAX_ROWS) -> list[dict[str, int]]:
     """The minimal semi-positive P-invariants of ``flat``, each ``{place: weight}``.
 
     Examples
@@ -162,7 +164,7 @@ def p_invariants(flat: FlatNet, *, max_rows: int = MAX_ROWS) -> list[dict[str, i
     return [{places[i]: w for i, w in y.items()} for y in farkas(matrix, max_rows=max_rows)]
 
 
-def t_invariants(flat: FlatNet, *, max_rows: int = MAX_ROWS) -> list[dict[str, int]]:
+def t_invariants(flat: FlatNet | Net, *, max_rows: int = MAX_ROWS) -> list[dict[str, int]]:
     """The minimal semi-positive T-invariants of ``flat``, each ``{transition path: count}``.
 
     Examples

@@ -43,6 +43,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     import petri
     from petri.analysis import check
+    from petri.sampling import input_ranges
 
     from cli.pipeline.binder import MassBinder
     from cli.netref import load_net
@@ -56,9 +57,10 @@ def run(args: argparse.Namespace) -> int:
     params = validate(collect(args.param, args.params), list(net_params) + list(NEUTRO_PARAMS))
     overrides = {k: v for k, v in params.items() if k in net_params}
     check_ranges(overrides, machine)
-    sampler = FusedMassSampler({**net_params, **params}, keys=machine.inputs)
-    if args.samples == 0:
-        sampler = None
+    sampler = FusedMassSampler({**net_params, **params}, keys=machine.inputs,
+                               ranges=input_ranges(machine.net))
+    if args.samples == 0 or not sampler.reads_masses:
+        sampler = None  # petri's own: each input uniform over its declared range
     report = check(net, sampler=sampler, samples=args.samples, seed=args.seed,
                    params=overrides or None, binder=binder)
     if report.load_error is not None:

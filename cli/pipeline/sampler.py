@@ -151,22 +151,26 @@ class FusedMassSampler:
     ``params`` are the run's param overrides: net params move the threshold edge cases,
     ``c_total`` and ``c_pair`` the neutrosophication of the realistic samples. ``keys`` are
     the net's input keys (``Machine.inputs``): those that are not masses ``m(...)`` of the
-    frame are drawn by a :class:`petri.sampling.UniformSampler`.
+    frame are drawn by a :class:`petri.sampling.UniformSampler` over ``ranges`` (the data
+    places' declared ranges, :func:`petri.sampling.input_ranges`; [0, 1] where none).
     """
 
     BATCH = 256
 
     def __init__(self, params: Mapping[str, float] | None = None, *,
                  keys: Iterable[str] = (), realistic_share: float = 0.5,
-                 alpha: float = 0.3) -> None:
+                 alpha: float = 0.3, ranges: Mapping[str, tuple[float, float]] | None = None) -> None:
         params = dict(params or {})
         self.neutro = {k: params.pop(k) for k in ("c_total", "c_pair") if k in params}
         self.net_params = params
         self.realistic_share = realistic_share
         self.alpha = alpha
         masses = {mass_key(e) for e in ELEMENTS}
+        keys = list(keys)
         other = [k for k in dict.fromkeys(keys) if k not in masses]
-        self.other: UniformSampler | None = UniformSampler(other) if other else None
+        #: Whether the net reads any mass of the frame (else this sampler adds nothing).
+        self.reads_masses = any(k in masses for k in keys)
+        self.other: UniformSampler | None = UniformSampler(other, ranges=ranges) if other else None
         self._buffer: list[dict[str, float]] = []
 
     @property

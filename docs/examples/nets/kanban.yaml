@@ -4,7 +4,9 @@ doc: >-
   Siminiceanu 2001): four cells, each with N kanban cards (here N = 4); a part in a cell is
   machined, then either done or sent back for rework, and cells 2 and 3 work in parallel
   between the synchronisations tsynch1_23 and tsynch4_23. With N = 4 the reachability graph
-  has 454,475 states and 3,979,850 edges.
+  has 454,475 states and 3,979,850 edges. A run picks among the enabled transitions at
+  random (choice: random); the state space explores every choice.
+choice: random
 places:
   Pkan1: {tokens: 4}
   Pm1: {}
