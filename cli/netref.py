@@ -1,5 +1,6 @@
-"""NET arguments (SPEC section 6): a shipped net's name (``decision``, ``sub_p1``, ...) or a
-path to a YAML file, loaded with the application's binder (:class:`cli.pipeline.binder.MassBinder`).
+"""NET arguments (SPEC sections 6 and 9): a shipped net's name (``decision``, ``sub_p1``, ...),
+a path to a YAML file, or a ``.pnml`` file (:func:`petri.pnml.read_pnml`), loaded with the
+application's binder (:class:`cli.pipeline.binder.MassBinder`).
 ``check``, ``render`` and ``export`` also take ``-``: a net read from stdin (SPEC section 7),
 bounded like a file, shown as ``<stdin>``, its sub-nets found from the current folder.
 """
@@ -12,7 +13,7 @@ from typing import Any
 import nets
 from cli.errors import CliError
 
-__all__ = ["STDIN", "STDIN_NAME", "resolve", "load_net", "read_stdin_net", "add_net_argument"]
+__all__ = ["STDIN", "STDIN_NAME", "resolve", "load_net", "is_pnml", "read_stdin_net", "add_net_argument"]
 
 STDIN = "-"
 """The NET that means: read the YAML from stdin."""
@@ -31,12 +32,12 @@ def resolve(ref: str) -> Path:
         raise CliError("net '-': a net from stdin is taken by check, render and export only; "
                        "expected a YAML file or a shipped net's name here")
     candidate = Path(text)
-    looks_like_path = candidate.suffix.lower() in (".yaml", ".yml") or "/" in text or "\\" in text
+    looks_like_path = candidate.suffix.lower() in (".yaml", ".yml", ".pnml") or "/" in text or "\\" in text
     if candidate.is_file():
         return candidate
     if looks_like_path:
         if candidate.exists():
-            raise CliError(f"net {text}: not a file (expected a YAML net)")
+            raise CliError(f"net {text}: not a file (expected a YAML net or a .pnml file)")
         raise CliError(f"net {text}: no such file")
     try:
         return nets.path(text)
@@ -54,7 +55,18 @@ def load_net(ref: str) -> Any:
 
     if str(ref) == STDIN:
         return petri.load(read_stdin_net(), binder=MassBinder(), filename=STDIN_NAME)
-    return petri.load(resolve(ref), binder=MassBinder())
+    path = resolve(ref)
+    if is_pnml(path):
+        from petri.pnml import read_pnml
+
+        return read_pnml(path, binder=MassBinder())
+    return petri.load(path, binder=MassBinder())
+
+
+def is_pnml(path: Path) -> bool:
+    """Whether NET names a PNML file (by its ``.pnml`` suffix), read by
+    :func:`petri.pnml.read_pnml` instead of the YAML loader."""
+    return path.suffix.lower() == ".pnml"
 
 
 def read_stdin_net() -> str:
@@ -79,4 +91,4 @@ def read_stdin_net() -> str:
 def add_net_argument(parser: Any) -> None:
     """The positional NET of ``check``, ``render`` and ``export``."""
     parser.add_argument("net", metavar="NET",
-                        help="a shipped net's name (decision, sub_p1, ...), a YAML file, or '-' (stdin)")
+                        help="a shipped net's name (decision, sub_p1, ...), a YAML file, a .pnml file, or '-' (stdin)")

@@ -1,10 +1,14 @@
-"""PNML export (ISO/IEC 15909-2 place/transition net) of a flattened net, and a reader back.
+"""PNML (ISO/IEC 15909-2 place/transition nets) in both directions.
 
-The exported file is a plain P/T net that other Petri-net tools open: one ``<page>`` with
-places (name, initial marking), transitions and weighted arcs. What a P/T net cannot say
-(guards, priorities, stage and outcome labels, trace paths, params and data places) is kept
-in ``<toolspecific tool="dsmt-grasp">`` elements, which other tools ignore and
-:func:`from_pnml` reads back.
+Export: the flattened net as a plain P/T net that other Petri-net tools open: one ``<page>``
+with places (name, initial marking), transitions and weighted arcs. What a P/T net cannot
+say (guards and the names they read, priorities, stage and outcome labels, trace paths,
+capacities, inhibitor arcs, ``choice``, params and data places) is kept in
+``<toolspecific tool="dsmt-grasp">`` elements, which other tools ignore and :func:`from_pnml`
+reads back.
+
+Import: :func:`from_pnml` / :func:`read_pnml` read P/T nets as pm4py, SNAKES, TAPAAL and the
+Model Checking Contest write them; what cannot be represented is a one-line error.
 """
 from __future__ import annotations
 
@@ -14,11 +18,15 @@ import tempfile
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
+from typing import Any
+
 from petri._common import as_flat, guard_text, tool_version
 from petri.errors import LoadError
+from petri.guards import compile_guard, split_keyed_read
 from petri.model import DataPlace, FlatNet, FlatTransition, Net, Place, frozen_map
 
-__all__ = ["PNML_NS", "PTNET_TYPE", "TOOL", "to_pnml", "write_pnml", "from_pnml", "xml_id"]
+__all__ = ["PNML_NS", "PTNET_TYPE", "TOOL", "MAX_BYTES", "to_pnml", "write_pnml", "from_pnml",
+           "read_pnml", "xml_id"]
 
 PNML_NS = "http://www.pnml.org/version-2009/grammar/pnml"
 PTNET_TYPE = "http://www.pnml.org/version-2009/grammar/ptnet"
@@ -86,12 +94,21 @@ def to_pnml(net_or_flat: Net | FlatNet) -> str:
     net = _sub(root, "net", id=xml_id("net", flat.name, taken), type=PTNET_TYPE)
     _text(net, "name", flat.name)
     extra = _tool(net)
+    if getattr(flat, "choice", "error") != "error":
+        _sub(extra, "choice").text = flat.choice
     for name, value in flat.params.items():
-        _sub(extra, "param", name=name, value=repr(float(value)))
+        attrs = {"name": name, "value": repr(float(value))}
+        span = flat.param_ranges.get(name)
+        if span is not None:
+            attrs.update(min=repr(float(span.low)), max=repr(float(span.high)))
+        _sub(extra, "param", **attrs)
     for data in flat.data.values():
         attrs = {"name": data.name, "key": data.key}
         if data.read is not None:
             attrs["read"] = data.read
+        for side in ("low", "high"):
+            if getattr(data, side, None) is not None:
+                attrs[side] = repr(float(getattr(data, side)))
         _sub(extra, "data", **attrs)
     page = _sub(net, "page", id=xml_id("page", flat.name, taken))
 
@@ -102,8 +119,12 @@ def to_pnml(net_or_flat: Net | FlatNet) -> str:
         _text(element, "name", name)
         if place.tokens:
             _text(element, "initialMarking", str(place.tokens))
-        if place.outcome is not None:
-            _sub(_tool(element), "outcome").text = place.outcome
+        if place.outcome is not None or place.capacity is not None:
+            info = _tool(element)
+            if place.outcome is not None:
+                _sub(info, "outcome").text = place.outcome
+            if place.capacity is not None:
+                _sub(info, "capacity").text = str(place.capacity)
 
     arcs: list[tuple[str, str, int]] = []
     for t in flat.transitions:
@@ -118,6 +139,10 @@ def to_pnml(net_or_flat: Net | FlatNet) -> str:
         guard = guard_text(t)
         if guard is not None:
             _sub(info, "guard").text = guard
+            for local, flat_name in t.names.items():
+                _sub(info, "name", local=local, flat=flat_name)
+        for p, n in t.inhibit.items():
+            _sub(info, "inhibit", place=p, below=str(n))
         arcs += [(place_ids[p], tid, w) for p, w in t.inputs.items()]
         arcs += [(tid, place_ids[p], w) for p, w in t.outputs.items()]
     for source, target, weight in arcs:
@@ -147,79 +172,314 @@ def write_pnml(net_or_flat: Net | FlatNet, path: str | os.PathLike[str]) -> Path
     return target
 
 
+# --------------------------------------------------------------------------- import
+
+MAX_BYTES = 16 * 1024 * 1024
+"""Largest PNML file read (a larger one is refused, not parsed)."""
+
+_PT_TYPES = ("ptnet", "pnmlcoremodel", "placetransition")
+_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+
+
+def _local(tag: str) -> str:
+    """A tag without its namespace (PNML is written with and without one)."""
+    return tag.rsplit("}", 1)[-1]
+
+
+def _child(element: ET.Element, tag: str) -> ET.Element | None:
+    return next((c for c in element if _local(c.tag) == tag), None)
+
+
+def _children(element: ET.Element, tag: str) -> list[ET.Element]:
+    return [c for c in element if _local(c.tag) == tag]
+
+
 def _label(element: ET.Element, tag: str) -> str | None:
-    node = element.find(f"{_q(tag)}/{_q('text')}")
-    return node.text if node is not None and node.text is not None else None
+    """The ``<tag><text>..</text></tag>`` label of ``element`` (stripped), or ``None``."""
+    node = _child(element, tag)
+    if node is None:
+        return None
+    text = _child(node, "text")
+    if text is not None and text.text is not None:
+        return text.text.strip()
+    return None
 
 
 def _tool_of(element: ET.Element) -> ET.Element | None:
-    for node in element.findall(_q("toolspecific")):
+    for node in _children(element, "toolspecific"):
         if node.get("tool") == TOOL:
             return node
     return None
 
 
-def from_pnml(text: str) -> FlatNet:
-    """Read a PNML P/T net back as a skeleton :class:`~petri.model.FlatNet`.
+def _tool_text(info: ET.Element | None, tag: str) -> str | None:
+    if info is None:
+        return None
+    node = _child(info, tag)
+    return None if node is None or node.text is None else node.text.strip()
 
-    Places, markings, arcs, weights, priorities, stages, outcome labels, params and data
-    places come back; guards do not (they are kept as text only), so transitions carry
-    ``guard=None``. Raises :class:`~petri.errors.LoadError` on a document that is not PNML.
+
+class _Reader:
+    """One PNML document read into a :class:`~petri.model.FlatNet` (see :func:`from_pnml`)."""
+
+    def __init__(self, file: str) -> None:
+        self.file = file
+        self.taken: dict[str, set[str]] = {}
+
+    def error(self, message: str) -> LoadError:
+        return LoadError(message, file=self.file)
+
+    def whole(self, text: str | None, what: str, *, low: int = 0) -> int:
+        """A token count or weight: a whole number >= ``low``."""
+        value = (text or "").strip()
+        if not re.fullmatch(r"\+?[0-9]{1,18}", value) or int(value) < low:
+            shown = value if len(value) <= 40 else value[:40] + "..."
+            raise self.error(f"{what}: {shown!r} is not a whole number >= {low}; a P/T net "
+                             "weighs arcs and counts tokens with plain numbers (a colored or "
+                             "symbolic inscription cannot be represented)")
+        return int(value)
+
+    def name(self, raw: str, prefix: str) -> str:
+        """``raw`` made a valid, unique name (``p-1`` -> ``p_1``; ``3`` -> ``p_3``)."""
+        base = re.sub(r"[^A-Za-z0-9_]", "_", raw) or prefix
+        if not _NAME.match(base):
+            base = f"{prefix}_{base}"
+        taken = self.taken.setdefault(prefix, set())
+        candidate, n = base, 1
+        while candidate in taken:
+            n += 1
+            candidate = f"{base}_{n}"
+        taken.add(candidate)
+        return candidate
+
+    def marking(self, node: ET.Element, pid: str) -> int:
+        """The initial marking of a place: ``<initialMarking><text>N`` (PNML), or a
+        SNAKES-style ``<multiset>`` of black tokens."""
+        label = _child(node, "initialMarking")
+        if label is None:
+            return 0
+        text = _child(label, "text")
+        if text is not None:
+            return self.whole(text.text, f"place {pid!r}: initial marking")
+        multiset = _child(label, "multiset")
+        if multiset is not None:
+            total = 0
+            for item in _children(multiset, "item"):
+                value = _child(item, "value")
+                obj = _child(value, "object") if value is not None else None
+                if obj is None or obj.get("type") not in ("BlackToken", "dot") and \
+                        "BlackToken" not in (obj.get("class") or "") + (obj.get("type") or ""):
+                    raise self.error(f"place {pid!r}: a token that is not a black token "
+                                     "(a colored marking) cannot be represented in a P/T net")
+                total += self.whole(_tool_text(item, "multiplicity") or "1",
+                                    f"place {pid!r}: token multiplicity", low=1)
+            return total
+        return 0
+
+    def weight(self, node: ET.Element, aid: str) -> int:
+        """An arc's weight: ``<inscription><text>N`` (PNML; absent: 1), or SNAKES' value."""
+        label = _child(node, "inscription")
+        if label is None:
+            return 1
+        text = _child(label, "text")
+        if text is not None:
+            return self.whole(text.text, f"arc {aid!r}: inscription", low=1)
+        value = _child(label, "value")
+        if value is not None:
+            obj = _child(value, "object")
+            if obj is not None and obj.get("type") == "int":
+                return self.whole(obj.text, f"arc {aid!r}: inscription", low=1)
+            if obj is not None and "BlackToken" in (obj.get("class") or "") + (obj.get("type") or ""):
+                return 1
+        raise self.error(f"arc {aid!r}: an inscription that is not a number (a colored or "
+                         "symbolic one) cannot be represented in a P/T net")
+
+
+def read_pnml(path: str | os.PathLike[str], *, binder: Any = None) -> FlatNet:
+    """Read a ``.pnml`` file (see :func:`from_pnml`); a file over :data:`MAX_BYTES`, one that
+    cannot be read or is not UTF-8 is a one-line :class:`~petri.errors.LoadError`."""
+    name = str(path)
+    try:
+        with open(path, "rb") as handle:
+            raw = handle.read(MAX_BYTES + 1)
+    except OSError as exc:
+        raise LoadError(f"cannot read: {exc.strerror or exc}", file=name) from None
+    if len(raw) > MAX_BYTES:
+        raise LoadError(f"PNML file too large: more than {MAX_BYTES} bytes", file=name)
+    return from_pnml(raw, filename=name, binder=binder)
+
+
+def from_pnml(text: str | bytes, *, filename: str = "<pnml>", binder: Any = None) -> FlatNet:
+    """Read a PNML place/transition net as a :class:`~petri.model.FlatNet`.
+
+    Reads ISO/IEC 15909-2 P/T nets as pm4py, SNAKES, TAPAAL and the Model Checking Contest
+    write them (with or without the PNML namespace): every page flattened (reference nodes
+    followed), arc inscriptions as weights, initial markings, TAPAAL's inhibitor arcs; ids
+    become place names and transition ids, made valid where needed (``p-1`` -> ``p_1``).
+    A file our own :func:`to_pnml` wrote comes back whole: names, guards (parsed and checked
+    again, keyed reads through ``binder``), priorities, stages, outcomes, capacities,
+    inhibitor arcs, params, data places and ``choice``; another tool's net gets
+    ``choice: random`` (a P/T net leaves conflicts open). What a P/T net cannot say (a colored
+    net, a symbolic inscription, reset or transport arcs, several nets in one file) is a
+    one-line :class:`~petri.errors.LoadError`, never dropped in silence.
+
+    Examples
+    --------
+    >>> net = from_pnml('''<pnml><net id="n1" type="http://www.pnml.org/version-2009/grammar/ptnet">
+    ...   <page id="pg"><place id="p-1"><initialMarking><text>2</text></initialMarking></place>
+    ...   <transition id="t1"/><arc id="a1" source="p-1" target="t1"/></page></net></pnml>''')
+    >>> dict(net.initial_marking), [t.path for t in net.transitions]
+    ({'p_1': 2}, ['n1/t1'])
     """
+    from petri.model import ParamRange
+
+    reader = _Reader(filename)
+    if isinstance(text, bytes):
+        try:
+            text = text.decode("utf-8-sig")
+        except UnicodeDecodeError as exc:
+            raise reader.error(f"not UTF-8 text (byte {exc.start}): expected a PNML (XML) file") from None
+    if "<!ENTITY" in text:
+        raise reader.error("XML entity declarations are not read (a PNML file needs none)")
     try:
         root = ET.fromstring(text)
     except ET.ParseError as exc:
-        raise LoadError(f"not XML: {exc}") from None
-    net = root.find(_q("net"))
-    if root.tag != _q("pnml") or net is None:
-        raise LoadError(f"not a PNML document: expected <pnml xmlns={PNML_NS!r}> with a <net>")
-    name = _label(net, "name") or net.get("id", "net")
-    params: dict[str, float] = {}
-    data: dict[str, DataPlace] = {}
+        line, column = getattr(exc, "position", (None, None))
+        reason = str(exc).split(":")[0]
+        raise LoadError(f"not XML: {reason}; expected a PNML document", file=filename,
+                        line=line, column=None if column is None else column + 1) from None
+    nets = _children(root, "net")
+    if _local(root.tag) != "pnml" or not nets:
+        raise reader.error("not a PNML document: expected <pnml> with a <net>")
+    if len(nets) > 1:
+        raise reader.error(f"{len(nets)} nets in one file: expected one (split the file)")
+    net = nets[0]
+    kind = (net.get("type") or "").rstrip("/#").rsplit("/", 1)[-1].lower()
+    if kind and kind not in _PT_TYPES and (net.get("type") or "").strip().lower() != "p/t net":
+        raise reader.error(f"net type {net.get('type')!r} is not a place/transition net "
+                           f"(a colored or high-level net cannot be represented); expected "
+                           f"{PTNET_TYPE}")
     extra = _tool_of(net)
+    ours = extra is not None
+    name = _label(net, "name") if ours else None
+    name = name or reader.name(net.get("id") or _label(net, "name") or "net", "net")
+    params: dict[str, float] = {}
+    ranges: dict[str, ParamRange] = {}
+    data: dict[str, DataPlace] = {}
+    # Another tool's P/T net has no conflict rule: nondeterminism is part of the net, so a run
+    # picks at random (what pm4py's and SNAKES' simulators do); our own files say theirs.
+    choice = "random"
     if extra is not None:
-        for node in extra.findall(_q("param")):
-            params[node.get("name", "")] = float(node.get("value", "0"))
-        for node in extra.findall(_q("data")):
+        choice = _tool_text(extra, "choice") or "error"
+        for node in _children(extra, "param"):
+            pname = node.get("name", "")
+            params[pname] = float(node.get("value", "0"))
+            if node.get("min") is not None:
+                ranges[pname] = ParamRange(float(node.get("min")), float(node.get("max")))
+        for node in _children(extra, "data"):
             dname = node.get("name", "")
-            data[dname] = DataPlace(dname, node.get("read"), node.get("key", dname))
+            low, high = node.get("low"), node.get("high")
+            data[dname] = DataPlace(dname, node.get("read"), node.get("key", dname),
+                                    low=None if low is None else float(low),
+                                    high=None if high is None else float(high))
 
-    nodes = [n for page in net.iter(_q("page")) for n in page]
+    nodes: list[ET.Element] = []
+
+    def walk(element: ET.Element) -> None:
+        for child in element:
+            tag = _local(child.tag)
+            if tag == "page":
+                walk(child)
+            elif tag in ("place", "transition", "arc", "referencePlace", "referenceTransition"):
+                nodes.append(child)
+
+    walk(net)
+    refs = {n.get("id"): n.get("ref") for n in nodes if _local(n.tag).startswith("reference")}
+    ids = [n.get("id") for n in nodes]
+    seen: set[str] = set()
+    for nid in ids:
+        if not nid:
+            raise reader.error("a node without an id: every place, transition and arc needs one")
+        if nid in seen:
+            raise reader.error(f"id {nid!r} is used twice: expected unique ids")
+        seen.add(nid)
+
+    def target(nid: str | None) -> str | None:
+        hops = 0
+        while nid in refs and hops <= len(refs):
+            nid, hops = refs[nid], hops + 1
+        return nid
+
     places: dict[str, Place] = {}
     place_names: dict[str, str] = {}
-    transitions: dict[str, dict] = {}
+    transitions: dict[str, dict[str, Any]] = {}
     for node in nodes:
-        nid = node.get("id", "")
-        if node.tag == _q("place"):
-            pname = _label(node, "name") or nid
-            info = _tool_of(node)
-            outcome = info.findtext(_q("outcome")) if info is not None else None
-            places[pname] = Place(pname, int(_label(node, "initialMarking") or 0), outcome)
+        nid, tag = node.get("id", ""), _local(node.tag)
+        info = _tool_of(node)
+        if tag == "place":
+            pname = (_label(node, "name") if ours else None) or reader.name(nid, "p")
+            capacity = _tool_text(info, "capacity")
+            places[pname] = Place(pname, reader.marking(node, nid), _tool_text(info, "outcome"),
+                                  capacity=None if capacity is None else int(capacity))
             place_names[nid] = pname
-        elif node.tag == _q("transition"):
-            info = _tool_of(node)
-            path = (info.findtext(_q("path")) if info is not None else None) or _label(node, "name") or nid
+        elif tag == "transition":
+            path = _tool_text(info, "path") or f"{name}/{reader.name(nid, 't')}"
+            guard = _tool_text(info, "guard")
+            foreign_guard = _label(node, "condition")
+            if foreign_guard is not None and guard is None:
+                raise reader.error(f"transition {nid!r}: a guard (condition) written by another "
+                                   "tool cannot be read; only guards in the dsmt-grasp block are")
             transitions[nid] = {
                 "path": path,
-                "priority": int(info.findtext(_q("priority")) or 0) if info is not None else 0,
-                "stage": info.findtext(_q("stage")) if info is not None else None,
-                "inputs": {},
-                "outputs": {},
+                "priority": int(_tool_text(info, "priority") or 0),
+                "stage": _tool_text(info, "stage"),
+                "guard": guard,
+                "names": {n.get("local", ""): n.get("flat", "") for n in _children(info, "name")}
+                if info is not None else {},
+                "inhibit": {n.get("place", ""): int(n.get("below", "1"))
+                            for n in _children(info, "inhibit")} if info is not None else {},
+                "inputs": {}, "outputs": {},
             }
     for node in nodes:
-        if node.tag != _q("arc"):
+        if _local(node.tag) != "arc":
             continue
-        source, target = node.get("source"), node.get("target")
-        weight = int(_label(node, "inscription") or 1)
-        if source in place_names and target in transitions:
-            transitions[target]["inputs"][place_names[source]] = weight
-        elif source in transitions and target in place_names:
-            transitions[source]["outputs"][place_names[target]] = weight
+        aid = node.get("id", "")
+        source, dest = target(node.get("source")), target(node.get("target"))
+        kind = (node.get("type") or "normal").lower()
+        weight = reader.weight(node, aid)
+        if kind not in ("normal", "inhibitor"):
+            raise reader.error(f"arc {aid!r}: a {kind} arc cannot be represented (expected "
+                               "normal or inhibitor arcs)")
+        if source in place_names and dest in transitions:
+            side = "inhibit" if kind == "inhibitor" else "inputs"
+            arcs = transitions[dest][side]
+            arcs[place_names[source]] = arcs.get(place_names[source], 0) + weight
+        elif source in transitions and dest in place_names and kind == "normal":
+            arcs = transitions[source]["outputs"]
+            arcs[place_names[dest]] = arcs.get(place_names[dest], 0) + weight
         else:
-            raise LoadError(f"arc {node.get('id')!r} joins unknown nodes {source!r} -> {target!r}")
-    flat_transitions = tuple(
-        FlatTransition(t["path"], frozen_map(t["inputs"]), frozen_map(t["outputs"]), None,
-                       t["priority"], t["stage"])
-        for t in transitions.values()
-    )
-    return FlatNet(name, frozen_map(places), flat_transitions, frozen_map(params), frozen_map(data))
+            raise reader.error(f"arc {aid!r} joins {node.get('source')!r} -> {node.get('target')!r}: "
+                               "expected a place and a transition that the file declares")
+    functions = {split_keyed_read(d.read)[0] for d in data.values()
+                 if d.read is not None and split_keyed_read(d.read) is not None}
+    flat_transitions = []
+    for nid, t in transitions.items():
+        guard = None
+        if t["guard"] is not None:
+            allowed = {k for k in t["names"] if split_keyed_read(k) is None}
+            try:
+                guard = compile_guard(t["guard"], names=allowed | set(params) | set(data),
+                                      functions=functions, binder=binder)
+            except LoadError as exc:
+                raise reader.error(f"transition {t['path']!r}: guard {t['guard']!r}: "
+                                   f"{exc.message}") from None
+        for p in t["inhibit"]:
+            if p not in places:
+                raise reader.error(f"transition {t['path']!r}: inhibitor arc from unknown place {p!r}")
+        flat_transitions.append(FlatTransition(
+            t["path"], frozen_map(t["inputs"]), frozen_map(t["outputs"]), guard, t["priority"],
+            t["stage"], names=frozen_map(t["names"] or {n: n for n in (guard.names() if guard else ())}),
+            inhibit=frozen_map(t["inhibit"])))
+    return FlatNet(name, frozen_map(places), tuple(flat_transitions), frozen_map(params),
+                   frozen_map(data), source=filename, param_ranges=frozen_map(ranges),
+                   choice=choice)
