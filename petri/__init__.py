@@ -49,9 +49,10 @@ _EXPORTS: dict[str, str] = {
     "is_enabled": "semantics", "fire": "semantics", "CHOICES": "semantics",
     # tools
     "check": "analysis", "check_path": "analysis", "Report": "analysis", "Finding": "analysis",
-    "p_invariants": "invariants",
+    "p_invariants": "invariants", "t_invariants": "invariants",
+    "statespace": "statespace", "StateSpace": "statespace",
     "render_net": "render", "render_trace": "render", "write": "render",
-    "to_pnml": "pnml", "write_pnml": "pnml", "from_pnml": "pnml",
+    "to_pnml": "pnml", "write_pnml": "pnml", "from_pnml": "pnml", "read_pnml": "pnml",
     "run_file": "testing", "run_paths": "testing", "Summary": "testing",
     # errors
     "PetriError": "errors", "LoadError": "errors", "GuardError": "errors",

@@ -267,12 +267,15 @@ class StateSpace:
             head = f"{self.net}: unbounded: {', '.join(self.unbounded_places)} grow without bound"
         else:
             head = f"{self.net}: {self.states:,} states, {self.edges:,} edges{lower}"
+        prefix = len(self.net) + 1
         out = [head, f"deadlocks: {self.deadlocks:,}",
-               "dead transitions: " + (", ".join(self.dead_transitions) or "none")]
+               "dead transitions: " + (", ".join(t[prefix:] for t in self.dead_transitions)
+                                       or "none")]
         if self.bounded is not False:
             out.append(f"bounded: {_word(self.bounded)}, safe: {_word(self.safe)}, "
                        f"reversible: {_word(self.reversible)}")
-        out.append("bounds: " + ", ".join(f"{p} {'ω' if b is None else b}"
+        prefix = len(self.net) + 1
+        out.append("bounds: " + ", ".join(f"{p[prefix:]} {'ω' if b is None else b}"
                                            for p, b in self.bounds.items()))
         return out
 

@@ -88,7 +88,8 @@ def run(args: argparse.Namespace) -> int:
     try:
         pinv = [invariant_text(y, {p: pl.tokens for p, pl in flat.places.items()})
                 for y in p_invariants(flat)]
-        tinv = [invariant_text(x) for x in t_invariants(flat)]
+        prefix = len(flat.name) + 1
+        tinv = [invariant_text({t[prefix:]: n for t, n in x.items()}) for x in t_invariants(flat)]
     except InvariantLimit as exc:
         pinv = tinv = None
         note = str(exc)
