@@ -30,7 +30,6 @@ import json
 import math
 import os
 import re
-from collections import Counter
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from importlib import resources
 from pathlib import Path
@@ -40,6 +39,7 @@ __all__ = ["Viewer", "MAX_FRAMES", "viewer_for_pipeline", "simulation_rows", "wr
 
 #: Frames kept in one page (about 100 bytes each); later ones are counted and reported.
 MAX_FRAMES = 50_000
+_BAD_SHOWN = 5    # bad rows whose messages the page quotes
 
 _PALETTE = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2",
             "#7f7f7f", "#bcbd22", "#17becf", "#393b79", "#637939", "#8c6d31", "#843c39",
@@ -85,9 +85,9 @@ class Viewer:
         self.fired_table: dict[tuple[str, ...], int] = {}
         self.masses: dict[str, list[float | None]] = {e: [] for e in self.elements}
         self.notes: dict[int, str] = {}
-        self.bad: list[str] = []
+        self.bad: list[str] = []          # the first messages of the rows not shown
+        self.bad_rows = 0
         self.dropped = 0
-        self.extra_elements: Counter[str] = Counter()
 
     def __len__(self) -> int:
         return len(self.t)
@@ -104,7 +104,9 @@ class Viewer:
         except (TypeError, ValueError, AttributeError, KeyError) as exc:
             where = f"line {row.get('line')}" if isinstance(row, Mapping) and row.get("line") \
                 else f"frame {len(self)}"
-            frame = self._gap(row, previous, f"{where}: could not be shown ({exc})")
+            message = f"{where}: could not be shown ({exc})"
+            self._bad(message)
+            frame = self._gap(row, previous, message)
         t, line, outcome, decision, step, fired, masses, note = frame
         index = len(self)
         self.t.append(t)
@@ -130,8 +132,8 @@ class Viewer:
         line = _int_or_none(row.get("line"))
         if "error" in row:
             message = str(row["error"])
-            self.bad.append(message if line is None or message.startswith(f"line {line}")
-                            else f"line {line}: {message}")
+            self._bad(message if line is None or message.startswith(f"line {line}")
+                      else f"line {line}: {message}")
             return self._gap(row, previous, f"not decided: {message}")
         if row.get("reset"):
             return (_float_or_none(row.get("t")), line, "", None, "", (), {},
@@ -154,9 +156,13 @@ class Viewer:
             t = _float_or_none(row.get("t")) if isinstance(row, Mapping) else None
         except (TypeError, ValueError):
             t = None
-        if "could not be shown" in note:
-            self.bad.append(note)
         return (t, line, "", previous, "", (), {}, note)
+
+    def _bad(self, message: str) -> None:
+        """Count a row that was not shown; its message is kept for the first few."""
+        self.bad_rows += 1
+        if len(self.bad) < _BAD_SHOWN:
+            self.bad.append(message)
 
     # -- what the page says it could not show -------------------------------------------------
     def _paths_in_picture(self) -> set[str]:
@@ -169,9 +175,10 @@ class Viewer:
     def problems(self, svg_note: str = "") -> list[str]:
         """One line per thing the page cannot show (bad rows, unknown paths, cut frames)."""
         out = []
-        if self.bad:
-            n = len(self.bad)
-            shown = "; ".join(self.bad[:5]) + (f"; ... and {n - 5} more" if n > 5 else "")
+        if self.bad_rows:
+            n = self.bad_rows
+            shown = "; ".join(self.bad) + (f"; ... and {n - len(self.bad)} more"
+                                           if n > len(self.bad) else "")
             out.append(f"{n} row{'s' if n != 1 else ''} could not be decided (shown as gaps): "
                        f"{shown}")
         if self.dropped:
