@@ -22,6 +22,7 @@ from typing import Any
 from cli.io.masses import read_mass_arg
 from cli.argtypes import flag_type, number_flag, parse_truths
 from cli.errors import EXIT_OK, EXIT_PARTIAL, CliError, UsageError
+from cli.report.tracepic import add_trace_picture_arguments, trace_picture_options
 from cli.pipeline.params import add_run_arguments, pipeline_from_args
 
 __all__ = ["NAME", "HELP", "EXAMPLE", "add_arguments", "run", "parse_obs", "parse_tolerance", "format_human", "decide_file", "read_masses"]
@@ -63,11 +64,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", action="store_true", help="print the result as JSON (SPEC section 7 keys)")
     parser.add_argument("--trace", metavar="FILE",
                         help="write the firing trace: .json (data) or .svg/.png/.pdf/.dot (a picture)")
-    parser.add_argument("--read-arcs", action="store_true",
-                        help="with a --trace picture: draw the dashed read arcs of the fired transitions")
-    parser.add_argument("--all-subnets", action="store_true",
-                        help="with a --trace picture: draw the sub-nets in which nothing fired "
-                             "in full (by default each is one grey box)")
+    add_trace_picture_arguments(parser, "with a --trace picture")
     parser.add_argument("--tolerance", metavar="TOL", type=parse_tolerance, default=1e-6,
                         help="given masses must sum to 1 within TOL (default 1e-6)")
     add_run_arguments(parser, dwell=True)
@@ -111,8 +108,7 @@ def run(args: argparse.Namespace) -> int:
         except ValueError as exc:  # the masses' own problem (sum, element, value)
             raise CliError(f"{where}: {exc}") from None
     if args.trace:
-        _write_trace(pipeline, decision, args.trace, show_reads=args.read_arcs,
-                     collapse_unfired=not args.all_subnets)
+        _write_trace(pipeline, decision, args.trace, **trace_picture_options(args))
     if args.json:
         print(json.dumps(decision.to_json(), indent=2, ensure_ascii=False))
     else:

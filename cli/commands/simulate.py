@@ -14,6 +14,7 @@ from pathlib import Path
 from cli.argtypes import number_flag
 from cli.pipeline.params import add_run_arguments, pipeline_from_args
 from cli.errors import EXIT_OK, CliError, UsageError
+from cli.report.tracepic import add_trace_picture_arguments, trace_picture_options
 
 __all__ = ["NAME", "HELP", "EXAMPLE", "TRACE_AT", "add_arguments", "run"]
 
@@ -41,6 +42,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--trace-at", metavar="T", type=_seconds("trace-at"), default=None,
                         help="the frame whose firing trace is drawn in trace.svg (default 4.08 s, "
                              "or the last frame when --t-end is earlier)")
+    add_trace_picture_arguments(parser, "trace.svg")
     parser.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
 
 

@@ -155,7 +155,7 @@ def write_timeline(result: SimulationResult, path: str | os.PathLike[str]) -> Pa
 
 
 def write_trace(result: SimulationResult, folder: str | os.PathLike[str],
-                render: bool = True) -> tuple[Path | None, str]:
+                render: bool = True, **options: Any) -> tuple[Path | None, str]:
     """Write the traced frame's picture: ``trace.svg``, or ``trace.dot`` where Graphviz's
     ``dot`` is missing (or ``render`` is false). Returns (path or None, a one-line note)."""
     from cli.report.tracepic import write_trace_picture
@@ -167,7 +167,8 @@ def write_trace(result: SimulationResult, folder: str | os.PathLike[str],
         from cli.netref import load_net
 
         net = load_net(result.settings.net)
-    return write_trace_picture(net, result.traced.trace, Path(folder), "trace", render=render)
+    return write_trace_picture(net, result.traced.trace, Path(folder), "trace", render=render,
+                               **options)
 
 
 def write_simulation_viewer(result: SimulationResult, path: str | os.PathLike[str]) -> Path:
@@ -184,7 +185,8 @@ def write_simulation_viewer(result: SimulationResult, path: str | os.PathLike[st
 
 def write_outputs(result: SimulationResult, folder: str | os.PathLike[str], *,
                   plots: bool = True,
-                  progress: Callable[[str], None] | None = None) -> list[Path]:
+                  progress: Callable[[str], None] | None = None,
+                  trace_options: Mapping[str, Any] | None = None) -> list[Path]:
     """Write every output of a run into ``folder`` (made if needed); returns the paths written.
 
     ``progress`` is called with a file's name after each file is written.
@@ -202,7 +204,7 @@ def write_outputs(result: SimulationResult, folder: str | os.PathLike[str], *,
         for name, draw in plotting.FIGURES:
             figures.append(draw(result, out / name))
             tick(name)
-    trace_path, trace_note = write_trace(result, out)
+    trace_path, trace_note = write_trace(result, out, **dict(trace_options or {}))
     if trace_path is not None:
         written.append(trace_path)
     tick(trace_path.name if trace_path else "trace")

@@ -11,7 +11,24 @@ from typing import Any
 from cli.atomic import atomic_write_bytes, atomic_write_text
 from cli.errors import CliError
 
-__all__ = ["write_picture", "write_trace_picture", "have_dot"]
+__all__ = ["write_picture", "write_trace_picture", "have_dot", "add_trace_picture_arguments",
+           "trace_picture_options"]
+
+
+def add_trace_picture_arguments(parser: Any, what: str = "the trace picture") -> None:
+    """The flags of a trace picture (``decide --trace``, ``simulate``'s ``trace.svg``): read
+    arcs and unfired sub-nets, both left out by default (issue 13: pictures for a person)."""
+    parser.add_argument("--read-arcs", action="store_true",
+                        help=f"{what}: draw the dashed read arcs of the fired transitions")
+    parser.add_argument("--all-subnets", action="store_true",
+                        help=f"{what}: draw the sub-nets in which nothing fired in full "
+                             "(by default each is one grey box)")
+
+
+def trace_picture_options(args: Any) -> dict[str, bool]:
+    """The keyword arguments of :func:`petri.render.render_trace` the flags ask for."""
+    return {"show_reads": bool(getattr(args, "read_arcs", False)),
+            "collapse_unfired": not getattr(args, "all_subnets", False)}
 
 
 def have_dot() -> bool:
@@ -58,7 +75,7 @@ def write_picture(graph: Any, path: str | os.PathLike[str], flag: str | None = N
 
 
 def write_trace_picture(net: Any, trace: Any, folder: str | os.PathLike[str], stem: str = "trace",
-                        *, render: bool = True) -> tuple[Path, str]:
+                        *, render: bool = True, **options: Any) -> tuple[Path, str]:
     """Draw ``trace`` (a run result or ``petri`` Trace) over ``net`` as ``folder/stem.svg``, or
     as ``stem.dot`` when ``dot`` is missing or ``render`` is false.
 
@@ -66,7 +83,7 @@ def write_trace_picture(net: Any, trace: Any, folder: str | os.PathLike[str], st
     """
     from petri.render import render_trace
 
-    graph = render_trace(net, trace)   # read arcs off, unfired sub-nets collapsed
+    graph = render_trace(net, trace, **options)   # options: trace_picture_options
     folder = Path(folder)
     if render and have_dot():
         return write_picture(graph, folder / f"{stem}.svg"), ""

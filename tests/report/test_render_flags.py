@@ -58,3 +58,16 @@ def test_render_of_a_label_ending_in_a_backslash_gives_dot_that_dot_reads(capsys
     done = subprocess.run(["dot", "-Tsvg"], input=source, capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
     assert "end\\" in done.stdout and "st\\" in done.stdout
+
+
+def test_simulate_s_trace_takes_the_same_flags(tmp_path, monkeypatch):
+    import cli.report.tracepic
+
+    monkeypatch.setattr(cli.report.tracepic, "have_dot", lambda: False)   # trace.dot: DOT text
+    base = ["simulate", "--t-end", "0.1", "--trace-at", "0", "--no-plots"]   # the gate holds
+    assert main([*base, "--out", str(tmp_path / "a")]) == 0
+    plain = (tmp_path / "a" / "trace.dot").read_text(encoding="utf-8")
+    assert "box3d" in plain and _reads(plain) == 0
+    assert main([*base, "--out", str(tmp_path / "b"), "--read-arcs", "--all-subnets"]) == 0
+    full = (tmp_path / "b" / "trace.dot").read_text(encoding="utf-8")
+    assert "box3d" not in full and _reads(full) > 0
