@@ -74,7 +74,8 @@ def run(args: argparse.Namespace) -> int:
         bar.advance("frames decided")
         with atomic_folder(out) as staging:   # a killed run leaves --out as it was
             written = write_outputs(result, staging, plots=not args.no_plots,
-                                    progress=bar.advance)
+                                    progress=bar.advance,
+                                    trace_options=trace_picture_options(args))
         written = [out / p.name for p in written]
     except OSError as exc:
         raise CliError(f"simulate: --out {out}: cannot write: {exc.strerror or exc}") from None
