@@ -313,7 +313,7 @@ def net_svg(net: Any, params: Mapping[str, float],
 
     try:
         flat = as_flat(net)
-        empty = Trace(flat.name, (), params=params, initial=flat.initial_marking)
+        empty = Trace(flat.name, (), params=params)   # no marking: the page shows the path
         placeholder = {d.key: "0.0000" for d in flat.data.values()}
         graph = render_trace(flat, empty, values=placeholder, collapse_unfired=False, legend=False)
         graph.attr(label="")
