@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import re
 import signal
 import sys
 import threading
@@ -27,11 +28,21 @@ def _version() -> str:
 
 
 class _Parser(argparse.ArgumentParser):
-    """argparse with exit status 2 and a one-line message for bad flags."""
+    """argparse with exit status 2 and a one-line message for bad flags.
+
+    A value that starts with ``-`` and a digit (``--obs -0.1,0,0``) is a value, not an
+    option, so it reaches the flag's own check ("outside [0, 1]") instead of "expected one
+    argument".
+    """
+
+    def __init__(self, *args, **kwargs) -> None:
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = re.compile(r"^-\.?[0-9]")
 
     def error(self, message: str):  # type: ignore[override]
-        where = "" if self.prog == PROG else f"{self.prog}: "   # main() adds "dsmt-grasp: error:"
-        raise CliError(f"{where}{message}")
+        # main() adds "dsmt-grasp: error:"; a sub-command names itself once ("decide: ...")
+        command = self.prog[len(PROG):].strip() if self.prog.startswith(PROG) else self.prog
+        raise CliError(f"{command}: {message}" if command else message)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -70,6 +81,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run ``dsmt-grasp`` with ``argv``; returns the exit status (also used as the script's)."""
     argv = list(sys.argv[1:] if argv is None else argv)
     debug = "--debug" in argv
+    _guard_closed_streams()
+    _SIGNALLED["count"] = 0
     previous = _on_sigterm(_terminate)
     try:
         parser = build_parser()
@@ -100,8 +113,50 @@ class _Terminated(BaseException):
     """SIGTERM, raised where the program is so that ``finally`` blocks and atomic writes clean up."""
 
 
+_SIGNALLED = {"count": 0}
+
+
 def _terminate(signum: int, frame: object) -> None:
-    raise _Terminated()
+    """The first SIGTERM unwinds the program (temporary files are removed on the way); a
+    second one while it cleans up is ignored, so no traceback interrupts the clean-up; a
+    third ends the process at once (stale temporaries are swept by the next run)."""
+    _SIGNALLED["count"] += 1
+    if _SIGNALLED["count"] == 1:
+        raise _Terminated()
+    if _SIGNALLED["count"] >= 3:
+        os._exit(143)
+
+
+class _ClosedStream:
+    """Stands for a standard stream that was closed when the program started (``>&-``):
+    writing to it is a one-line error naming the stream, not an AttributeError."""
+
+    def __init__(self, name: str) -> None:
+        self.name = name
+
+    def write(self, text: str) -> int:
+        raise CliError(f"cannot write the result: standard {self.name} is closed (was the "
+                       f"command run with '>&-'?); give it a file or a pipe, or use --output "
+                       "FILE where the command has one")
+
+    def flush(self) -> None:
+        pass
+
+    def fileno(self) -> int:
+        raise OSError(9, f"standard {self.name} is closed")
+
+    def isatty(self) -> bool:
+        return False
+
+
+def _guard_closed_streams() -> None:
+    """A closed stdout gets :class:`_ClosedStream`; a closed stderr goes to /dev/null (the
+    messages have nowhere to go, and must not land on stdout, where ``print(file=None)``
+    would put them)."""
+    if sys.stdout is None:
+        sys.stdout = _ClosedStream("output")  # type: ignore[assignment]
+    if sys.stderr is None:
+        sys.stderr = open(os.devnull, "w", encoding="utf-8")  # noqa: SIM115 - for the process
 
 
 def _on_sigterm(handler: object) -> object:

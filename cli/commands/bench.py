@@ -19,21 +19,32 @@ EXAMPLE = ("  dsmt-grasp bench\n"
            "  dsmt-grasp bench --scale --json")
 
 
-def _positive(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number >= 1, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected a whole number >= 1, got {text!r}")
-    return value
+#: Upper bounds of --frames and --calls: their inputs are held in memory (48 bytes a frame,
+#: about 200 bytes a timed call), so larger values would fail allocating, not measure.
+MAX_FRAMES = 20_000_000
+MAX_CALLS = 1_000_000
+
+
+def _count(flag: str, most: int):
+    def parse(text: str) -> int:
+        expected = f"expected a whole number in [1, {most:,}] ({flag} {most:,} at most: its inputs are held in memory)"
+        try:
+            number = float(text) if any(c in text for c in ".eE") else int(text)
+        except (ValueError, OverflowError):
+            raise argparse.ArgumentTypeError(f"{text[:40]!r}: {expected}") from None
+        if isinstance(number, float) and not number.is_integer():
+            raise argparse.ArgumentTypeError(f"{text[:40]!r}: {expected}")
+        if not 1 <= number <= most:
+            raise argparse.ArgumentTypeError(f"{text[:40]!r}: {expected}")
+        return int(number)
+    return parse
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
-    parser.add_argument("--frames", type=_positive, default=1_000_000, metavar="N",
+    parser.add_argument("--frames", type=_count("--frames", MAX_FRAMES), default=1_000_000, metavar="N",
                         help="frames of the batch run (default 1000000)")
-    parser.add_argument("--calls", type=_positive, default=20_000, metavar="N",
+    parser.add_argument("--calls", type=_count("--calls", MAX_CALLS), default=20_000, metavar="N",
                         help="single-frame calls timed (default 20000)")
     parser.add_argument("--scale", action="store_true",
                         help="measure classic fusion of 10 sources (n = 4, 5) and D^Θ for n = 5")
