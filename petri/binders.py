@@ -24,7 +24,9 @@ class Binder(Protocol):
 
     ``functions`` are the keyed-read function names it resolves (``{"m"}``);
     ``key(func, arg)`` returns the canonical input key (``"m(Sp&Pa)"``) or raises
-    ``ValueError`` with a message when ``arg`` is not valid.
+    ``ValueError`` with a message when ``arg`` is not valid. Optionally,
+    ``check_inputs(values) -> str | None`` judges a net test case's inputs as a whole
+    (``petri.testing`` reports the message as that case's error: masses summing above 1).
     """
 
     functions: Collection[str]

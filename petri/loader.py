@@ -81,6 +81,8 @@ def _describe_value(v: Any) -> str:
         return "a list"
     if isinstance(v, bool):
         return str(v).lower()
+    if isinstance(v, str) and len(v) > 40:   # a short excerpt, never a whole file (issue 14 item 5)
+        return f"{repr(v[:40])[:-1]}...' ({len(v)} characters)"
     return repr(str(v)) if isinstance(v, str) else repr(v)
 
 

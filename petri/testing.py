@@ -13,12 +13,17 @@ A test file names a net and lists cases (format: ``docs/net-format.md``)::
 
 Inputs are given by data-place name or by keyed read; a keyed read is resolved through the
 binder, so any spelling the binder accepts matches (``m(Cy|Pa)`` for a net reading
-``m(Pa|Cy)``). Absent inputs count 0; an input the net does not read is an error naming the
-case. :func:`run_paths` ends with ``N passed, M failed`` and ``K/T transitions fired``.
+``m(Pa|Cy)``). Absent inputs count 0; inputs are finite numbers; an input the net does not
+read is an error at its key; a binder may check the inputs as a whole (``check_inputs``:
+masses summing above 1). A broken case is that case's ``ERROR``, the other cases and files
+still run. ``net:`` is confined like sub-net paths (beside the test or in the folder above;
+no absolute paths), else a net registered under the ``petri.nets`` entry points.
+:func:`run_paths` ends with ``N passed, M failed`` and ``K/T transitions fired``.
 """
 from __future__ import annotations
 
 import difflib
+import math
 import os
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -41,6 +46,7 @@ __all__ = [
     "run_file",
     "run_paths",
     "find_test_files",
+    "registered_nets",
 ]
 
 NetResolver = Callable[[str], "Path | None"]
@@ -60,6 +66,8 @@ class Case:
     outcome: str
     fired: tuple[str, ...] | None = None
     loc: Location | None = field(default=None, compare=False)
+    error: str | None = None   # the case itself is broken (a bad input value, key, ...)
+    input_locs: Mapping[str, Location] = field(default_factory=dict, compare=False)
 
 
 @dataclass(frozen=True)
@@ -89,6 +97,7 @@ class CaseResult:
     message: str = ""
     outcome: str | None = None
     fired: tuple[str, ...] = ()
+    error: bool = False   # the case could not run (reported ERROR, not FAIL)
 
 
 @dataclass(frozen=True)
@@ -177,7 +186,8 @@ class Summary:
             if f.error is not None:
                 out.append(f"ERROR {f.path}: {f.error}")
             for c in f.cases:
-                out.append(f"{'PASS' if c.passed else 'FAIL'} {f.path.name}: {c.name}")
+                verdict = "PASS" if c.passed else "ERROR" if c.error else "FAIL"
+                out.append(f"{verdict} {f.path.name}: {c.name}")
                 if not c.passed:
                     out += ["    " + line for line in c.message.splitlines()]
         out.append(f"{self.passed} passed, {self.failed} failed")
@@ -195,25 +205,94 @@ def _error(message: str, loc: Location | None, path: Path) -> LoadError:
     return LoadError.at(message, loc) if loc is not None else LoadError(message, file=str(path))
 
 
-def _resolve_net(ref: str, test_path: Path, resolver: NetResolver | None) -> Path:
+class _NetNotAllowed(Exception):
+    """A ``net:`` that names a file a net test may not read (outside, absolute, not YAML)."""
+
+
+def registered_nets(ref: str) -> Path | None:
+    """The net named ``ref`` by a package registered under the entry-point group
+    ``petri.nets`` (a callable name -> path; the application registers its shipped nets),
+    or ``None``. The default resolver of :func:`load_test_file`, so ``dsmt-grasp test`` and
+    pytest's plugin find the same nets."""
+    from importlib.metadata import entry_points
+
+    for point in entry_points(group="petri.nets"):
+        try:
+            found = point.load()(ref)
+        except (KeyError, LookupError, ValueError, ImportError):
+            continue
+        if found is not None:
+            return Path(found)
+    return None
+
+
+def _inside(path: Path, root: Path) -> bool:
+    try:
+        path.relative_to(root)
+    except ValueError:
+        return False
+    return True
+
+
+def _resolve_net(ref: str, test_path: Path, resolver: NetResolver | None,
+                 allow_outside: bool = False) -> Path:
+    """The net file a test's ``net:`` names: a YAML file beside the test or in the folder
+    above (where its links lead too), else a name the resolver knows. Like sub-net paths,
+    an absolute path, a path leaving that folder and a file that is not ``.yaml``/``.yml``
+    are refused (``allow_outside=True`` lifts the first two)."""
     here = test_path.parent
+    root = here.resolve().parent
+    if os.path.isabs(ref) and not allow_outside:
+        raise _NetNotAllowed(f"is an absolute path; a net test names its net relative to "
+                             f"its own file (inside {root}) or by a registered net's name")
     candidates = [here / ref]
     if not ref.endswith((".yaml", ".yml")) and "/" not in ref:
         candidates += [here / f"{ref}.yaml", here.parent / f"{ref}.yaml"]
     for c in candidates:
-        if c.is_file():
-            return c.resolve()
-    if resolver is not None:
-        found = resolver(ref)
-        if found is not None:
-            return Path(found).resolve()
+        if not c.exists():
+            continue
+        real = c.resolve()
+        if not allow_outside and not _inside(real, root):
+            raise _NetNotAllowed(f"leads to {'a file' if c.is_symlink() else 'a path'} "
+                                 f"outside {root}; a net test's net stays in the folder of "
+                                 "the test or the one above it")
+        if not real.is_file():
+            raise _NetNotAllowed("is not a regular file; expected a YAML net")
+        if real.suffix not in (".yaml", ".yml"):
+            raise _NetNotAllowed("is not a .yaml or .yml file; expected a YAML net")
+        return real
+    found = (resolver or registered_nets)(ref)
+    if found is not None:
+        return Path(found).resolve()
     raise FileNotFoundError(ref)
 
 
 def _number(value: Any, what: str, loc: Location | None, path: Path) -> float:
+    """A finite number, or a LoadError at ``loc`` naming ``what`` (a short excerpt only)."""
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise _error(f"{what} must be a number, got {value!r}", loc, path)
-    return float(value)
+        shown = _describe(value)
+        raise _error(f"{what} must be a number, got {shown}", loc, path)
+    try:
+        number = float(value)
+    except OverflowError:
+        raise _error(f"{what} is {_describe(value)}, too large for a float; expected a finite "
+                     "number", loc, path) from None
+    if not math.isfinite(number):
+        raise _error(f"{what} is {value}; expected a finite number (NaN and infinity are not "
+                     "inputs)", loc, path)
+    return number
+
+
+def _describe(value: Any) -> str:
+    """A short excerpt of a value for a message (never a whole document)."""
+    if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > 64:
+        return f"an integer of about {int(value.bit_length() * 0.30103) + 1} digits"
+    if isinstance(value, Mapping):
+        return "a mapping"
+    if isinstance(value, list):
+        return "a list"
+    text = repr(value)
+    return text if len(text) <= 40 else f"{text[:40]}... ({len(text)} characters)"
 
 
 def _numbers(doc: Any, key: str, what: str, path: Path) -> dict[str, float]:
@@ -224,7 +303,17 @@ def _numbers(doc: Any, key: str, what: str, path: Path) -> dict[str, float]:
         return {}
     if not isinstance(value, Mapping):
         raise _error(f"{what} must be a mapping of name: number", loc_of(doc, key), path)
-    return {str(k): _number(v, f"{what} {k!r}", loc_of(value, k), path) for k, v in value.items()}
+    return {str(k): _number(v, f"{what} {_describe(str(k))}", loc_of(value, k), path)
+            for k, v in value.items()}
+
+
+def _key_locs(doc: Any, key: str) -> dict[str, Location]:
+    from petri.yamlio import loc_of
+
+    value = doc.get(key) if isinstance(doc, Mapping) else None
+    if not isinstance(value, Mapping):
+        return {}
+    return {str(k): loc for k in value if (loc := loc_of(value, k, of_key=True)) is not None}
 
 
 def _check_keys(doc: Mapping, allowed: set[str], what: str, path: Path) -> None:
@@ -232,11 +321,23 @@ def _check_keys(doc: Mapping, allowed: set[str], what: str, path: Path) -> None:
 
     for key in doc:
         if key not in allowed:
-            raise _error(f"unknown key {key!r} in {what}: expected one of {', '.join(sorted(allowed))}",
+            raise _error(f"unknown key {_describe(key)} in {what}: expected one of {', '.join(sorted(allowed))}",
                          loc_of(doc, key, of_key=True), path)
 
 
 def _parse_case(doc: Any, index: int, items_loc: Location | None, path: Path) -> Case:
+    """One case; a case that is itself broken (a bad value, an unknown key) becomes a Case
+    with ``error`` set, so it is that case's ERROR and the other cases still run."""
+    where = getattr(doc, "loc", items_loc)
+    name = doc.get("name") if isinstance(doc, Mapping) else None
+    name = name if isinstance(name, str) and name else f"case {index + 1}"
+    try:
+        return _parse_case_strict(doc, index, items_loc, path)
+    except LoadError as exc:
+        return Case(name=name, inputs={}, params={}, outcome="", loc=where, error=str(exc))
+
+
+def _parse_case_strict(doc: Any, index: int, items_loc: Location | None, path: Path) -> Case:
     from petri.yamlio import loc_of
 
     if not isinstance(doc, Mapping):
@@ -249,15 +350,16 @@ def _parse_case(doc: Any, index: int, items_loc: Location | None, path: Path) ->
     name = str(doc["name"])
     fired = doc.get("fired")
     if fired is not None and (not isinstance(fired, list) or not all(isinstance(x, str) for x in fired)):
-        raise _error(f"case {name!r}: 'fired' must be a list of transition paths",
+        raise _error(f"case {_describe(name)}: 'fired' must be a list of transition paths",
                      loc_of(doc, "fired"), path)
     return Case(
         name=name,
-        inputs=_numbers(doc, "inputs", f"case {name!r}: input", path),
-        params=_numbers(doc, "params", f"case {name!r}: param", path),
+        inputs=_numbers(doc, "inputs", f"case {_describe(name)}: input", path),
+        params=_numbers(doc, "params", f"case {_describe(name)}: param", path),
         outcome=str(doc["outcome"]),
         fired=tuple(str(x) for x in fired) if fired is not None else None,
         loc=where,
+        input_locs=_key_locs(doc, "inputs"),
     )
 
 
@@ -269,11 +371,16 @@ def _input_keys(machine: Any, flat: Any) -> dict[str, str]:
     return keys
 
 
-def load_test_file(path: str | os.PathLike[str], *, resolve_net: NetResolver | None = None) -> NetTestFile:
+def load_test_file(path: str | os.PathLike[str], *, resolve_net: NetResolver | None = None,
+                   allow_outside: bool = False) -> NetTestFile:
     """Load a YAML net test file and compile the net it names.
 
-    Raises :class:`~petri.errors.LoadError` (``file:line:col``) when the test file or its
-    net is invalid, and :class:`~petri.errors.BinderNotFound` for an unregistered binder.
+    ``net:`` is a YAML file beside the test or in the folder above it (absolute paths and
+    paths leaving that folder are refused unless ``allow_outside``), else a name that
+    ``resolve_net`` (default :func:`registered_nets`) knows. Raises
+    :class:`~petri.errors.LoadError` (``file:line:col``) when the test file or its net is
+    invalid, and :class:`~petri.errors.BinderNotFound` for an unregistered binder. A broken
+    case does not stop the file: it loads with ``error`` set and runs as that case's ERROR.
     """
     from petri import binders
     from petri.engine import compile as compile_machine
@@ -296,10 +403,14 @@ def load_test_file(path: str | os.PathLike[str], *, resolve_net: NetResolver | N
     if not isinstance(ref, str):
         raise _error("'net' must be a path or a net name", loc_of(doc, "net"), path)
     try:
-        net_path = _resolve_net(ref, path, resolve_net)
+        net_path = _resolve_net(ref, path, resolve_net, allow_outside)
+    except _NetNotAllowed as exc:
+        raise _error(f"net {_describe(ref)} {exc}", loc_of(doc, "net"), path) from None
     except FileNotFoundError:
-        raise _error(f"net {ref!r} not found: expected a path relative to {path.parent} "
-                     "or the name of a net", loc_of(doc, "net"), path) from None
+        raise _error(f"net {_describe(ref)} not found: expected a YAML file relative to "
+                     f"{path.parent} or the name of a net registered under the entry-point "
+                     "group petri.nets (the shipped nets: decision, sub_p1, ...)",
+                     loc_of(doc, "net"), path) from None
     binder = None
     if doc.get("binder") is not None:
         if not isinstance(doc["binder"], str):
@@ -313,7 +424,7 @@ def load_test_file(path: str | os.PathLike[str], *, resolve_net: NetResolver | N
     for i, item in enumerate(cases_doc):
         case = _parse_case(item, i, loc_of(cases_doc, i), path)
         cases.append(Case(case.name, case.inputs, {**defaults, **case.params}, case.outcome,
-                          case.fired, case.loc))
+                          case.fired, case.loc, case.error, case.input_locs))
     machine = compile_machine(load(net_path, binder=binder), binder=binder)
     flat = machine.net
     return NetTestFile(
@@ -336,6 +447,10 @@ def _bind(test: NetTestFile, case: Case) -> dict[str, float]:
 
     values = {k: 0.0 for k in test.machine.inputs}
     given: dict[str, str] = {}
+
+    def at(name: str) -> Location | None:
+        return case.input_locs.get(name) or case.loc
+
     for name, value in case.inputs.items():
         key = test.keys.get(name)
         if key is None:
@@ -346,22 +461,30 @@ def _bind(test: NetTestFile, case: Case) -> dict[str, float]:
                     try:
                         key = test.binder.key(func, arg)
                     except ValueError as exc:
-                        raise LoadError.at(f"case {case.name!r}: invalid input {name!r}: {exc}",
-                                           case.loc) from None
+                        raise LoadError.at(f"case {_describe(case.name)}: invalid input "
+                                           f"{_describe(name)}: {exc}", at(name)) from None
                 else:
                     key = default_key(func, arg)
                 if key not in values:
                     key = None
         if key is None:
             valid = ", ".join(sorted(test.keys))
-            raise LoadError.at(f"case {case.name!r}: unknown input {name!r}: the net reads {valid}",
-                               case.loc)
+            raise LoadError.at(f"case {_describe(case.name)}: unknown input {_describe(name)}: "
+                               f"the net reads {valid}", at(name))
         if key in given and values[key] != value:
-            raise LoadError.at(f"case {case.name!r}: inputs {given[key]!r} and {name!r} are the "
-                               f"same value {key!r} with different numbers", case.loc)
+            raise LoadError.at(f"case {_describe(case.name)}: inputs {given[key]!r} and "
+                               f"{_describe(name)} are the same value {key!r} with different "
+                               "numbers", at(name))
         given[key] = name
         values[key] = value
     return values
+
+
+def _binder_check(test: NetTestFile, values: Mapping[str, float]) -> str | None:
+    """The binder's word on a case's inputs as a whole (``check_inputs(values)``, optional
+    in the binder protocol): e.g. masses that sum above 1 cannot be one mass assignment."""
+    check = getattr(test.binder, "check_inputs", None)
+    return check(values) if callable(check) else None
 
 
 def _fired_diff(expected: Sequence[str], got: Sequence[str]) -> str:
@@ -376,11 +499,20 @@ def run_case(test: NetTestFile, index: int) -> CaseResult:
     :class:`~petri.errors.PetriError`, fails with that message.
     """
     case = test.cases[index]
+    if case.error is not None:
+        return CaseResult(case.name, False, f"error: {case.error}", error=True)
     try:
         values = _bind(test, case)
+        problem = _binder_check(test, values)
+        if problem:
+            raise LoadError.at(f"case {_describe(case.name)}: inputs: {problem}",
+                               next(iter(case.input_locs.values()), None) or case.loc)
         result = test.machine.run(values, params=case.params or None, trace=False)
     except PetriError as exc:
-        return CaseResult(case.name, False, f"error: {exc}")
+        return CaseResult(case.name, False, f"error: {exc}", error=True)
+    except Exception as exc:  # noqa: BLE001 - one broken case never ends the run
+        return CaseResult(case.name, False, f"error: {type(exc).__name__}: {_describe(str(exc))}",
+                          error=True)
     fired = tuple(result.fired)
     problems = []
     if result.outcome != case.outcome:
@@ -399,6 +531,8 @@ def run_file(path: str | os.PathLike[str], *, resolve_net: NetResolver | None = 
         test = load_test_file(path, resolve_net=resolve_net)
     except PetriError as exc:
         return FileResult(path, error=str(exc))
+    except Exception as exc:  # noqa: BLE001 - one broken file never hides the others
+        return FileResult(path, error=f"{type(exc).__name__}: {_describe(str(exc))}")
     results = tuple(run_case(test, i) for i in range(len(test.cases)))
     return FileResult(path, results, test.net_id, test.transitions)
 

@@ -25,14 +25,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="test files (test_*.yaml) or folders holding them (default: the shipped tests)")
 
 
-def _shipped(ref: str) -> Path | None:
-    """A test's ``net:`` that is not a file beside it may name a shipped net."""
-    try:
-        return nets.path(ref)
-    except KeyError:
-        return None
-
-
 def run(args: argparse.Namespace) -> int:
     from petri.testing import find_test_files, run_paths
 
@@ -45,6 +37,6 @@ def run(args: argparse.Namespace) -> int:
             raise CliError(f"test path {p}: no such file or folder")
     if not find_test_files(paths):
         raise CliError(f"no net tests (test_*.yaml) in {', '.join(map(str, paths))}")
-    summary = run_paths(paths, resolve_net=_shipped)
+    summary = run_paths(paths)   # shipped names come from the petri.nets entry point
     print(summary.format())
     return summary.exit_status

@@ -61,6 +61,28 @@ class MassBinder:
             raise ValueError(f"{key!r} is not a mass read m(EXPR)")
         return key[2:-1]
 
+    #: How far above 1 the masses of one net-test case may sum: cases copied from printed
+    #: four-digit tables (the paper's Table 4) round each of up to 18 masses by 5e-5.
+    SUM_TOLERANCE = 1e-3
+
+    def check_inputs(self, values: dict[str, float]) -> str | None:
+        """A problem with a case's masses as a whole, or None (the optional ``check_inputs``
+        of the binder protocol, asked by net tests): each mass in [0, 1], and together at
+        most 1 (absent elements count 0, so less is fine: the rest is unassigned).
+
+        >>> MassBinder().check_inputs({"m(Sp)": 0.7, "m(Pa)": 0.6})
+        'the masses m(...) sum to 1.3, above 1: one mass assignment sums to at most 1 (absent elements count 0)'
+        """
+        masses = {k: v for k, v in values.items() if k.startswith("m(") and k.endswith(")")}
+        for key, value in masses.items():
+            if not 0.0 <= value <= 1.0:
+                return f"{key} is {value:g}; a mass is a number in [0, 1]"
+        total = sum(masses.values())
+        if total > 1.0 + self.SUM_TOLERANCE:
+            return (f"the masses m(...) sum to {total:.6g}, above 1: one mass assignment sums to "
+                    "at most 1 (absent elements count 0)")
+        return None
+
     @property
     def frame_names(self) -> tuple[str, ...]:
         """The hypotheses of the frame, in frame order."""

@@ -1,12 +1,13 @@
 # Net tests of sub_p2, contradictions between two certainties (paper Figure 6; SPEC section 5).
 # Every argmax case, each side of each inner comparison (a tie, exact or within eps, goes to
 # the second shape), the argmax tie-breaks, t_B exactly met and missed, the pass-on case.
+# Each case's masses are one mass assignment: they sum to at most 1 (absent elements count 0).
 net: ../sub_p2.yaml
 binder: dsmt
 cases:
   # Sp&Pa: Sp if m(Sp)+m(Sp|Cy) > m(Pa)+m(Pa|Cy) else Pa
   - name: Sp&Pa largest; Sp has more support (0.2+0.1 > 0.1+0.1) -> Sp
-    inputs: {m(Sp&Pa): 0.4, m(Sp&Cy): 0.1, m(Pa&Cy): 0.1, m(Sp): 0.2, m(Sp|Cy): 0.1, m(Pa): 0.1, m(Pa|Cy): 0.1}
+    inputs: {m(Sp&Pa): 0.4, m(Sp&Cy): 0.1, m(Sp): 0.2, m(Sp|Cy): 0.1, m(Pa): 0.1, m(Pa|Cy): 0.1}
     outcome: Sp
     fired: [sub_p2/SpPa_to_Sp]
   - name: Sp&Pa largest; Pa has more support (0.1+0.1 < 0.1+0.2) -> Pa
@@ -27,7 +28,7 @@ cases:
     fired: [sub_p2/SpPa_to_Sp]
   # Sp&Cy: Sp if m(Sp)+m(Sp|Pa) > m(Cy)+m(Pa|Cy) else Cy
   - name: Sp&Cy largest; Sp has more support -> Sp
-    inputs: {m(Sp&Pa): 0.1, m(Sp&Cy): 0.4, m(Pa&Cy): 0.1, m(Sp): 0.1, m(Sp|Pa): 0.15, m(Cy): 0.1, m(Pa|Cy): 0.1}
+    inputs: {m(Sp&Cy): 0.4, m(Pa&Cy): 0.1, m(Sp): 0.1, m(Sp|Pa): 0.15, m(Cy): 0.1, m(Pa|Cy): 0.1}
     outcome: Sp
     fired: [sub_p2/SpCy_to_Sp]
   - name: Sp&Cy largest; Cy has more support -> Cy
@@ -40,7 +41,7 @@ cases:
     fired: [sub_p2/SpCy_to_Cy]
   # Pa&Cy: Cy if m(Cy)+m(Sp|Cy) > m(Pa)+m(Sp|Pa) else Pa
   - name: Pa&Cy largest; Cy has more support -> Cy
-    inputs: {m(Sp&Pa): 0.1, m(Sp&Cy): 0.1, m(Pa&Cy): 0.4, m(Cy): 0.1, m(Sp|Cy): 0.15, m(Pa): 0.1, m(Sp|Pa): 0.1}
+    inputs: {m(Sp&Cy): 0.1, m(Pa&Cy): 0.4, m(Cy): 0.1, m(Sp|Cy): 0.15, m(Pa): 0.1, m(Sp|Pa): 0.1}
     outcome: Cy
     fired: [sub_p2/PaCy_to_Cy]
   - name: Pa&Cy largest; Pa has more support -> Pa

@@ -63,11 +63,11 @@ def test_a_wrong_fired_path_shows_a_diff():
     ]
 
 
-def test_an_unknown_input_is_an_error_naming_the_case():
+def test_an_unknown_input_is_an_error_naming_the_case_at_its_key():
     case = run_file(FIXTURES / "ext_cases_fail.yaml").cases[3]
-    assert not case.passed
+    assert not case.passed and case.error
     assert "case 'unknown input': unknown input 'z'" in case.message
-    assert "ext_cases_fail.yaml:13:" in case.message
+    assert "ext_cases_fail.yaml:14:14:" in case.message   # the key z, not the case's line
 
 
 def test_the_summary_and_coverage_lines():
@@ -119,9 +119,6 @@ def test_an_unregistered_binder_fails_the_file_with_the_registered_names():
 @pytest.mark.parametrize("text, message", [
     ("cases: []\n", "needs 'net'"),
     ("net: ext_cascade\ncases: []\nextra: 1\n", "unknown key 'extra' in a net test"),
-    ("net: ext_cascade\ncases:\n  - {name: a, outcome: A, colour: red}\n", "unknown key 'colour' in case 1"),
-    ("net: ext_cascade\ncases:\n  - {name: a}\n", "case 1 needs 'outcome'"),
-    ("net: ext_cascade\ncases:\n  - {name: a, outcome: A, inputs: {x: high}}\n", "input 'x' must be a number"),
     ("net: no_such_net\ncases: []\n", "net 'no_such_net' not found"),
 ])
 def test_a_malformed_test_file_is_a_load_error_with_its_line(tmp_path, text, message):
@@ -132,6 +129,24 @@ def test_a_malformed_test_file_is_a_load_error_with_its_line(tmp_path, text, mes
     with pytest.raises(LoadError, match=message) as info:
         load_test_file(path)
     assert str(info.value).startswith(str(path))
+
+
+@pytest.mark.parametrize("case, message", [
+    ("{name: a, outcome: A, colour: red}", "unknown key 'colour' in case 1"),
+    ("{name: a}", "case 1 needs 'outcome'"),
+    ("{name: a, outcome: A, inputs: {x: high}}", "input 'x' must be a number"),
+])
+def test_a_malformed_case_is_that_cases_error_with_its_line(tmp_path, case, message):
+    """A broken case does not stop the file (issue 14 item 6): it is that case's ERROR."""
+    path = tmp_path / "t.yaml"
+    shutil.copy(fixture("cascade"), tmp_path)
+    shutil.copy(fixture("pick"), tmp_path)
+    path.write_text(f"net: ext_cascade.yaml\ncases:\n  - {case}\n"
+                    "  - {name: fine, inputs: {x: 0.9}, outcome: A}\n")
+    result = run_file(path)
+    broken, other = result.cases
+    assert broken.error and message in broken.message and f"{path}:3:" in broken.message
+    assert other.name == "fine" and not other.error
 
 
 def test_the_keys_the_runner_accepts_are_the_schemas():
