@@ -248,9 +248,10 @@ def _parse_json_frame(text: str, line: int) -> FrameRecord:
     return FrameRecord(line, t=t, observers=tuple(observers))
 
 
-def read_jsonl(stream: BinaryIO) -> Iterator[FrameRecord]:
-    """The frames of a JSON Lines stream, one record per physical line."""
-    for number, text, error in physical_lines(stream):
+def read_jsonl(stream: BinaryIO, limit: int | None = None) -> Iterator[FrameRecord]:
+    """The frames of a JSON Lines stream, one record per physical line (at most ``limit``
+    bytes a line, default :data:`MAX_LINE_BYTES`)."""
+    for number, text, error in physical_lines(stream, limit):
         yield FrameRecord(number, error=error) if error else parse_json_frame(text or "", number)
 
 

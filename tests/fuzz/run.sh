@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Short atheris fuzz runs of the guard parser and the YAML net loader (issue 6, item 3).
+# Short atheris fuzz runs of the guard parser, the YAML net loader (issue 6, item 3) and the
+# stream line reader (issue 14, item 2).
 # Not part of `make test`. Usage: tests/fuzz/run.sh [SECONDS_PER_TARGET]   (default 60)
 #   make fuzz                     installs atheris (the 'fuzz' extra) and runs this
 # A crash leaves crash-<hash> in the current folder: replay it with
@@ -13,7 +14,7 @@ seconds="${1:-60}"
   echo "atheris is not installed: $py -m pip install atheris (or: make fuzz)" >&2; exit 2; }
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
-for target in guards loader; do
+for target in guards loader stream; do
   echo "== fuzz_$target for ${seconds}s"
   mkdir -p "$work/$target"
   cp "$here/corpus/$target/"* "$work/$target/" 2>/dev/null || true
