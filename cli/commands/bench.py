@@ -19,7 +19,9 @@ EXAMPLE = ("  dsmt-grasp bench\n"
            "  dsmt-grasp bench --scale --json")
 
 
-<<<<<<< HEAD
+#: The batch run's size SPEC section 8's targets are stated for (and --frames' default).
+TARGET_FRAMES = 1_000_000
+
 #: Upper bounds of --frames and --calls: their inputs are held in memory (48 bytes a frame,
 #: about 200 bytes a timed call), so larger values would fail allocating, not measure.
 MAX_FRAMES = 20_000_000
@@ -39,29 +41,11 @@ def _count(flag: str, most: int):
             raise argparse.ArgumentTypeError(f"{text[:40]!r}: {expected}")
         return int(number)
     return parse
-=======
-#: The batch run's size SPEC section 8's targets are stated for (and --frames' default).
-TARGET_FRAMES = 1_000_000
-
-
-def _positive(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number >= 1, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected a whole number >= 1, got {text!r}")
-    return value
->>>>>>> main
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
-<<<<<<< HEAD
-    parser.add_argument("--frames", type=_count("--frames", MAX_FRAMES), default=1_000_000, metavar="N",
-=======
-    parser.add_argument("--frames", type=_positive, default=TARGET_FRAMES, metavar="N",
->>>>>>> main
+    parser.add_argument("--frames", type=_count("--frames", MAX_FRAMES), default=TARGET_FRAMES, metavar="N",
                         help="frames of the batch run (default 1000000)")
     parser.add_argument("--calls", type=_count("--calls", MAX_CALLS), default=20_000, metavar="N",
                         help="single-frame calls timed (default 20000)")
