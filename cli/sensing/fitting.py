@@ -80,12 +80,16 @@ def tolerance(sigma: float) -> float:
 
 def reliability(points: int, sigma: float) -> float:
     """A sensor's reliability (its Shafer discount, SPEC section 2) from its object point
-    count and its depth noise: ``(1 - exp(-points / 150)) / (1 + (sigma / 1 cm)**2)``.
+    count and its depth noise: ``(1 - exp(-points / 40)) / (1 + (sigma / 7 mm)**4)``.
 
-    >>> round(reliability(1000, 0.002), 3), round(reliability(40, 0.01), 3)
-    (0.961, 0.117)
+    Near 1 for a well-sampled, low-noise view; it falls steeply past 5 mm of noise (where
+    the study measured a stereo sensor's accuracy dropping to 70-80 %) and for views of a few
+    dozen points (holes).
+
+    >>> round(reliability(1000, 0.0025), 3), round(reliability(300, 0.0075), 3)
+    (0.984, 0.431)
     """
-    return float((1.0 - math.exp(-points / 150.0)) / (1.0 + (sigma / 0.01) ** 2))
+    return float((1.0 - math.exp(-points / 40.0)) / (1.0 + (sigma / 0.007) ** 4))
 
 
 def score(solid: Solid, points: np.ndarray, normals: np.ndarray, tol: float,

@@ -8,7 +8,7 @@ is its local z) and ``size``: ``(r,)`` for a sphere, the half extents ``(a, b, c
 
 >>> import numpy as np
 >>> ball = Solid("sphere", np.array([0.0, 0.0, 0.05]), np.eye(3), (0.05,))
->>> float(ball.sdf(np.array([[0.0, 0.0, 0.12]]))[0])
+>>> round(float(ball.sdf(np.array([[0.0, 0.0, 0.12]]))[0]), 9)
 0.02
 >>> round(ball.lowest_z(), 6)
 0.0
