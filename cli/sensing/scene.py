@@ -131,8 +131,8 @@ def drop(kind: str, size: tuple[float, ...], rng: np.random.Generator) -> Solid:
 def make_scene(shape: str = "random", seed: int = 0) -> Scene:
     """The scene of ``seed``: its shape (drawn when ``random``), size and resting pose.
 
-    >>> s = make_scene("sphere", seed=3)   # doctest: +SKIP
-    >>> s.shape, round(s.solid.lowest_z(), 6)   # doctest: +SKIP
+    >>> s = make_scene("sphere", seed=3)
+    >>> s.shape, round(s.solid.lowest_z(), 6)
     ('sphere', 0.0)
     """
     if shape not in SHAPE_CHOICES:

@@ -13,7 +13,7 @@ is its local z) and ``size``: ``(r,)`` for a sphere, the half extents ``(a, b, c
 >>> round(ball.lowest_z(), 6)
 0.0
 >>> t, n = ball.intersect(np.array([0.0, 0.0, 1.0]), np.array([[0.0, 0.0, -1.0]]))
->>> float(t[0]), n[0].tolist()
+>>> round(float(t[0]), 9), n[0].round(9).tolist()
 (0.9, [0.0, 0.0, 1.0])
 """
 from __future__ import annotations
