@@ -70,16 +70,22 @@ def observe_points(name: str, points: np.ndarray, table_z: float = 0.0,
     object in it (the user gave it: nothing to decide from is an error here)."""
     start = time.process_time()
     with one_blas_thread():
-        noise = estimate_sigma(points) if sigma is None else sigma
+        noise = estimate_sigma(points, table_z) if sigma is None else sigma
         cloud = object_cloud(points, noise, table_z, seed=seed, where=name)
         fit = fit_shapes(cloud.points, cloud.normals, noise, cloud.table_z, limits, seed)
     return Observation(name, fit.scores, len(cloud.points), reliability(len(cloud.points), noise),
                        noise, time.process_time() - start, fit, cloud)
 
 
-def estimate_sigma(points: np.ndarray, k: int = 12, sample: int = 2000) -> float:
-    """The cloud's depth noise (m): the median distance of points to the plane of their
-    ``k`` nearest neighbours (on a seeded sample), at least 0.5 mm."""
+def estimate_sigma(points: np.ndarray, table_z: float = 0.0, k: int = 12,
+                   sample: int = 2000) -> float:
+    """The cloud's depth noise (m), at least 0.5 mm: the robust spread (1.4826 MAD) of the
+    table points' heights when the cloud has at least 200 points within 2 cm of the table,
+    else the median distance of points to the plane of their ``k`` nearest neighbours."""
+    near = points[np.abs(points[:, 2] - table_z) < 0.02, 2]
+    if len(near) >= 200:
+        centre = np.median(near)
+        return max(0.0005, float(1.4826 * np.median(np.abs(near - centre))))
     from scipy.spatial import cKDTree
 
     rng = np.random.default_rng(0)

@@ -18,6 +18,7 @@ of the sensing the method needs (the drop excluded) plus that of its decisions.
 from __future__ import annotations
 
 import time
+import warnings
 from collections.abc import Sequence
 from typing import Any
 
@@ -151,7 +152,8 @@ def evaluate(records: Sequence[dict[str, Any]], conditions: Sequence[str] = COND
                 j = 0 if method == "stereo" else 1
                 choices, sensing = _argmax(t[:, j]), float(cpu[:, j].sum()) / n
             elif method == "average":
-                with np.errstate(all="ignore"):
+                with warnings.catch_warnings():  # a frame no sensor saw: NaN, no decision
+                    warnings.simplefilter("ignore", RuntimeWarning)
                     choices = _argmax(np.nanmean(t, axis=1))
                 sensing = both
             elif method == "weighted":
