@@ -41,8 +41,8 @@ def plot_depth(views: Sequence[Any], path: Path) -> Path:
     """Each view's depth image side by side (metres; NaN = no measurement, white)."""
     fig, axes = plt.subplots(1, len(views), figsize=(5 * len(views), 3.8), squeeze=False)
     for ax, view in zip(axes[0], views):
-        cmap = plt.get_cmap("viridis").copy()
-        cmap.set_bad("white")
+        cmap = plt.get_cmap("viridis")
+        cmap = cmap.with_extremes(bad="white")
         image = ax.imshow(np.ma.masked_invalid(view.depth), cmap=cmap)
         ax.set_title(f"{view.sensor} depth ({view.depth.shape[1]}x{view.depth.shape[0]}), "
                      f"sigma {view.sigma * 1000:.1f} mm")
