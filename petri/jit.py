@@ -41,12 +41,12 @@ from types import ModuleType
 from typing import Any
 
 from petri.codegen import (
-    NetTables, TransitionTable, _Emitter, acyclic_state_machine, outcome_table, place_order,
+    NetTables, TransitionTable, acyclic_state_machine, outcome_table, place_order,
     token_trie, transitions_by_place,
 )
 from petri.engine import Machine, compile as compile_net
-from petri.errors import RunError
-from petri.guards import Binary, Node, walk
+from petri.errors import BackendError, RunError
+from petri.guards import Binary, Name, Node, Printer, walk
 from petri.model import FlatNet, Net
 
 __all__ = ["JitSource", "JitNet", "net_source", "load_module", "cache_dir", "available",
@@ -144,14 +144,17 @@ def load_module(source: str) -> ModuleType:
         return module
 
 
-class _JitEmitter(_Emitter):
-    """Guard trees as numba expressions: no walrus, explicit max/min, checked division."""
+class NumbaPrinter(Printer):
+    """Guard trees as numba expressions (the operator table's ``numba`` column); ``{p}`` in a
+    spelling is the net's helper prefix (``net_mx``, ``net_div``)."""
+
+    backend = "numba"
 
     def __init__(self, prefix: str) -> None:
-        super().__init__(None)
-        self.prefix = prefix
+        super().__init__(self._leaf, prefix)
+        self.table: Mapping[str, tuple[str, int]] = {}
 
-    def const(self, value: float) -> str:
+    def number(self, value: float) -> str:
         value = float(value)
         if math.isfinite(value):
             return repr(value)
@@ -159,27 +162,9 @@ class _JitEmitter(_Emitter):
             return "math.nan"
         return "math.inf" if value > 0 else "(-math.inf)"
 
-    def leaf(self, kind: str, i: int) -> str:
+    def _leaf(self, node: Node) -> str:
+        kind, i = self.table[node.id if isinstance(node, Name) else node.text]  # type: ignore[union-attr]
         return f"{'v' if kind == 'v' else 'p'}{int(i)}"
-
-    def binary(self, op: str, a: str, b: str) -> str:
-        if op == "/":
-            return f"{self.prefix}_div({a}, {b}, bad)"
-        return super().binary(op, a, b)
-
-    def compare(self, operands: list[str], ops: Sequence[str]) -> str:
-        if len(ops) == 1:
-            return super().compare(operands, ops)
-        # a chain: each middle operand is pure, evaluating it twice gives the same value
-        return "(" + " and ".join(super(_JitEmitter, self).compare([a, b], [op])
-                                  for op, a, b in zip(ops, operands, operands[1:])) + ")"
-
-    def minmax(self, func: str, args: list[str], simple: bool) -> str:
-        fn = f"{self.prefix}_{'mx' if func == 'max' else 'mn'}"
-        cur = args[0]
-        for x in args[1:]:
-            cur = f"{fn}({cur}, {x})"
-        return cur
 
 
 def _has_division(tree: Node | None) -> bool:
@@ -209,7 +194,7 @@ def net_source(machine: Machine, name: str = "net") -> JitSource | None:
     if not name.isidentifier():
         raise ValueError(f"not an identifier: {name!r}")  # pragma: no cover
     tables: NetTables = machine.codegen_tables()
-    if not acyclic_state_machine(tables):
+    if not acyclic_state_machine(tables) or not machine.net.outcome_places:
         return None
     trie = token_trie(tables, MAX_PATHS)
     if trie is None:
@@ -217,7 +202,7 @@ def net_source(machine: Machine, name: str = "net") -> JitSource | None:
     nodes, nxt = trie
     flat = machine.net
     outcomes, outcome_of = outcome_table([flat.places[p].outcome for p in machine.places])
-    em = _JitEmitter(name)
+    em = NumbaPrinter(name)
     by_place = transitions_by_place(tables)
     order = [p for p in place_order(tables) if by_place.get(p)]
     at_place: dict[int, list[int]] = {}
@@ -245,13 +230,18 @@ def net_source(machine: Machine, name: str = "net") -> JitSource | None:
             if depth:
                 body.append("        if k < 0:")
             for pos, t in enumerate(level):
-                guard = "True" if t.guard is None else em.expr(t.guard, t.leaf)
+                em.table = t.leaf
+                guard = "True" if t.guard is None else em.expr(t.guard)
                 if _has_division(t.guard):
                     body.append(f"{ind}g = {guard}")
                     body.append(f"{ind}if bad[0] != 0:")
                     body.append(f"{ind}    {bad}")
                     guard = "g"
                 body.append(f"{ind}if {guard}:")
+                if pos and tables.choice == "first":
+                    body.append(f"{ind}    if k < 0:")
+                    body.append(f"{ind}        k = {int(t.k)}")
+                    continue
                 if pos:
                     body.append(f"{ind}    if k >= 0:")
                     body.append(f"{ind}        {bad}")
@@ -312,15 +302,17 @@ class JitNet:
         self.machine = net if isinstance(net, Machine) else compile_net(net)
         src = net_source(self.machine)
         if src is None:
-            raise ValueError(f"net {self.machine.net.name!r} is not an acyclic state machine; "
-                             "use petri.batch.BatchMachine")
+            raise BackendError(f"the numba backend runs acyclic state machines with outcome "
+                               f"places only (one token, each place visited once); net "
+                               f"{self.machine.net.name!r} is not one; use petri.batch.BatchMachine")
         self.jit = src
         self.outcomes = src.outcomes
         self.paths = src.paths
         self.module = load_module(HEADER + src.source + _ROWS)
         self.function = self.module.net
 
-    def run(self, values: Any, params: Mapping[str, Any] | None = None):
+    def run(self, values: Any, params: Mapping[str, Any] | None = None, *,
+            errors: dict[int, RunError] | None = None):
         """``(outcome codes, path codes)`` of every row of ``values`` ``(N, inputs)``."""
         import numpy as np
         v = np.ascontiguousarray(values, dtype=np.float64)
@@ -333,17 +325,23 @@ class JitNet:
         path = np.empty(len(v), dtype=np.int32)
         if len(v):
             self.module.run_rows(v, p, outcome, path)
-        self.redo(np.flatnonzero(outcome < 0), v, bound, outcome, path)
+        self.redo(np.flatnonzero(outcome < 0), v, bound, outcome, path, errors)
         return outcome, path
 
-    def redo(self, rows: Sequence[int], values: Any, bound: Any, outcome: Any, path: Any) -> None:
-        """Re-run the sentinel ``rows`` of ``values`` on ``bound.run_vector``."""
+    def redo(self, rows: Sequence[int], values: Any, bound: Any, outcome: Any, path: Any,
+             errors: dict[int, RunError] | None = None) -> None:
+        """Re-run the sentinel ``rows`` of ``values`` on ``bound.run_vector`` (a RunError
+        names its row, or goes into ``errors``)."""
         k_of = {t.path: k for k, t in enumerate(self.machine.net.transitions)}
         index = {f: i for i, f in enumerate(self.paths)}
         for i in rows:
             try:
                 label, fired, _ = bound.run_vector([float(x) for x in values[i]])
             except RunError as exc:
-                raise type(exc)(f"row {int(i)}: {exc}") from None
+                if errors is None:
+                    raise type(exc)(f"row {int(i)}: {exc}") from None
+                errors[int(i)] = exc
+                outcome[i], path[i] = -1, 0
+                continue
             outcome[i] = self.outcomes.index(label)
             path[i] = index[tuple(k_of[f] for f in fired)]
