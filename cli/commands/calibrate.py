@@ -13,7 +13,7 @@ import json
 from cli.argtypes import number_flag
 from cli.commands.study import add_dask_argument
 from cli.errors import EXIT_OK, UsageError
-from cli.params import add_run_arguments
+from cli.pipeline.params import add_run_arguments
 
 __all__ = ["NAME", "HELP", "EXAMPLE", "add_arguments", "run"]
 
@@ -42,7 +42,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from cli.atomic import atomic_write_text
-    from cli.params import collect
+    from cli.pipeline.params import collect
     from cli.study.calibrate import calibrate, params_yaml, read_labelled_file
 
     if args.out == "-":

@@ -14,7 +14,7 @@ import json
 
 from cli.argtypes import number_flag
 from cli.errors import EXIT_OK, UsageError
-from cli.params import add_run_arguments
+from cli.pipeline.params import add_run_arguments
 
 __all__ = ["NAME", "HELP", "EXAMPLE", "add_arguments", "run"]
 

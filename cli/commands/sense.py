@@ -13,7 +13,7 @@ from pathlib import Path
 
 from cli.argtypes import flag_type, number_flag
 from cli.errors import EXIT_OK, UsageError
-from cli.params import add_run_arguments
+from cli.pipeline.params import add_run_arguments
 
 __all__ = ["NAME", "HELP", "EXAMPLE", "add_arguments", "run", "parse_resolution"]
 

@@ -65,7 +65,7 @@ def run(args: argparse.Namespace) -> int:
     from cli.sensing import require
 
     require("pybullet", "scipy", what="study")
-    from cli.params import collect
+    from cli.pipeline.params import collect
     from cli.pipeline import Pipeline
     from cli.study.methods import CONDITIONS, evaluate
     from cli.study.scenes import observe_objects

@@ -20,7 +20,7 @@ def decide_observations(observations: Sequence[Any], args: Any, sensor_keys: boo
                         true_shape: str | None = None) -> dict[str, Any]:
     """Decide from ``observations`` (:class:`cli.sensing.observe.Observation`) with the run
     options in ``args`` (``--rule``, ``--param(s)``, ``--net``, ``--reliability``)."""
-    from cli.params import collect
+    from cli.pipeline.params import collect
     from cli.pipeline import Pipeline
 
     rows = [truths(o.scores) for o in observations]
