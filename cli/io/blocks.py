@@ -31,8 +31,9 @@ from typing import Any, BinaryIO
 
 import numpy as np
 
-from cli.io.frames import (MAX_LINE_BYTES, CsvLayout, FrameRecord, FramesFormatError, csv_header,
-                           csv_layout, csv_record, parse_json_frame, physical_lines)
+from cli.io.frames import (CsvLayout, FrameRecord, FramesFormatError, csv_header,
+                           csv_layout, csv_record, long_line_error, parse_json_frame,
+                           physical_lines)
 
 __all__ = ["BLOCK_BYTES", "BLOCK_ROWS", "FrameBlock", "csv_blocks", "jsonl_blocks",
            "parquet_blocks", "parquet_layout"]
@@ -168,8 +169,8 @@ def _csv_block_iter(stream: BinaryIO, layout: CsvLayout, blank: list[int], first
     number = first
     for chunk in _line_chunks(stream, block_bytes):
         if isinstance(chunk, int):  # a line over the limit, drained
-            yield FrameBlock.of_records([FrameRecord(number, error=f"line {number} is longer "
-                                                     f"than {chunk} bytes")], width, n, with_obj)
+            yield FrameBlock.of_records([FrameRecord(number, error=long_line_error(number, chunk))],
+                                        width, n, with_obj)
             number += 1
             continue
         count = chunk.count(b"\n") + (0 if chunk.endswith(b"\n") else 1)
@@ -180,13 +181,15 @@ def _csv_block_iter(stream: BinaryIO, layout: CsvLayout, blank: list[int], first
 def _line_chunks(stream: BinaryIO, size: int) -> Iterator[bytes | int]:
     """Whole lines of ``stream`` in pieces of about ``size`` bytes; a line longer than
     :data:`MAX_LINE_BYTES` is drained and given as that limit (an int)."""
-    limit = MAX_LINE_BYTES
+    from cli.io import frames
+
+    limit = frames.MAX_LINE_BYTES  # read now: a test may lower it
     rest = b""
     while True:
         data = stream.read(size)
         if not data:
             if rest:
-                yield rest
+                yield from _without_long_lines(rest, limit)
             return
         buffer = rest + data if rest else data
         cut = buffer.rfind(b"\n")
@@ -202,8 +205,31 @@ def _line_chunks(stream: BinaryIO, size: int) -> Iterator[bytes | int]:
             yield limit
             rest = data[end + 1:] if data else b""
             continue
-        yield buffer[:cut + 1]
+        yield from _without_long_lines(buffer[:cut + 1], limit)
         rest = buffer[cut + 1:]
+
+
+def _without_long_lines(chunk: bytes, limit: int) -> Iterator[bytes | int]:
+    """``chunk`` (whole lines), with each line longer than ``limit`` given as the limit."""
+    if len(chunk) <= limit:
+        yield chunk
+        return
+    ends = np.flatnonzero(np.frombuffer(chunk, dtype=np.uint8) == 10)
+    lengths = np.diff(ends, prepend=-1) - 1
+    start = 0
+    for index in np.flatnonzero(lengths > limit).tolist():
+        begin = int(ends[index - 1]) + 1 if index else 0
+        if begin > start:
+            yield chunk[start:begin]
+        yield limit
+        start = int(ends[index]) + 1
+    tail = chunk.rfind(b"\n") + 1  # a last line without its newline
+    if len(chunk) - tail > limit:
+        if tail > start:
+            yield chunk[start:tail]
+        yield limit
+    elif start < len(chunk):
+        yield chunk[start:]
 
 
 def _csv_piece(chunk: bytes, first: int, count: int, layout: CsvLayout) -> FrameBlock:

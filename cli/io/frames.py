@@ -42,6 +42,7 @@ __all__ = [
     "csv_layout",
     "csv_record",
     "physical_lines",
+    "long_line_error",
     "parse_json_frame",
     "read_jsonl",
     "read_csv",
@@ -120,8 +121,7 @@ def physical_lines(stream: BinaryIO, limit: int | None = None) -> Iterator[tuple
                 more = stream.readline(1 << 20)
                 if not more or more.endswith(b"\n"):
                     break
-            yield number, None, (f"line {number} is longer than {limit} bytes, the limit on one "
-                                 "line (cli.io.frames.MAX_LINE_BYTES); skipped")
+            yield number, None, long_line_error(number, limit)
             continue
         if number == 1 and chunk.startswith(_BOM):
             chunk = chunk[len(_BOM):]
@@ -133,6 +133,12 @@ def physical_lines(stream: BinaryIO, limit: int | None = None) -> Iterator[tuple
             yield number, chunk.decode("utf-8"), None
         except UnicodeDecodeError:
             yield number, None, f"line {number} is not UTF-8 text"
+
+
+def long_line_error(number: int, limit: int) -> str:
+    """The error of a line longer than ``limit`` bytes (its end of line not counted)."""
+    return (f"line {number} is longer than {limit} bytes, the limit on one line "
+            "(cli.io.frames.MAX_LINE_BYTES); skipped")
 
 
 # -- JSON Lines -----------------------------------------------------------------------------
@@ -257,9 +263,11 @@ def _parse_json_frame(text: str, line: int, hypotheses: Sequence[str]) -> FrameR
     return FrameRecord(line, t=t, observers=tuple(observers))
 
 
-def read_jsonl(stream: BinaryIO, hypotheses: Sequence[str] = _HYPOTHESES) -> Iterator[FrameRecord]:
-    """The frames of a JSON Lines stream, one record per physical line."""
-    for number, text, error in physical_lines(stream):
+def read_jsonl(stream: BinaryIO, limit: int | None = None,
+               hypotheses: Sequence[str] = _HYPOTHESES) -> Iterator[FrameRecord]:
+    """The frames of a JSON Lines stream, one record per physical line (at most ``limit``
+    bytes a line, default :data:`MAX_LINE_BYTES`)."""
+    for number, text, error in physical_lines(stream, limit):
         yield (FrameRecord(number, error=error) if error
                else parse_json_frame(text or "", number, hypotheses))
 
@@ -426,7 +434,7 @@ def read_frames(stream: BinaryIO, name: str = "<input>", fmt: str | None = None,
         peek = getattr(stream, "peek", None)
         head = peek(64) if peek is not None else b""
         fmt = detect_format(name, head)
-    return read_csv(stream, name, hypotheses) if fmt == "csv" else read_jsonl(stream, hypotheses)
+    return read_csv(stream, name, hypotheses) if fmt == "csv" else read_jsonl(stream, hypotheses=hypotheses)
 
 
 # -- results --------------------------------------------------------------------------------

@@ -203,3 +203,17 @@ def test_columns_with_json_lines_output_is_a_usage_error(capsys, tmp_path):
     status, _, err = run(capsys, "decide", "--input", str(tmp_path / "f.csv"), "--output", str(tmp_path / "o.jsonl"),
                          "--columns", "masses")
     assert status == 2 and "--columns applies to CSV and Parquet" in err
+
+
+def test_a_line_over_the_limit_is_its_rows_error_in_a_csv_as_in_a_stream(capsys, tmp_path, monkeypatch):
+    from cli.io import frames
+
+    monkeypatch.setattr(frames, "MAX_LINE_BYTES", 64)
+    long = "0.1," + "9" * 100 + ",0.2,0.1"
+    rows = ["t,obs1.Sp,obs1.Pa,obs1.Cy", "0,0.9,0.1,0.2", long, "1,0.9,0.1,0.2", long]
+    (tmp_path / "f.csv").write_text("\n".join(rows[:-1]) + "\n" + long)  # the last without newline
+    status, _, _ = run(capsys, "decide", "--input", str(tmp_path / "f.csv"), "--output", str(tmp_path / "o.jsonl"))
+    out = jsonl(tmp_path / "o.jsonl")
+    assert status == 1 and [r["line"] for r in out] == [2, 3, 4, 5]
+    assert out[1]["error"] == out[3]["error"].replace("line 5", "line 3") == frames.long_line_error(3, 64)
+    assert out[0]["decision"] == out[2]["decision"] == "Sp"
