@@ -260,39 +260,60 @@ class JsonlBlockWriter:
         return text[1:-1] + ", "
 
     def write(self, block: ResultBlock) -> None:
+        import pyarrow as pa
+        import pyarrow.compute as pc
+
         count = len(block)
         if not count:
             return
         unique, inverse = _combos(block, True)
-        middles = np.array([self._middle(*(int(x) for x in u)) for u in unique] + [""], dtype=object)
-        middle = middles[inverse].tolist()
-        ts = _reprs(block.t, "null")
+        middles = pa.array([self._middle(*(int(x) for x in u)) for u in unique] + [""])
+        p = self.render.decider.pipeline
         width = block.observers.shape[1]
-        per_observer = []
+        observers = []
         for k in range(width):
             values = block.observers[:, k, :]
-            template = self.obs_template
-            texts = [template % tuple(v) for v in values.tolist()]
-            for i in np.flatnonzero(np.isnan(values[:, 0])).tolist():
-                texts[i] = "null"
-            per_observer.append(texts)
-        if width and (block.width == width).all():
-            observers = list(map(", ".join, zip(*per_observer)))
-        else:
-            observers = [", ".join(per_observer[k][i] for k in range(int(w)))
-                         for i, w in enumerate(block.width.tolist())]
-        template = self.fused_template
-        fused = [template % tuple(v) for v in block.fused.tolist()]
-        lines = block.line.tolist()
-        rows = ['{"line": %d, "t": %s, %s"observers": [%s], "fused": {%s}}' % row
-                for row in zip(lines, ts, middle, observers, fused)]
-        for i in np.flatnonzero(block.kind != FRAME).tolist():
-            if block.kind[i] == ERROR:
-                rows[i] = json.dumps(error_row(lines[i], block.errors[i]), ensure_ascii=False)
-            else:
-                rows[i] = '{"line": %d, "reset": true}' % lines[i]
-        self.stream.write("\n".join(rows) + "\n")
+            pieces: list[Any] = []
+            for j, e in enumerate(p.observer_elements):
+                pieces += [pa.scalar(("{" if j == 0 else ", ") + json.dumps(e, ensure_ascii=False) + ": "),
+                           float_texts(values[:, j], "0")]
+            text = pc.binary_join_element_wise(*pieces, pa.scalar("}"), "")
+            observers.append(pc.if_else(pa.array(np.isnan(values[:, 0])), pa.scalar("null"), text))
+        pieces = []
+        for j, e in enumerate(p.fused_elements):
+            pieces += [pa.scalar(("" if j == 0 else ", ") + json.dumps(e, ensure_ascii=False) + ": "),
+                       float_texts(block.fused[:, j])]
+        fused = pc.binary_join_element_wise(*pieces, "")
+        joined = (pc.binary_join_element_wise(*observers, ", ") if width > 1
+                  else observers[0] if width else pa.scalar(""))
+        rows = pc.binary_join_element_wise(
+            pa.scalar('{"line": '), pc.cast(pa.array(block.line), pa.string()), pa.scalar(', "t": '),
+            float_texts(block.t, "null"), pa.scalar(", "), middles.take(pa.array(inverse)),
+            pa.scalar('"observers": ['), joined, pa.scalar('], "fused": {'), fused,
+            pa.scalar("}}\n"), "")
+        special = (block.kind != FRAME) | (block.width != width)
+        if special.any():  # bad rows, resets and rows of another observer count, one by one
+            texts = [self._row(block, i, unique) + "\n" for i in np.flatnonzero(special).tolist()]
+            rows = pc.replace_with_mask(rows, pa.array(special), pa.array(texts, type=pa.string()))
+        self.stream.write(_joined_bytes([rows], "").decode("utf-8"))
         self.stream.flush()
+
+    def _row(self, block: ResultBlock, i: int, unique: np.ndarray) -> str:
+        """Row ``i`` as JSON text, the slow way (a row the columns do not fit)."""
+        line = int(block.line[i])
+        if block.kind[i] == ERROR:
+            return json.dumps(error_row(line, block.errors[i]), ensure_ascii=False)
+        if block.kind[i] == RESET:
+            return '{"line": %d, "reset": true}' % line
+        middle = self._middle(int(block.outcome[i]), int(block.decision[i]), int(block.step[i]),
+                              int(block.fired[i]))
+        observers = ", ".join("null" if np.isnan(block.observers[i, k, 0])
+                              else self.obs_template % tuple(block.observers[i, k].tolist())
+                              for k in range(int(block.width[i])))
+        t = "null" if np.isnan(block.t[i]) else repr(float(block.t[i]))
+        fused = self.fused_template % tuple(block.fused[i].tolist())
+        return '{"line": %d, "t": %s, %s"observers": [%s], "fused": {%s}}' % (
+            line, t, middle, observers, fused)
 
     def close(self) -> None:
         """Nothing to finish."""
