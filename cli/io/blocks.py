@@ -362,35 +362,166 @@ def _plain_truths(record: FrameRecord, width: int, n: int) -> list[list[float]] 
 
 # -- JSON Lines ---------------------------------------------------------------------------------
 def jsonl_blocks(stream: BinaryIO, name: str, hypotheses: Sequence[str],
-                 block_rows: int = BLOCK_ROWS) -> Iterator[FrameBlock]:
-    """The blocks of a JSON Lines stream (width: the block's most common observer count).
+                 block_rows: int = BLOCK_ROWS, block_bytes: int = BLOCK_BYTES) -> Iterator[FrameBlock]:
+    """The blocks of a JSON Lines stream (the width of a block: its first frame's observer count).
 
-    A file of blank lines only is refused like an empty CSV (:class:`FramesFormatError`)."""
+    Lines of the plain frame form (``{"t": T, "observers": [[a, b, c], null, ...]}``, numbers
+    only) are matched by one regular expression and their numbers parsed by pyarrow, a block
+    at a time; every other line (fused masses, resets, mappings, anything odd) is parsed by
+    :func:`cli.io.frames.parse_json_frame`, the ``stream`` reader. A file of blank lines only
+    is refused like an empty CSV (:class:`FramesFormatError`)."""
     n = len(hypotheses)
-    lines = physical_lines(stream)
-    first = True
-    while True:
-        records = []
-        for number, text, error in lines:
-            records.append(FrameRecord(number, error=error) if error
-                           else parse_json_frame(text or "", number, hypotheses))
-            if len(records) >= block_rows:
-                break
-        if not records:
-            return
-        if first and len(records) < block_rows and all(
-                r.error is not None and r.error.startswith("blank line") for r in records):
-            raise FramesFormatError(f"{name}: only blank lines; expected one JSON object per "
-                                    "line, e.g. {\"t\": 0.0, \"observers\": [[0.9, 0.1, 0.2]]}")
+    chunks = _line_chunks(_without_bom(stream), min(block_bytes, block_rows * 64))
+    number, first = 1, True
+    for chunk in chunks:
+        if isinstance(chunk, int):
+            yield FrameBlock.of_records([FrameRecord(number, error=long_line_error(number, chunk))], 1, n)
+            number, first = number + 1, False
+            continue
+        count = chunk.count(b"\n") + (0 if chunk.endswith(b"\n") else 1)
+        if first and not chunk.strip():
+            following = next(chunks, None)
+            if following is None:
+                raise FramesFormatError(f"{name}: only blank lines; expected one JSON object per "
+                                        "line, e.g. {\"t\": 0.0, \"observers\": [[0.9, 0.1, 0.2]]}")
+            chunks = _chain_chunks(following, chunks)
         first = False
-        counts: dict[int, int] = {}
-        for r in records:
-            if r.observers is not None:
-                counts[len(r.observers)] = counts.get(len(r.observers), 0) + 1
-        width = max(counts, key=counts.__getitem__) if counts else 1
-        yield _records_block(records, width, n, with_obj=any(r.obj is not None for r in records))
-        if len(records) < block_rows:
-            return
+        yield _jsonl_piece(chunk, number, count, hypotheses)
+        number += count
+
+
+def _without_bom(stream: BinaryIO) -> BinaryIO:
+    """``stream`` with a UTF-8 byte-order mark at its start skipped."""
+    peek = getattr(stream, "peek", None)
+    if peek is not None and peek(3)[:3] == b"\xef\xbb\xbf":
+        stream.read(3)
+    return stream
+
+
+def _chain_chunks(head: Any, rest: Iterator[Any]) -> Iterator[Any]:
+    yield head
+    yield from rest
+
+
+def _jsonl_piece(chunk: bytes, first: int, count: int, hypotheses: Sequence[str]) -> FrameBlock:
+    import pyarrow as pa
+
+    n = len(hypotheses)
+    lines = _LineTexts(chunk)
+    width = None
+    for i in range(min(count, 64)):  # the width: the first plain frame's observer count
+        record = parse_json_frame(lines.text(i) or "", first + i, hypotheses)
+        if record.observers:
+            width = len(record.observers)
+            break
+    if width is not None:
+        try:
+            return _jsonl_columns(chunk, first, count, width, hypotheses, lines)
+        except (pa.ArrowInvalid, UnicodeDecodeError):
+            pass
+    records = [FrameRecord(first + i, error=error) if error
+               else parse_json_frame(text or "", first + i, hypotheses)
+               for i, (text, error) in enumerate(_line_text(raw, first + i)
+                                                 for raw in _split_lines(chunk))]
+    return _records_block(records, width or 1, n, with_obj=False)
+
+
+class _LineTexts:
+    """The lines of a chunk by index (line ends found once)."""
+
+    def __init__(self, chunk: bytes) -> None:
+        self.chunk = chunk
+        self.ends = np.flatnonzero(np.frombuffer(chunk, dtype=np.uint8) == 10)
+
+    def raw(self, index: int) -> bytes:
+        start = int(self.ends[index - 1]) + 1 if index > 0 else 0
+        end = int(self.ends[index]) if index < len(self.ends) else len(self.chunk)
+        return self.chunk[start:end]
+
+    def text(self, index: int) -> str | None:
+        return _line_text(self.raw(index), 0)[0]
+
+
+_WS = "[ \t]*"
+_NUM = r"-?(?:0|[1-9][0-9]{0,20})(?:\.[0-9]{1,40})?(?:[eE][+-]?[0-9]{1,3})?"
+
+
+def _frame_pattern(width: int, n: int) -> str:
+    """The regular expression of a plain JSON frame line of ``width`` observers."""
+    sep = f"{_WS},{_WS}"
+    observers = [f"(?:\\[{_WS}" + sep.join(f"(?P<o{k}_{j}>{_NUM})" for j in range(n))
+                 + f"{_WS}\\]|(?P<o{k}_null>null))" for k in range(width)]
+    return (f'^{_WS}\\{{{_WS}"t"{_WS}:{_WS}(?P<t>{_NUM}|null){sep}"observers"{_WS}:{_WS}'
+            f"\\[{_WS}" + sep.join(observers) + f"{_WS}\\]{_WS}\\}}{_WS}\r?$")
+
+
+def _jsonl_columns(chunk: bytes, first: int, count: int, width: int, hypotheses: Sequence[str],
+                   lines: _LineTexts) -> FrameBlock:
+    """A block of JSON lines: plain frame lines as columns, the others row by row."""
+    import pyarrow as pa
+    import pyarrow.compute as pc
+    import pyarrow.csv as pacsv
+
+    n = len(hypotheses)
+    if not chunk.isascii():
+        chunk.decode("utf-8")
+    table = pacsv.read_csv(
+        pa.BufferReader(chunk),
+        read_options=pacsv.ReadOptions(column_names=["line"], use_threads=True,
+                                       block_size=max(1 << 20, len(chunk) + 1)),
+        parse_options=pacsv.ParseOptions(delimiter="\x1f", quote_char=False, escape_char=False,
+                                          newlines_in_values=False, ignore_empty_lines=False),
+        convert_options=pacsv.ConvertOptions(column_types={"line": pa.string()},
+                                             strings_can_be_null=False))
+    if table.num_rows != count:
+        raise pa.ArrowInvalid("lines and rows differ")
+    parts = pc.extract_regex(table.column("line").combine_chunks(), _frame_pattern(width, n))
+    plain = parts.is_valid().to_numpy(zero_copy_only=False)
+
+    def field(name: str) -> Any:  # "" where the line is not plain or the group took no part
+        return pc.fill_null(pc.struct_field(parts, name), "")
+
+    def where(texts: Any, mask: Any) -> np.ndarray:
+        return np.asarray(mask(texts).to_numpy(zero_copy_only=False), dtype=bool)
+
+    t_text = field("t")
+    t_none = where(t_text, lambda x: pc.equal(x, "null"))
+    odd = ~plain | where(t_text, lambda x: pc.equal(x, "-0"))  # the int -0 is 0, not -0.0
+    t = _numbers(pc.if_else(pa.array(t_none | ~plain), "0", t_text))
+    t[t_none | ~plain] = np.nan
+    truths = np.full((count, width, n), np.nan)
+    for k in range(width):
+        missing = where(field(f"o{k}_null"), lambda x: pc.not_equal(x, ""))
+        for j in range(n):
+            text = field(f"o{k}_{j}")
+            odd |= where(text, lambda x: pc.starts_with(x, "-"))
+            values = _numbers(pc.if_else(pa.array(missing | ~plain), "0", text))
+            values[missing | ~plain] = np.nan
+            truths[:, k, j] = values
+    with np.errstate(invalid="ignore"):
+        inside = ((truths >= 0.0) & (truths <= 1.0)) | np.isnan(truths)
+    odd |= ~inside.all(axis=(1, 2)) | (~np.isfinite(t) & ~np.isnan(t))
+    records = {}
+    for i in np.flatnonzero(odd | ~plain).tolist():
+        text, error = _line_text(lines.raw(i), first + i)
+        records[i] = (FrameRecord(first + i, error=error) if error
+                      else parse_json_frame(text or "", first + i, hypotheses))
+    block = FrameBlock(np.arange(first, first + count, dtype=np.int64), t, truths, None, records)
+    for i, record in list(records.items()):  # plain frames of this width after all: columns
+        row = _plain_truths(record, width, n)
+        if row is not None:
+            block.truths[i] = row
+            block.t[i] = np.nan if record.t is None else record.t
+            del block.records[i]
+    return block
+
+
+def _numbers(texts: Any) -> np.ndarray:
+    """Float values of number texts (pyarrow's correctly rounded parse)."""
+    import pyarrow as pa
+    import pyarrow.compute as pc
+
+    return np.array(pc.cast(texts, pa.float64()).to_numpy(zero_copy_only=False), dtype=np.float64)
 
 
 def jsonl_width(stream: BinaryIO, hypotheses: Sequence[str]) -> int:

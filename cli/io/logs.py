@@ -34,6 +34,8 @@ __all__ = ["LogOptions", "input_format", "output_format", "is_glob", "decide_log
 _EXTENSIONS = {".csv": "csv", ".jsonl": "jsonl", ".ndjson": "jsonl", ".json": "jsonl",
                ".parquet": "parquet", ".pq": "parquet"}
 _SUFFIX = {"csv": ".csv", "jsonl": ".jsonl", "parquet": ".parquet"}
+#: JSON Lines blocks are smaller: each result row is about ten times its input line.
+_JSONL_BLOCK_BYTES = 2 << 20
 
 
 @dataclass(frozen=True)
@@ -158,7 +160,8 @@ def _blocks(stream: BinaryIO, fmt: str, name: str, hypotheses: Any, options: Log
         at = stream.tell()
         width = jsonl_width(stream, hypotheses)
         stream.seek(at)
-    return jsonl_blocks(stream, name, hypotheses, options.block_rows), width
+    return jsonl_blocks(stream, name, hypotheses, options.block_rows,
+                        min(options.block_bytes, _JSONL_BLOCK_BYTES)), width
 
 
 def _write(decider: BlockDecider, blocks: Iterator[FrameBlock], target: str, fmt: str,
@@ -172,14 +175,13 @@ def _write(decider: BlockDecider, blocks: Iterator[FrameBlock], target: str, fmt
             if fmt == "parquet":
                 path = stack.enter_context(atomic_path(target))
                 writer: Any = ParquetBlockWriter(str(path), decider, columns, width)
-            elif fmt == "csv":
+            else:
+                if target == "-":
+                    sys.stdout.flush()
                 binary: IO[bytes] = (sys.stdout.buffer if target == "-" else stack.enter_context(
                     atomic_open(target, "wb")))
-                writer = CsvBlockWriter(binary, decider, columns, width)
-            else:
-                out: IO[str] = (sys.stdout if target == "-" else stack.enter_context(
-                    atomic_open(target, "w", encoding="utf-8", newline="")))
-                writer = JsonlBlockWriter(out, decider)
+                writer = (CsvBlockWriter(binary, decider, columns, width) if fmt == "csv"
+                          else JsonlBlockWriter(binary, decider))
             for block in blocks:
                 result = decider.decide(block)
                 writer.write(result)

@@ -152,14 +152,14 @@ def float_texts(values: np.ndarray, empty: str = "") -> Any:
     return texts
 
 
-def _joined_bytes(columns: list[Any], separator: str) -> bytes:
+def _joined_bytes(columns: list[Any], separator: str) -> memoryview:
     """The cells of each row joined by ``separator`` (arrow string arrays of equal length),
-    the rows concatenated: the bytes of the arrow result's value buffer."""
+    the rows concatenated: a view of the arrow result's value buffer (no copy)."""
     import pyarrow.compute as pc
 
     joined = pc.binary_join_element_wise(*columns, separator)
     offsets = np.frombuffer(joined.buffers()[1], dtype=np.int32)[joined.offset:joined.offset + len(joined) + 1]
-    return joined.buffers()[2].to_pybytes()[int(offsets[0]):int(offsets[-1])]
+    return memoryview(joined.buffers()[2])[int(offsets[0]):int(offsets[-1])]
 
 
 def _quote(text: str) -> str:
@@ -242,9 +242,10 @@ class CsvBlockWriter:
 
 # -- JSON Lines -------------------------------------------------------------------------------------
 class JsonlBlockWriter:
-    """SPEC section 7's result object per row (``line``, ``t`` first), one line each."""
+    """SPEC section 7's result object per row (``line``, ``t`` first), one line each, to a
+    binary stream (UTF-8)."""
 
-    def __init__(self, stream: IO[str], decider: BlockDecider) -> None:
+    def __init__(self, stream: IO[bytes], decider: BlockDecider) -> None:
         p = decider.pipeline
         self.stream = stream
         self.render = _Rendered(decider)
@@ -295,7 +296,7 @@ class JsonlBlockWriter:
         if special.any():  # bad rows, resets and rows of another observer count, one by one
             texts = [self._row(block, i, unique) + "\n" for i in np.flatnonzero(special).tolist()]
             rows = pc.replace_with_mask(rows, pa.array(special), pa.array(texts, type=pa.string()))
-        self.stream.write(_joined_bytes([rows], "").decode("utf-8"))
+        self.stream.write(_joined_bytes([rows], ""))
         self.stream.flush()
 
     def _row(self, block: ResultBlock, i: int, unique: np.ndarray) -> str:
@@ -416,6 +417,6 @@ def result_rows(decider: BlockDecider, block: ResultBlock, limit: int | None = N
                       block.step[keep], block.fired[keep], block.decision[keep],
                       block.observers[keep], block.width[keep], block.fused[keep],
                       block.truths[keep], {i: m for i, m in block.errors.items() if i < limit})
-    text = io.StringIO()
-    JsonlBlockWriter(text, decider).write(block)
-    return [json.loads(line) for line in text.getvalue().splitlines()]
+    data = io.BytesIO()
+    JsonlBlockWriter(data, decider).write(block)
+    return [json.loads(line) for line in data.getvalue().decode("utf-8").splitlines()]
