@@ -141,7 +141,7 @@ def float_texts(values: np.ndarray, empty: str = "") -> Any:
     size = np.abs(values)
     with np.errstate(invalid="ignore"):
         odd = ~((size >= 1e-4) & (size < 1e16)) & (size != 0.0)  # NaN is odd too
-    odd |= pc.match_substring_regex(texts, "[einf]").to_numpy(zero_copy_only=False)
+    odd |= pc.match_substring(texts, "e").to_numpy(zero_copy_only=False)  # NaN, inf: odd above
     whole = ~odd & ~pc.match_substring(texts, ".").to_numpy(zero_copy_only=False)
     if whole.any():
         texts = pc.if_else(pa.array(whole), pc.binary_join_element_wise(texts, ".0", ""), texts)
