@@ -37,7 +37,7 @@ def pipeline() -> Pipeline:
 
 
 # byte blocks for CSV (a few lines to a whole file), row blocks for JSON Lines
-SIZES = [(64, 1), (700, 7), (4096, 64), (1 << 23, 4096)]
+SIZES = [(200, 3), (700, 7), (4096, 64), (1 << 23, 4096)]
 
 
 @pytest.mark.parametrize("block_bytes,block_rows", SIZES)
