@@ -330,8 +330,13 @@ def _csv_rows(chunk: bytes, first: int, layout: CsvLayout) -> FrameBlock:
 
 def _records_block(records: Sequence[FrameRecord], width: int, n: int, with_obj: bool) -> FrameBlock:
     """Records as a block: plain frames of ``width`` observers become columns."""
-    block = FrameBlock.of_records(records, width, n, with_obj)
-    for i, record in enumerate(records):
+    return _plain_to_columns(FrameBlock.of_records(records, width, n, with_obj))
+
+
+def _plain_to_columns(block: FrameBlock) -> FrameBlock:
+    """``block`` with its records that are plain frames of its width moved into the columns."""
+    _, width, n = block.truths.shape
+    for i, record in list(block.records.items()):
         truths = _plain_truths(record, width, n)
         if truths is not None:
             block.truths[i] = truths
@@ -506,14 +511,8 @@ def _jsonl_columns(chunk: bytes, first: int, count: int, width: int, hypotheses:
         text, error = _line_text(lines.raw(i), first + i)
         records[i] = (FrameRecord(first + i, error=error) if error
                       else parse_json_frame(text or "", first + i, hypotheses))
-    block = FrameBlock(np.arange(first, first + count, dtype=np.int64), t, truths, None, records)
-    for i, record in list(records.items()):  # plain frames of this width after all: columns
-        row = _plain_truths(record, width, n)
-        if row is not None:
-            block.truths[i] = row
-            block.t[i] = np.nan if record.t is None else record.t
-            del block.records[i]
-    return block
+    return _plain_to_columns(FrameBlock(np.arange(first, first + count, dtype=np.int64), t,
+                                        truths, None, records))
 
 
 def _numbers(texts: Any) -> np.ndarray:

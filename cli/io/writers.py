@@ -169,19 +169,28 @@ def _quote(text: str) -> str:
     return text
 
 
-# -- CSV ------------------------------------------------------------------------------------------
-class CsvBlockWriter:
-    """CSV rows (header first) of the chosen column set, to a binary stream (UTF-8); each
-    block's cells are printed and joined by pyarrow, so no Python runs per row."""
+class _ColumnSetWriter:
+    """What the CSV and Parquet writers share: the column set of ``--columns`` for ``width``
+    observers, and the label texts."""
 
-    def __init__(self, stream: IO[bytes], decider: BlockDecider, columns: str, width: int) -> None:
+    def __init__(self, decider: BlockDecider, columns: str, width: int) -> None:
         p = decider.pipeline
-        self.stream = stream
+        self.decider = decider
         self.mode = columns
         self.width = width
         self.columns = output_columns(columns, width, p.frame.names, p.observer_elements,
                                       p.fused_elements)
         self.render = _Rendered(decider)
+
+
+# -- CSV ------------------------------------------------------------------------------------------
+class CsvBlockWriter(_ColumnSetWriter):
+    """CSV rows (header first) of the chosen column set, to a binary stream (UTF-8); each
+    block's cells are printed and joined by pyarrow, so no Python runs per row."""
+
+    def __init__(self, stream: IO[bytes], decider: BlockDecider, columns: str, width: int) -> None:
+        super().__init__(decider, columns, width)
+        self.stream = stream
         stream.write((",".join(map(_quote, self.columns)) + "\n").encode("utf-8"))
 
     def _middle(self, outcome: int, decision: int, step: int, fired: int | None) -> str:
@@ -321,20 +330,14 @@ class JsonlBlockWriter:
 
 
 # -- Parquet ------------------------------------------------------------------------------------------
-class ParquetBlockWriter:
+class ParquetBlockWriter(_ColumnSetWriter):
     """A Parquet file of the chosen column set, one row group per block."""
 
     def __init__(self, path: str, decider: BlockDecider, columns: str, width: int) -> None:
         import pyarrow as pa
         import pyarrow.parquet as pq
 
-        p = decider.pipeline
-        self.decider = decider
-        self.mode = columns
-        self.width = width
-        self.columns = output_columns(columns, width, p.frame.names, p.observer_elements,
-                                      p.fused_elements)
-        self.render = _Rendered(decider)
+        super().__init__(decider, columns, width)
         labels = pa.dictionary(pa.int32(), pa.string())  # a few distinct values per column
         types = {"line": pa.int64(), "reset": pa.bool_(), "error": pa.string(),
                  **{c: labels for c in (*_LABEL_COLUMNS, "fired")}}
