@@ -73,6 +73,8 @@ def format_table(figures: dict) -> str:
     """The figures as an aligned text table."""
     lines = [f"{'measure':36} {'value':>14}  unit"]
     for label, key, unit in _ROWS:
+        if key not in figures:  # e.g. the log figures of cli.bench_logs
+            continue
         value = figures[key]
         text = f"{value:,.0f}" if value >= 1000 else f"{value:.2f}"
         lines.append(f"{label:36} {text:>14}  {unit}")
