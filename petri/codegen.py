@@ -115,17 +115,33 @@ def acyclic_state_machine(tables: NetTables) -> bool:
             return False
         if t.outputs:
             succ.setdefault(t.inputs[0][0], set()).add(t.outputs[0][0])
+    return not _depth_first(list(succ), succ)[1]
+
+
+def _depth_first(starts: Sequence[int], succ: dict[int, Any]) -> tuple[list[int], bool]:
+    """The nodes reachable from ``starts`` in post-order, and whether a cycle was met; with
+    an explicit stack, so a chain of any length fits (no recursion limit)."""
     state: dict[int, int] = {}
-
-    def cyclic(p: int) -> bool:
-        state[p] = 1
-        for q in succ.get(p, ()):
-            if state.get(q) == 1 or (q not in state and cyclic(q)):
-                return True
-        state[p] = 2
-        return False
-
-    return not any(p not in state and cyclic(p) for p in list(succ))
+    order: list[int] = []
+    cycle = False
+    for s in starts:
+        if s in state:
+            continue
+        state[s] = 1
+        stack = [(s, iter(succ.get(s, ())))]
+        while stack:
+            p, it = stack[-1]
+            q = next(it, None)
+            if q is None:
+                stack.pop()
+                state[p] = 2
+                order.append(p)
+            elif state.get(q) == 1:
+                cycle = True
+            elif q not in state:
+                state[q] = 1
+                stack.append((q, iter(succ.get(q, ()))))
+    return order, cycle
 
 
 def token_trie(tables: NetTables, limit: int) -> tuple[list[tuple[int, tuple[int, ...]]],
@@ -163,17 +179,8 @@ def transitions_by_place(tables: NetTables) -> dict[int, list[TransitionTable]]:
 def place_order(tables: NetTables) -> list[int]:
     """The places reachable from the start of an acyclic state machine, topologically."""
     by_place = transitions_by_place(tables)
-    seen: set[int] = set()
-    order: list[int] = []
-
-    def visit(p: int) -> None:
-        seen.add(p)
-        for t in by_place.get(p, ()):
-            if t.outputs and t.outputs[0][0] not in seen:
-                visit(t.outputs[0][0])
-        order.append(p)
-
-    visit(tables.initial.index(1))
+    succ = {p: [t.outputs[0][0] for t in ts if t.outputs] for p, ts in by_place.items()}
+    order, _ = _depth_first([tables.initial.index(1)], succ)
     order.reverse()
     return order
 

@@ -64,6 +64,7 @@ __all__ = [
     "split_keyed_read",
     "MAX_GUARD_DEPTH",
     "MAX_GUARD_CHARS",
+    "MAX_CALL_ARGS",
 ]
 
 Locate = Callable[[int], Location]
@@ -72,6 +73,8 @@ MAX_GUARD_DEPTH = 50
 """Deepest nesting of a guard's tree (parentheses, operators, calls): deeper is a GuardError."""
 MAX_GUARD_CHARS = 20_000
 """Longest guard text accepted."""
+MAX_CALL_ARGS = 32
+"""Most arguments of one call (``max(a, b, ...)``); nest calls for more."""
 
 
 # --------------------------------------------------------------------------- the tree
@@ -314,6 +317,8 @@ _DIGITS = frozenset("0123456789")
 _OPS2 = ("<=", ">=", "==", "!=")
 _OPS1 = "+-*/<>(),"
 _BAD2 = {
+    "=>": "'=>' is not an operator; did you mean '>='?",
+    "=<": "'=<' is not an operator; did you mean '<='?",
     "**": "the power operator '**' is not part of the guard language; use '*'",
     "//": "'//' is not part of the guard language; use '/'",
     "&&": "'&&' is not part of the guard language; use 'and'",
@@ -598,6 +603,11 @@ class _Parser:
             args.append(self.or_())
         self.expect_op(")", f"to close the call of {func.text!r}")
         least, most = FUNCTIONS[func.text].arity
+        if len(args) > MAX_CALL_ARGS and (most is None or most > MAX_CALL_ARGS):
+            raise self.ctx.error(
+                f"{func.text}() has {len(args)} arguments; expected at most {MAX_CALL_ARGS} "
+                f"(nest calls for more: {func.text}({func.text}(a, b, ...), {func.text}(c, ...)))",
+                func.pos)
         if len(args) < least or (most is not None and len(args) > most):
             want = f"exactly {least}" if least == most else f"at least {least}"
             raise self.ctx.error(

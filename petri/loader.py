@@ -150,6 +150,10 @@ def _schema_error(err: jsonschema.ValidationError, doc: Any, kind: str) -> LoadE
             hint = " (write it in quotes to keep it text)"
         return LoadError.at(
             f"{what} must be {expected}, got {_describe_value(err.instance)}{hint}", loc)
+    if validator == "maximum":
+        return LoadError.at(
+            f"{what} must be at most {err.validator_value:,} (token counts and arc weights are "
+            f"bounded), got {_describe_value(err.instance)[:40]}", loc)
     if validator == "minimum":
         return LoadError.at(
             f"{what} must be at least {err.validator_value}, got {_describe_value(err.instance)}",
@@ -244,6 +248,20 @@ def load(
     >>> net.name, [t.id for t in net.transitions], dict(net.params)
     ('tiny', ['up', 'down'], {'t': 0.5})
     """
+    if not isinstance(path_or_text, (str, os.PathLike)):
+        raise LoadError(f"petri.load needs a path, YAML text or a net name, got "
+                        f"{type(path_or_text).__name__}")
+    if limits is not None and not isinstance(limits, Limits):
+        raise LoadError(f"limits must be a petri.Limits, got {type(limits).__name__}")
+    try:
+        return _load(path_or_text, binder, search_paths, allow_outside, filename, limits)
+    except RecursionError:
+        raise LoadError("net nested too deeply (Python's recursion limit): expected fewer "
+                        "levels of sub-nets or YAML nesting") from None
+
+
+def _load(path_or_text: str | os.PathLike[str], binder: Binder | None, search_paths: Iterable,
+          allow_outside: bool, filename: str | None, limits: Limits | None) -> Net:
     search = tuple(Path(p) for p in search_paths)
     lim = DEFAULT_LIMITS if limits is None else limits
     if isinstance(path_or_text, os.PathLike) or (
@@ -292,6 +310,8 @@ class _Loader:
         if real in self.cache:
             return self.cache[real]
         display = os.path.normpath(str(path))
+        if chain and real.is_relative_to(self.root_dir):  # a sub-net: relative to the root's folder
+            display = os.path.relpath(real, self.root_dir)
         try:
             text = read_yaml_file(real, self.limits, display)
         except OSError as exc:
@@ -328,7 +348,7 @@ class _Loader:
                     return cand
         known = sorted(
             {p.stem for where in (folder, *self.search) if where.is_dir()
-             for p in where.iterdir() if p.suffix in (".yaml", ".yml")}
+             for p in where.iterdir() if p.suffix in (".yaml", ".yml") and _is_net_file(p)}
         )
         where = f"in the current folder {folder}" if from_text else "next to this file"
         raise LoadError.at(
@@ -347,6 +367,17 @@ class _Loader:
                             "'net', 'places' and 'transitions'", file=file, line=1, column=1)
         validate_schema(doc, "net")
         return _NetBuilder(self, doc, file, folder, chain).build()
+
+
+def _is_net_file(path: Path) -> bool:
+    """Whether ``path`` looks like a net (a top-level ``net:`` key in its first 64 KiB), so
+    that "unknown sub-net" offers nets, not tables or tests."""
+    try:
+        with open(path, encoding="utf-8", errors="replace") as f:
+            head = f.read(1 << 16)
+    except OSError:
+        return False
+    return any(line.startswith("net:") for line in head.splitlines())
 
 
 def _finite(spec: Mapping[str, Any], side: str, what: str) -> float | None:

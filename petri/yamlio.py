@@ -181,6 +181,7 @@ def load_yaml(text: str, file: str = "<string>", limits: Limits = DEFAULT_LIMITS
         mark = exc.problem_mark or exc.context_mark
         problem = exc.problem or exc.context or "invalid YAML"
         prefix = "" if problem.startswith(("YAML nested", "too many YAML")) else "YAML syntax error: "
+        problem = plain_yaml_problem(problem)
         if mark is None:
             raise LoadError(f"{prefix}{problem}", file=file) from None
         raise LoadError(f"{prefix}{problem}", file=file, line=mark.line + 1,
@@ -192,6 +193,40 @@ def load_yaml(text: str, file: str = "<string>", limits: Limits = DEFAULT_LIMITS
                         file=file, line=1, column=1) from None
     finally:
         loader.dispose()
+
+
+_PLAIN = (  # PyYAML's words -> what a user can act on
+    ("expected <block end>, but found '-'",
+     "this list item '-' is indented differently from the items above it"),
+    ("expected <block end>", "this line is indented differently from the lines above it "
+     "(keys of one mapping start in the same column)"),
+    ("did not find expected key", "this line is indented differently from the lines above it "
+     "(keys of one mapping start in the same column)"),
+    ("did not find expected '-' indicator", "this line is indented like a list item but does "
+     "not start with '-'"),
+    ("could not find expected ':'", "expected 'key: value' here (a missing ':', or a line "
+     "indented too far)"),
+    ("mapping values are not allowed here", "a ':' where a plain value was expected (put the "
+     "nested keys on their own indented lines, or quote text that contains ': ')"),
+    ("that cannot start any token", "this character cannot start a value (a tab? indent with "
+     "spaces; or quote the text)"),
+    ("expected ',' or '}'", "a '{...}' mapping that is not closed: expected ',' or '}'"),
+    ("expected ',' or ']'", "a '[...]' list that is not closed: expected ',' or ']'"),
+    ("found unexpected end of stream", "the file ends inside a quoted text or a bracket"),
+    ("found duplicate anchor", "an anchor '&name' is defined twice"),
+)
+
+
+def plain_yaml_problem(problem: str) -> str:
+    """PyYAML's description of a syntax error in plain words (unknown ones as they are).
+
+    >>> plain_yaml_problem("expected <block end>, but found '<block mapping start>'")
+    'this line is indented differently from the lines above it (keys of one mapping start in the same column)'
+    """
+    for jargon, plain in _PLAIN:
+        if jargon in problem:
+            return plain
+    return problem
 
 
 def _children(node: Node) -> list[Node]:

@@ -71,7 +71,7 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError("run: --trace and --value go with a single run, not with --input")
     net = load_net(args.net)
     machine = petri.compile(net, binder=MassBinder(), choice=args.choice, seed=args.seed,
-                            max_steps=petri.DEFAULT_MAX_STEPS if args.steps is None else args.steps)
+                            max_steps=args.steps)
     params = validate(collect(args.param, args.params), machine.params)
     check_ranges(params, machine)
     keys = _input_names(machine)
