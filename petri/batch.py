@@ -435,7 +435,7 @@ def run_many(machine: Machine, rows: Any, *, params: Mapping[str, Any] | None = 
     """
     if backend not in BACKENDS:
         raise InputError(f"unknown backend {backend!r}: expected one of {', '.join(BACKENDS)}")
-    v = np.asarray(rows, dtype=float).reshape(-1, len(machine.inputs))
+    v = np.asarray(rows, dtype=float).reshape(len(rows), len(machine.inputs))
     if backend == "auto":
         try:
             return run_many(machine, v, params=params, backend="numpy")

@@ -250,28 +250,12 @@ class Machine:
 
     # -- running -----------------------------------------------------------
 
-    def _env(self, values: Mapping[str, Any], params: Mapping[str, Any] | None) -> dict[str, float]:
-        env = dict(self.params)
-        if params:
-            for name, v in params.items():
-                env[name] = param_value(self, name, v)
-        for key in self.inputs:
-            try:
-                v = values[key]
-            except KeyError:
-                raise InputError(
-                    f"missing input value {key!r} for net {self.net.name!r}; "
-                    f"expected values for: {', '.join(self.inputs)}"
-                ) from None
-            env[key] = _number(v, f"input {key!r}")
-        return env
-
     def run(
         self,
         values: Mapping[str, Any] | None = None,
         params: Mapping[str, Any] | None = None,
-        trace: bool = False,
         *,
+        trace: bool = False,
         max_steps: int | None = None,
         choice: str | None = None,
         seed: int | None = None,
@@ -298,7 +282,7 @@ class Machine:
         if trace or (max_steps is not None and max_steps != self.max_steps) or \
                 (choice is not None and choice != self.choice) or \
                 (seed is not None and seed != self.seed):
-            return self.interpret(values, params, trace, max_steps=max_steps, choice=choice,
+            return self.interpret(values, params, trace=trace, max_steps=max_steps, choice=choice,
                                   seed=seed)
         return self._fast.run(values, params)
 
@@ -348,8 +332,8 @@ class Machine:
         self,
         values: Mapping[str, Any] | None = None,
         params: Mapping[str, Any] | None = None,
-        trace: bool = False,
         *,
+        trace: bool = False,
         max_steps: int | None = None,
         choice: str | None = None,
         seed: int | None = None,

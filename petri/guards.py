@@ -185,16 +185,11 @@ def walk(node: Node) -> Iterator[Node]:
     >>> [type(n).__name__ for n in walk(parse_guard("-x < 1"))]
     ['Compare', 'Unary', 'Name', 'Num']
     """
-    yield node
-    match node:
-        case Unary(operand=o) | Not(operand=o):
-            yield from walk(o)
-        case Binary(left=a, right=b):
-            yield from walk(a)
-            yield from walk(b)
-        case Compare(operands=xs) | BoolOp(values=xs) | Call(args=xs):
-            for x in xs:
-                yield from walk(x)
+    stack = [node]
+    while stack:  # iterative: any depth
+        n = stack.pop()
+        yield n
+        stack.extend(reversed(_children(n)))
 
 
 # --------------------------------------------------------------------------- the operator table
