@@ -72,13 +72,18 @@ def test_the_report_counts_holds_per_stage_and_lists_stages_in_net_order(two_hol
 
 def test_every_folder_of_the_packages_is_in_the_packages_configuration():
     """setuptools warns once per file (about 80 lines in ``make demo``) for a folder of a
-    package that is not listed itself (``petri/schema``, ``nets/tests``)."""
+    package that is not a package itself (``petri/schema``, ``nets/tests``): every folder of
+    the four packages must be found by the ``packages.find`` patterns of pyproject.toml."""
+    from setuptools import find_namespace_packages
+
     config = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["tool"]["setuptools"]
-    listed = set(config["packages"])
+    find = config["packages"]["find"]
+    found = set(find_namespace_packages(str(ROOT), include=find["include"], exclude=find["exclude"]))
     folders = {".".join(p.relative_to(ROOT).parts) for top in ("dsmt", "petri", "nets", "cli")
                for p in [ROOT / top, *(ROOT / top).rglob("*")]
                if p.is_dir() and p.name != "__pycache__" and any(f.is_file() for f in p.iterdir())}
-    assert folders <= listed, f"not in [tool.setuptools] packages: {sorted(folders - listed)}"
+    assert folders <= found, f"not found by [tool.setuptools.packages.find]: {sorted(folders - found)}"
+    assert not any("__pycache__" in name for name in found)
     data = config["package-data"]
     assert data["petri.schema"] == ["*.json"] and data["nets.tests"] == ["*.yaml"]
 
