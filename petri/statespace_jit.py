@@ -44,6 +44,7 @@ STATUS = {0: "complete", 1: "max-states", 2: "overflow"}
 
 _EMPTY = -1
 _NO_PRIORITY = np.int64(1) << np.int64(62)
+_NEVER = np.uint64(0xFFFFFFFFFFFFFFFF)
 _HEADER = 4
 """Entries before the per-transition segments in a rule array."""
 TESTS = (">=", "<", "<=")
@@ -170,6 +171,9 @@ def explore_kernel(m0, word, shift, fmask, nwords, rule, prio, order, guard_ok,
     anc = np.zeros(n_places, np.int64)
     key = np.zeros(nwords, np.uint64)
     chosen = np.zeros(n_trans, np.int64)
+    succ = np.zeros((n_trans, nwords), np.uint64)
+    m2buf = np.zeros((n_trans, n_places), np.int64)
+    hs = np.zeros(n_trans, np.uint64)
     deadlocks = 0
     n_edges = 0
     status = 0
@@ -211,7 +215,9 @@ def explore_kernel(m0, word, shift, fmask, nwords, rule, prio, order, guard_ok,
             deadlocks += 1
         elif n_chosen > 1 and conflict < 0:
             conflict = head
-        for c in range(n_chosen):
+        for c in range(n_chosen):  # the successors: keys, then their hashes
+            key = succ[c]
+            m2 = m2buf[c]
             k = chosen[c]
             over = -1
             if fast:  # no ω here, no acceleration: add the packed delta of k
@@ -257,7 +263,20 @@ def explore_kernel(m0, word, shift, fmask, nwords, rule, prio, order, guard_ok,
                 status = 2
                 bad_place = over
                 break
-            h = mix(key)
+            hs[c] = mix(key)
+        if status != 0:
+            break
+        sink = np.uint64(0)
+        mask = np.uint64(table.shape[0] - 1)
+        for c in range(n_chosen):  # touch their slots: the misses overlap
+            sink += table[np.int64(hs[c] & mask), 0]
+        if sink == _NEVER:
+            status = 3
+        for c in range(n_chosen):
+            k = chosen[c]
+            key = succ[c]
+            m2 = m2buf[c]
+            h = hs[c]
             slot = find(table, key, h)
             target = np.int64(table[slot, 0]) - 1
             if target == _EMPTY:

@@ -16,7 +16,8 @@ NAME = "bench"
 HELP = "measure decision latency, batch throughput and memory against a hand-written baseline"
 EXAMPLE = ("  dsmt-grasp bench\n"
            "  dsmt-grasp bench --json --frames 200000 --calls 20000\n"
-           "  dsmt-grasp bench --scale --json")
+           "  dsmt-grasp bench --scale --json\n"
+           "  dsmt-grasp bench --statespace --json")
 
 
 #: The batch run's size SPEC section 8's targets are stated for (and --frames' default).
@@ -42,6 +43,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--scale", action="store_true",
                         help="measure classic fusion of 10 sources (n = 4, 5) and D^Θ for n = 5")
     parser.add_argument("--seed", type=int, default=0, help="seed of --scale's random sources")
+    parser.add_argument("--statespace", action="store_true",
+                        help="measure the state-space explorer on Ciardo's Kanban net (N = 4)")
 
 
 _ROWS = (
@@ -77,6 +80,12 @@ def format_table(figures: dict) -> str:
 def run(args: argparse.Namespace) -> int:
     from cli import bench
 
+    if args.statespace:
+        from cli import bench_statespace
+
+        figures = bench_statespace.run()
+        print(json.dumps(figures) if args.json else "\n".join(f"{k}: {v}" for k, v in figures.items()))
+        return EXIT_OK
     if args.scale:
         figures = bench.scale(args.seed)
         if args.json:
