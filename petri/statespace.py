@@ -403,8 +403,9 @@ def statespace(
         Use the numba kernel (default); ``False`` runs the same kernel as plain Python.
     """
     flat = as_flat(net_or_flat)
-    if not isinstance(max_states, int) or isinstance(max_states, bool) or max_states < 1:
-        raise StateSpaceError(f"max_states must be a whole number >= 1, got {max_states!r}")
+    if not isinstance(max_states, int) or isinstance(max_states, bool) or not 1 <= max_states < 2**31:
+        raise StateSpaceError(f"max_states must be a whole number from 1 to 2**31 - 1, got "
+                              f"{max_states!r}")
     t = tables(flat)
     guard = (np.asarray(mask, np.int8) if mask is not None
              else guard_mask(flat, values, params, binder=binder))

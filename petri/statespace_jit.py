@@ -157,12 +157,13 @@ def explore_kernel(m0, word, shift, fmask, nwords, rule, prio, order, guard_ok,
     eff_at = rule[3]
     size = 1024
     states = np.zeros((size, nwords), np.uint64)
-    parent = np.full(size, -1, np.int64)
-    parent_t = np.full(size, -1, np.int64)
+    tree = size if accelerate else 1  # the BFS tree is only walked to accelerate
+    parent = np.full(tree, -1, np.int32)
+    parent_t = np.full(tree, -1, np.int32)
     table = np.zeros((2 * size, nwords + 1), np.uint64)
     row = np.zeros(size + 1, np.int64)
     edge_size = 4096
-    dst = np.zeros(edge_size, np.int64)
+    dst = np.zeros(edge_size, np.int32)
     via = np.zeros(edge_size, np.int32)
     bounds = np.zeros(n_places, np.int64)
     fired = np.zeros(n_trans, np.bool_)
@@ -288,19 +289,21 @@ def explore_kernel(m0, word, shift, fmask, nwords, rule, prio, order, guard_ok,
                     grown = np.zeros((size, nwords), np.uint64)
                     grown[:count] = states[:count]
                     states = grown
-                    g1 = np.full(size, -1, np.int64)
-                    g1[:count] = parent[:count]
-                    parent = g1
-                    g2 = np.full(size, -1, np.int64)
-                    g2[:count] = parent_t[:count]
-                    parent_t = g2
+                    if accelerate:
+                        g1 = np.full(size, -1, np.int32)
+                        g1[:count] = parent[:count]
+                        parent = g1
+                        g2 = np.full(size, -1, np.int32)
+                        g2[:count] = parent_t[:count]
+                        parent_t = g2
                     g3 = np.zeros(size + 1, np.int64)
                     g3[:count + 1] = row[:count + 1]
                     row = g3
                 target = count
                 states[count] = key
-                parent[count] = head
-                parent_t[count] = k
+                if accelerate:
+                    parent[count] = head
+                    parent_t[count] = k
                 if fast:
                     for e in range(rule[_HEADER + 4 * k + 2], rule[_HEADER + 4 * k + 3]):
                         p = rule[eff_at + 2 * e]
@@ -318,13 +321,13 @@ def explore_kernel(m0, word, shift, fmask, nwords, rule, prio, order, guard_ok,
                     table[slot, 1:] = key
             if n_edges == edge_size:
                 edge_size *= 2
-                d2 = np.zeros(edge_size, np.int64)
+                d2 = np.zeros(edge_size, np.int32)
                 d2[:n_edges] = dst[:n_edges]
                 dst = d2
                 v2 = np.zeros(edge_size, np.int32)
                 v2[:n_edges] = via[:n_edges]
                 via = v2
-            dst[n_edges] = target
+            dst[n_edges] = np.int32(target)
             via[n_edges] = k
             n_edges += 1
             fired[k] = True

@@ -26,7 +26,7 @@ EXAMPLE = ("  dsmt-grasp statespace docs/examples/nets/mutex.yaml\n"
            "  dsmt-grasp statespace docs/examples/nets/kanban.yaml --json\n"
            "  dsmt-grasp statespace thermostat.yaml --value temp=30 --graph space.dot")
 
-_count = number_flag(integer=True, low=1)
+_count = number_flag(integer=True, low=1, high=2**31 - 1)
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
