@@ -328,6 +328,11 @@ class _Loader:
                     if where is folder:  # a symlink next to the net may not lead outside either
                         self.check_inside(ref, cand, loc)
                     return cand
+                if cand.is_symlink() or cand.exists():   # a folder, a device, a dangling link
+                    if where is folder:
+                        self.check_inside(ref, cand, loc)
+                    raise LoadError.at(f"sub-net {ref!r}: {cand.name} in {where} is not a regular "
+                                       "file; expected a YAML net file", loc)
         known = sorted(
             {p.stem for where in (folder, *self.search) if where.is_dir()
              for p in where.iterdir() if p.suffix in (".yaml", ".yml")}

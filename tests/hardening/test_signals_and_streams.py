@@ -93,3 +93,29 @@ def test_an_empty_output_name_is_not_device_busy(tmp_path, monkeypatch, capsys):
     assert run(["decide", "--input", source, "--output", ""], monkeypatch) == 2
     err = capsys.readouterr().err
     assert "empty file name" in err and "busy" not in err
+
+
+PARENT = """net: parent
+places:
+  start: {tokens: 1}
+  done: {outcome: A}
+transitions:
+  - id: use
+    subnet: zero
+    bind: {}
+"""
+
+
+@pytest.mark.parametrize("what, expected", [
+    ("device link", "leaves the root net's folder"),      # a link only: /dev is never opened
+    ("folder", "zero.yaml in"),
+])
+def test_a_sub_net_that_is_not_a_file_is_named_as_such(tmp_path, monkeypatch, capsys, what, expected):
+    (tmp_path / "parent.yaml").write_text(PARENT)
+    if what == "device link":
+        (tmp_path / "zero.yaml").symlink_to("/dev/zero")
+    else:
+        (tmp_path / "zero.yaml").mkdir()
+    assert run(["check", tmp_path / "parent.yaml"], monkeypatch) == 2
+    err = capsys.readouterr().err
+    assert expected in err and "no zero.yaml" not in err
