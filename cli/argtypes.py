@@ -21,7 +21,12 @@ import math
 from collections.abc import Callable, Sequence
 from typing import Any
 
+from cli.errors import excerpt
+
 __all__ = ["MISSING", "parse_number", "parse_truths", "flag_type", "number_flag"]
+
+#: The largest whole number a flag takes (a 64-bit count; beyond it nothing can be counted).
+_LARGEST_INT = 2 ** 63 - 1
 
 MISSING = frozenset({"null", "none", "-"})
 """Spellings of a missing observer."""
@@ -46,16 +51,19 @@ def parse_number(text: str, *, low: float | None = None, high: float | None = No
     """``text`` as a finite number (an ``int`` with ``integer``) within the given bounds."""
     noun = what or ("a whole number" if integer else "a number")
     expected = f"expected {noun} {_bounds(low, high, low_open, high_open)}".rstrip()
+    got = excerpt(text)
     try:
         value: Any = int(text) if integer else float(text)
     except (TypeError, ValueError):
-        raise ValueError(f"{expected}, got {text!r}") from None
-    if not math.isfinite(value):
-        raise ValueError(f"{expected}, got {text!r}")
+        raise ValueError(f"{expected}, got {got}") from None
+    if integer and abs(value) > _LARGEST_INT:
+        raise ValueError(f"{expected}, got {got}: too large (at most {_LARGEST_INT})")
+    if not integer and not math.isfinite(value):
+        raise ValueError(f"{expected}, got {got}")
     if low is not None and (value < low or (low_open and value == low)):
-        raise ValueError(f"{expected}, got {text!r}")
+        raise ValueError(f"{expected}, got {got}")
     if high is not None and (value > high or (high_open and value == high)):
-        raise ValueError(f"{expected}, got {text!r}")
+        raise ValueError(f"{expected}, got {got}")
     return value
 
 
@@ -67,16 +75,16 @@ def parse_truths(text: str, names: Sequence[str]) -> tuple[float, ...] | None:
     parts = text.split(",")
     if len(parts) != len(names):
         count = _WORDS.get(len(names), str(len(names)))
-        raise ValueError(f"{text!r}: expected {count} truths ({','.join(names)}), e.g. "
+        raise ValueError(f"{excerpt(text)}: expected {count} truths ({','.join(names)}), e.g. "
                          f"{','.join(['0.5'] * len(names))}, or null; got {len(parts)}")
     values = []
     for name, part in zip(names, parts):
         try:
             value = float(part)
         except ValueError:
-            raise ValueError(f"{text!r}: {name} ({part.strip()!r}) is not a number") from None
+            raise ValueError(f"{excerpt(text)}: {name} ({excerpt(part.strip())}) is not a number") from None
         if not (math.isfinite(value) and 0.0 <= value <= 1.0):
-            raise ValueError(f"{text!r}: {name} is {value!r}; expected a number in [0, 1]")
+            raise ValueError(f"{excerpt(text)}: {name} is {value!r}; expected a number in [0, 1]")
         values.append(value)
     return tuple(values)
 

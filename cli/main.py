@@ -178,9 +178,16 @@ def _silence_stdout() -> None:
         pass
 
 
+#: A message quotes at most this many characters of one word (a path, a value, a line).
+_WORD_CHARS = 80
+_LONG_WORD = re.compile(r"\S{%d,}" % (_WORD_CHARS + 1))
+
+
 def _one_line(exc: BaseException) -> str:
-    text = str(exc) or type(exc).__name__
-    return " ".join(text.split())
+    """The message of ``exc`` on one line; a word longer than :data:`_WORD_CHARS` (an input
+    echoed whole) is cut to its start and length, so no message repeats a file or a value."""
+    text = " ".join((str(exc) or type(exc).__name__).split())
+    return _LONG_WORD.sub(lambda m: f"{m.group()[:40]}... ({len(m.group())} characters)", text)
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -110,7 +110,11 @@ def _mapping(data: Any, where: str) -> dict[str, float]:
                            "expected e.g. \"Sp|Pa\"")
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise CliError(f"{where}: mass of {key!r} is {value!r}; expected a number in [0, 1]")
-        out[key] = float(value)
+        try:
+            out[key] = float(value)
+        except OverflowError:   # an integer beyond any float
+            raise CliError(f"{where}: mass of {key[:40]!r} is an integer of {len(str(value)) if value.bit_length() < 13000 else 'thousands of'} "
+                           "digits, too large; expected a number in [0, 1]") from None
     return out
 
 

@@ -119,3 +119,23 @@ def test_a_sub_net_that_is_not_a_file_is_named_as_such(tmp_path, monkeypatch, ca
     assert run(["check", tmp_path / "parent.yaml"], monkeypatch) == 2
     err = capsys.readouterr().err
     assert expected in err and "no zero.yaml" not in err
+
+
+BIG = "9" * 400
+
+
+@pytest.mark.parametrize("argv", [
+    ["decide", "--obs", f"{BIG},0,0"],
+    ["decide", "--obs", "0.5,0.5,0.5", "--param", f"hold={BIG}"],
+    ["stream", "--dwell", BIG],
+    ["decide", "--masses", f'{{"Sp": {BIG}}}'],
+    ["decide", "--obs", "0.5,0.5,0.5", "--previous", BIG],
+    ["fuse", "--mass", f'{{"{"(" * 5000}Sp{")" * 5000}": 1}}'],
+    ["check", "x" * 5000 + ".yaml"],
+])
+def test_messages_quote_short_excerpts_and_name_the_problem(argv, monkeypatch, capsys):
+    assert run(argv, monkeypatch) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and len(err) < 400, err
+    assert "9" * 100 not in err and "(" * 100 not in err and "x" * 100 not in err
+    assert "int too large" not in err and "recursion" not in err
