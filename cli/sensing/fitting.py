@@ -78,18 +78,22 @@ def tolerance(sigma: float) -> float:
     return max(0.003, 2.5 * sigma)
 
 
-def reliability(points: int, sigma: float) -> float:
+def reliability(points: int, sigma: float, fill: float = 1.0) -> float:
     """A sensor's reliability (its Shafer discount, SPEC section 2) from its object point
-    count and its depth noise: ``(1 - exp(-points / 40)) / (1 + (sigma / 7 mm)**4)``.
+    count, its depth noise and the fraction ``fill`` of the object's image its holes and
+    dropouts left: ``(1 - exp(-points / 40)) / (1 + (sigma / 7 mm)**4) * min(1, fill / 0.6)**2``.
 
-    Near 1 for a well-sampled, low-noise view; it falls steeply past 5 mm of noise (where
-    the study measured a stereo sensor's accuracy dropping to 70-80 %) and for views of a few
-    dozen points (holes).
+    Near 1 for a well-sampled, low-noise, hole-free view; it falls steeply past 5 mm of noise
+    (where the study measured a stereo sensor's accuracy dropping to 70-80 %), for views of a
+    few dozen points, and for views riddled with holes.
 
     >>> round(reliability(1000, 0.0025), 3), round(reliability(300, 0.0075), 3)
     (0.984, 0.431)
+    >>> round(reliability(1000, 0.0017, fill=0.45), 3)
+    0.561
     """
-    return float((1.0 - math.exp(-points / 40.0)) / (1.0 + (sigma / 0.007) ** 4))
+    return float((1.0 - math.exp(-points / 40.0)) / (1.0 + (sigma / 0.007) ** 4)
+                 * min(1.0, max(0.0, fill) / 0.6) ** 2)
 
 
 def score(solid: Solid, points: np.ndarray, normals: np.ndarray, tol: float,

@@ -58,7 +58,7 @@ def observe_scene(scene: Scene, sensor, width: int, height: int, rng: np.random.
         view = sensor.measure(scene.solid, width, height, rng, scene.table_z)
         points = view.camera.back_project(view.depth)
         obs = _fit(sensor.name, points, view.sigma, scene.table_z, SENSE_LIMITS,
-                   int(rng.integers(2**31)), start)
+                   int(rng.integers(2**31)), start, view)
     return replace(obs, view=view) if keep else obs
 
 
@@ -97,12 +97,13 @@ def estimate_sigma(points: np.ndarray, table_z: float = 0.0, k: int = 12,
 
 
 def _fit(name: str, points: np.ndarray, sigma: float, table_z: float, limits: SizeLimits,
-         seed: int, start: float) -> Observation:
+         seed: int, start: float, view: View) -> Observation:
     try:
         cloud = object_cloud(points, sigma, table_z, seed=seed, where=name)
     except SensingError as exc:  # the sensor saw no object: a missing observer
         return Observation(name, None, 0, 0.0, sigma, time.process_time() - start,
                            why_missing=str(exc))
     fit = fit_shapes(cloud.points, cloud.normals, sigma, cloud.table_z, limits, seed)
-    return Observation(name, fit.scores, len(cloud.points), reliability(len(cloud.points), sigma),
-                       sigma, time.process_time() - start, fit, cloud)
+    alpha = reliability(len(cloud.points), sigma, view.fill_ratio(cloud.points))
+    return Observation(name, fit.scores, len(cloud.points), alpha, sigma,
+                       time.process_time() - start, fit, cloud)

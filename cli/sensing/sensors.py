@@ -111,6 +111,19 @@ class View:
     sigma: float
     truth_depth: np.ndarray = field(repr=False)
 
+    def fill_ratio(self, points: np.ndarray) -> float:
+        """The fraction of pixels with a depth in the image box the object ``points``
+        (world) project to: what the sensor's holes and dropouts left of the object."""
+        if len(points) == 0:
+            return 0.0
+        cam = (points - self.camera.position) @ self.camera.R
+        u = cam[:, 0] / cam[:, 2] * self.camera.f + self.camera.width / 2.0
+        v = cam[:, 1] / cam[:, 2] * self.camera.f + self.camera.height / 2.0
+        u0, u1 = np.clip(np.percentile(u, [2, 98]).astype(int), 0, self.camera.width - 1)
+        v0, v1 = np.clip(np.percentile(v, [2, 98]).astype(int), 0, self.camera.height - 1)
+        box = self.depth[v0:v1 + 1, u0:u1 + 1]
+        return float(np.isfinite(box).mean()) if box.size else 0.0
+
 
 def _cast(solid: Solid, origin: np.ndarray, dirs: np.ndarray, table_z: float):
     """Depth, normal and object mask of each ray against the solid and the table plane; the
