@@ -94,7 +94,12 @@ def plot_fits(observations: Sequence[Any], path: Path, true_solid=None) -> Path:
                        label=f"{kind} {obs.scores[kind]:.2f}")
         ax.set_title(f"{obs.sensor}: {len(p)} points, best {best}")
         ax.legend(loc="upper left", fontsize=7)
-        ax.set_box_aspect((1, 1, 0.6))
+        centre = (p.max(axis=0) + p.min(axis=0)) / 2
+        half = float((p.max(axis=0) - p.min(axis=0)).max()) / 2 + 0.01
+        ax.set_xlim(centre[0] - half, centre[0] + half)
+        ax.set_ylim(centre[1] - half, centre[1] + half)
+        ax.set_zlim(max(0.0, centre[2] - half), max(0.0, centre[2] - half) + 2 * half)
+        ax.set_box_aspect((1, 1, 1))
     fig.tight_layout()
     return _save(fig, path)
 
