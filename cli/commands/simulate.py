@@ -14,6 +14,7 @@ from pathlib import Path
 from cli.argtypes import number_flag
 from cli.pipeline.params import add_run_arguments, pipeline_from_args
 from cli.errors import EXIT_OK, CliError, UsageError
+from cli.report.tracepic import add_trace_picture_arguments, trace_picture_options
 
 __all__ = ["NAME", "HELP", "EXAMPLE", "TRACE_AT", "add_arguments", "run"]
 
@@ -41,6 +42,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--trace-at", metavar="T", type=_seconds("trace-at"), default=None,
                         help="the frame whose firing trace is drawn in trace.svg (default 4.08 s, "
                              "or the last frame when --t-end is earlier)")
+    add_trace_picture_arguments(parser, "trace.svg")
     parser.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
 
 
@@ -72,7 +74,8 @@ def run(args: argparse.Namespace) -> int:
         bar.advance("frames decided")
         with atomic_folder(out) as staging:   # a killed run leaves --out as it was
             written = write_outputs(result, staging, plots=not args.no_plots,
-                                    progress=bar.advance)
+                                    progress=bar.advance,
+                                    trace_options=trace_picture_options(args))
         written = [out / p.name for p in written]
     except OSError as exc:
         raise CliError(f"simulate: --out {out}: cannot write: {exc.strerror or exc}") from None
