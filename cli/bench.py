@@ -99,7 +99,7 @@ def batch_throughput(frames: int = 1_000_000, repeats: int = 3) -> tuple[float, 
         start = time.perf_counter()
         p.run_frames(truths)
         best = min(best, time.perf_counter() - start)
-    return frames / best, getattr(p._fast, "last_backend", "numpy")
+    return frames / best, p.last_backend or "numpy"
 
 
 def peak_memory(frames: int = 1_000_000) -> dict[str, float]:

@@ -58,7 +58,7 @@ MAX_LINE_BYTES = 32 * 1024 * 1024
 
 _BOM = b"\xef\xbb\xbf"
 _KEYS = ("t", "observers", "masses", "reset")
-_OBS_COLUMN = re.compile(r"^obs([1-9][0-9]*)\.(Sp|Pa|Cy)$")
+_OBS_COLUMN = re.compile(r"^obs([1-9][0-9]*)\.([A-Za-z_][A-Za-z0-9_]*)$")
 _MISSING_CELLS = {"", "null"}
 _HYPOTHESES = ("Sp", "Pa", "Cy")
 _NOT_A_TRUTH = "a number in [0, 1]; leave all three cells empty for a missing observer"
@@ -224,7 +224,8 @@ def read_jsonl(stream: BinaryIO) -> Iterator[FrameRecord]:
 
 
 # -- CSV ------------------------------------------------------------------------------------
-def read_csv(stream: BinaryIO, name: str = "<input>") -> Iterator[FrameRecord]:
+def read_csv(stream: BinaryIO, name: str = "<input>",
+             hypotheses: Sequence[str] = _HYPOTHESES) -> Iterator[FrameRecord]:
     """The frames of a CSV stream: the header is the first non-blank line; every other line,
     a blank one too, is answered (blank lines with an error record).
 
@@ -245,7 +246,7 @@ def read_csv(stream: BinaryIO, name: str = "<input>") -> Iterator[FrameRecord]:
         blank.append(number)
     if header is None:
         raise FramesFormatError(f"{name}: empty CSV; expected a header t,obs1.Sp,obs1.Pa,obs1.Cy,...")
-    columns = _observer_columns(header, name, header_line)
+    columns = _observer_columns(header, name, header_line, tuple(hypotheses))
     t_index = header.index("t") if "t" in header else None
     blank_error = (f"blank line; expected a row of {len(header)} cells under the header "
                    f"{','.join(header[:4])}{',...' if len(header) > 4 else ''}")
@@ -264,10 +265,14 @@ def read_csv(stream: BinaryIO, name: str = "<input>") -> Iterator[FrameRecord]:
             yield FrameRecord(number, error=_one_line(str(exc)))
 
 
-def _observer_columns(header: list[str], name: str, line: int = 1) -> list[tuple[int, int, int]]:
+def _observer_columns(header: list[str], name: str, line: int = 1,
+                      hypotheses: tuple[str, ...] = _HYPOTHESES) -> list[tuple[int, ...]]:
     found: dict[int, dict[str, int]] = {}
+    cols = ",".join(f"obs1.{h}" for h in hypotheses)
     for index, column in enumerate(header):
         match = _OBS_COLUMN.match(column)
+        if match and match.group(2) not in hypotheses:
+            match = None
         if (match or column == "t") and column in header[:index]:
             raise FramesFormatError(f"{name}:{line}: the CSV header names column {column} twice "
                                     f"(cells {header.index(column) + 1} and {index + 1}); "
@@ -276,14 +281,15 @@ def _observer_columns(header: list[str], name: str, line: int = 1) -> list[tuple
             found.setdefault(int(match.group(1)), {})[match.group(2)] = index
     if not found:
         raise FramesFormatError(f"{name}:{line}: the CSV header names no observer; expected columns "
-                                "t,obs1.Sp,obs1.Pa,obs1.Cy,obs2.Sp,... (as in timeline.csv)")
+                                f"t,{cols},obs2.{hypotheses[0]},... (as in timeline.csv)")
     expected = list(range(1, max(found) + 1))
     for k in expected:
-        missing = [h for h in _HYPOTHESES if h not in found.get(k, {})]
+        missing = [h for h in hypotheses if h not in found.get(k, {})]
         if missing:
             raise FramesFormatError(f"{name}:{line}: the CSV header has no column "
-                                    f"obs{k}.{missing[0]}; each observer needs obsK.Sp, obsK.Pa, obsK.Cy")
-    return [tuple(found[k][h] for h in _HYPOTHESES) for k in expected]  # type: ignore[misc]
+                                    f"obs{k}.{missing[0]}; each observer needs "
+                                    f"{', '.join(f'obsK.{h}' for h in hypotheses)}")
+    return [tuple(found[k][h] for h in hypotheses) for k in expected]
 
 
 def _cell_number(cell: str, column: str, expected: str) -> float:
@@ -311,8 +317,8 @@ def _csv_frame(cells: list[str], header: list[str], columns: list[tuple[int, int
         if all(empty):
             observers.append(None)
         elif any(empty):
-            raise ValueError(f"observer {k} is partly empty; give all of obs{k}.Sp, obs{k}.Pa, "
-                             f"obs{k}.Cy or none (a missing observer)")
+            raise ValueError(f"observer {k} is partly empty; give all of "
+                             f"{', '.join(header[i] for i in indices)} or none (a missing observer)")
         else:
             observers.append([_cell_number(c, header[i], _NOT_A_TRUTH) for c, i in zip(raw, indices)])
     return FrameRecord(number, t=t, observers=tuple(observers))
@@ -330,13 +336,15 @@ def detect_format(name: str, head: bytes = b"") -> str:
     return "jsonl" if stripped[:1] in (b"{", b"") else "csv"
 
 
-def read_frames(stream: BinaryIO, name: str = "<input>", fmt: str | None = None) -> Iterator[FrameRecord]:
-    """The frames of ``stream`` in format ``fmt`` (default: detected from name and content)."""
+def read_frames(stream: BinaryIO, name: str = "<input>", fmt: str | None = None,
+                hypotheses: Sequence[str] = _HYPOTHESES) -> Iterator[FrameRecord]:
+    """The frames of ``stream`` in format ``fmt`` (default: detected from name and content);
+    CSV columns ``obsK.ID`` for the ids of ``hypotheses`` (the frame's, SPEC section 10)."""
     if fmt is None:
         peek = getattr(stream, "peek", None)
         head = peek(64) if peek is not None else b""
         fmt = detect_format(name, head)
-    return read_csv(stream, name) if fmt == "csv" else read_jsonl(stream)
+    return read_csv(stream, name, hypotheses) if fmt == "csv" else read_jsonl(stream)
 
 
 # -- results --------------------------------------------------------------------------------

@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from cli.pipeline.scenario import HYPOTHESES, paper_observers, time_grid
+from cli.pipeline.scenario import scenario_observers, time_grid
 from cli.timeline import Timeline, timeline_columns, write_timeline_csv
 
 __all__ = ["Settings", "SimulationResult", "simulate", "write_timeline", "write_trace",
@@ -106,7 +106,8 @@ def simulate(pipeline: Any, t_end: float = 10.0, dt: float = 0.01, dwell: int = 
     if not isinstance(dwell, int) or dwell < 1:
         raise ValueError(f"dwell must be an integer >= 1 frame, got {dwell!r}")
     t = time_grid(t_end, dt)
-    truths = paper_observers(t)
+    hypotheses = tuple(pipeline.hypotheses)
+    truths = scenario_observers(t, len(hypotheses))
     runs = pipeline.run_frames(truths, dwell=dwell)
     decision = tuple(None if d is None else str(d) for d in runs.decision)
     trace_index = traced = None
@@ -118,7 +119,7 @@ def simulate(pipeline: Any, t_end: float = 10.0, dt: float = 0.01, dwell: int = 
     rule, net, params = _pipeline_settings(pipeline)
     return SimulationResult(
         settings=Settings(float(t_end), float(dt), rule, net, dwell, params, trace_at),
-        hypotheses=HYPOTHESES,
+        hypotheses=hypotheses,
         observer_elements=tuple(pipeline.observer_elements),
         fused_elements=tuple(pipeline.fused_elements),
         t=t,

@@ -13,7 +13,7 @@ import numpy as np
 
 from dsmt.errors import ParameterError
 from dsmt.frame import Element, Frame
-from dsmt.neutro import C_PAIR, C_TOTAL, _pairs, check_params, obs_elements
+from dsmt.neutro import C_PAIR, C_TOTAL, _pairs, check_params, obs_elements, truth_rows
 from dsmt.rules import product_table, target_elements
 
 __all__ = [
@@ -60,7 +60,8 @@ def neutrosophy_batch(truths: np.ndarray, c_total: float = C_TOTAL,
                       c_pair: float = C_PAIR) -> np.ndarray:
     """SPEC section 3 over an array of truths ``(F, O, n)`` -> masses ``(F, O, K)``.
 
-    Equal to :func:`dsmt.neutro.neutrosophy` frame by frame; a row with NaN is vacuous.
+    Equal to :func:`dsmt.neutro.neutrosophy` frame by frame; a row all NaN is a missing
+    observer (vacuous), any other value outside [0, 1] an error (:func:`dsmt.neutro.truth_rows`).
 
     Examples
     --------
@@ -73,11 +74,7 @@ def neutrosophy_batch(truths: np.ndarray, c_total: float = C_TOTAL,
     if t.ndim != 3 or t.shape[2] < 1:
         raise ParameterError(
             f"truths must be an array of shape (frames, observers, hypotheses); got {t.shape}")
-    missing = np.isnan(t).any(axis=2)
-    present = t[~missing]
-    if present.size and not (np.isfinite(present).all() and (present >= 0).all()
-                             and (present <= 1).all()):
-        raise ParameterError("truths must be numbers in [0, 1] (NaN marks a missing observer)")
+    missing = truth_rows(t)
     n = t.shape[2]
     t = np.where(missing[..., None], 0.5, t)
     atoms, unions, theta = _slots(n)

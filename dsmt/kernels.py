@@ -1,12 +1,13 @@
-"""Fast kernels for the paper's pipeline: n = 3 neutrosophication and ``paper``/``classic`` fusion.
+"""Fast kernels of the pipeline for a frame of any n: neutrosophication and ``paper``/``classic`` fusion.
 
-The same formulas as :mod:`dsmt.neutro` and :mod:`dsmt.rules` (SPEC sections 3-4), written for
-speed: one function body serves Python floats (the single-frame path, about a microsecond)
-and numpy columns (the batch path, no ``(F, O, K)`` temporaries). Fusion is straight-line
+The same formulas as :mod:`dsmt.neutro` and :mod:`dsmt.rules` (SPEC sections 3-4, 10),
+generated for the frame's n and written for speed: one generated body serves Python floats
+(the single-frame path, about a microsecond) and numba; :func:`neutro_columns` is the same
+operations over numpy columns (the batch path, no ``(F, O, K)`` temporaries). Fusion is straight-line
 code generated once from :func:`dsmt.rules.product_table`: each output mass is
 ``Σ_i a_i · (Σ_j b_j)`` over the product slots landing on it, the inner sums shared. Only
 numbers and our own names (``a0, b3, s1, ...``) enter the generated source. The scalar
-neutrosophication ``neutro3`` is built from the same source template as numba's.
+neutrosophication (:func:`neutro_for`) is built from the same source as numba's.
 
 >>> [round(x, 4) for x in neutro3(0.4984, 0.4952, 0.4968)]   # Table 4, 6.28 s, observer 1
 [0.0001, 0.0, 0.0, 0.0085, 0.0085, 0.0085, 0.9744]
@@ -20,41 +21,56 @@ neutrosophication ``neutro3`` is built from the same source template as numba's.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
+import itertools
 from dataclasses import dataclass
 from functools import lru_cache
 from typing import Any
 
 import numpy as np
 
+from dsmt.errors import ParameterError
 from dsmt.frame import Frame
 from dsmt.neutro import C_PAIR, C_TOTAL, obs_elements
 from dsmt.rules import product_table, target_elements
 
-__all__ = ["neutro3", "neutro3_columns", "Kernels", "kernels", "FRAME3", "numba_source",
-           "NUMBA_DECORATOR", "exact_reciprocal"]
+__all__ = ["neutro3", "neutro_for", "neutro_source", "neutro_columns", "Kernels", "kernels",
+           "KERNEL_RULES", "FRAME3", "numba_source", "NUMBA_DECORATOR", "exact_reciprocal"]
 
-#: The frame of the paper's kernels (any three hypotheses: the kernels use positions).
+#: The frame of the paper (the default of :func:`kernels`).
 FRAME3 = Frame(("Sp", "Pa", "Cy"))
+#: The rules with generated kernels (``paper`` for n = 3 only, SPEC section 10).
+KERNEL_RULES = ("paper", "classic")
 
 
 
 
-def neutro3_columns(t0: np.ndarray, t1: np.ndarray, t2: np.ndarray, c_total: float = C_TOTAL,
-                    c_pair: float = C_PAIR) -> list[np.ndarray]:
-    """:func:`neutro3` over columns of truths (the same operations elementwise, in place)."""
-    hi = np.maximum(t0, t1)
-    np.maximum(hi, t2, out=hi)
-    lo = np.minimum(t0, t1)
-    np.minimum(lo, t2, out=lo)
+def neutro_columns(columns: Sequence[np.ndarray], c_total: float = C_TOTAL,
+                   c_pair: float = C_PAIR) -> list[np.ndarray]:
+    """The neutrosophication over columns of truths, one column per hypothesis: the same
+    operations as :func:`neutro_for`'s functions elementwise, in place where it can.
+
+    >>> cols = neutro_columns([np.array([0.4984]), np.array([0.4952]), np.array([0.4968])])
+    >>> [round(float(c[0]), 4) for c in cols]
+    [0.0001, 0.0, 0.0, 0.0085, 0.0085, 0.0085, 0.9744]
+    """
+    t = list(columns)
+    n = len(t)
+    hi = np.maximum(t[0], t[1])
+    lo = np.minimum(t[0], t[1])
+    for c in t[2:]:
+        np.maximum(hi, c, out=hi)
+        np.minimum(lo, c, out=lo)
     theta = np.subtract(hi, lo, out=hi)
     theta /= c_total
     np.subtract(1.0, theta, out=theta)
     np.maximum(theta, 0.0, out=theta)
     slot = np.subtract(1.0, theta, out=lo)
-    slot /= 3
-    s: list[Any] = [None, None, None]
+    pairs = list(itertools.combinations(range(n), 2))
+    slot /= len(pairs)
+    s: list[Any] = [None] * n
     unions = []
-    for a, b, ta, tb in ((0, 1, t0, t1), (0, 2, t0, t2), (1, 2, t1, t2)):
+    for a, b in pairs:
+        ta, tb = t[a], t[b]
         f = np.subtract(ta, tb)
         np.abs(f, out=f)
         f /= c_pair
@@ -70,20 +86,23 @@ def neutro3_columns(t0: np.ndarray, t1: np.ndarray, t2: np.ndarray, c_total: flo
                 s[h] = g
             else:
                 s[h] += g
+    if n == 2:  # the one pair's union is Θ (obs_elements lists it once)
+        return s + [unions[0] + theta]
     return s + unions + [theta]
 
 
 @dataclass(frozen=True)
 class Kernels:
-    """The generated fusion functions of one rule on the frame of three hypotheses.
+    """The generated fusion functions of one rule on a frame of ``n`` hypotheses.
 
-    ``fuse(a, b)`` fuses two observer masses (7 values each) into :attr:`out_elements`;
+    ``fuse(a, b)`` fuses two observer masses (over :attr:`obs_elements`) into :attr:`out_elements`;
     ``fold(s, b)`` fuses a fused state with one more observer mass (``paper`` folds "classic,
     then coarsen" left to right); ``lift(a)`` is one source alone on the output elements.
     All work on floats and on numpy columns alike.
     """
 
     rule: str
+    n: int
     obs_elements: tuple[str, ...]
     out_elements: tuple[str, ...]
     fuse: Callable[[Sequence[Any], Sequence[Any]], tuple[Any, ...]]
@@ -129,10 +148,35 @@ def _lift_source(index: Sequence[int], n_left: int, n_out: int) -> str:
             f"    return ({', '.join(outs)},)\n")
 
 
-@lru_cache(maxsize=4)
-def kernels(rule: str = "paper") -> Kernels:
-    """The :class:`Kernels` of ``rule`` (``paper`` or ``classic``), generated once."""
-    frame = FRAME3
+def _frame_of(frame: Frame | Sequence[str] | None) -> Frame:
+    if frame is None:
+        return FRAME3
+    if isinstance(frame, Frame):
+        return frame
+    if isinstance(frame, (str, bytes)) or not isinstance(frame, Sequence):
+        raise ParameterError(f"kernels: expected a Frame or a sequence of hypothesis ids; "
+                             f"got {frame!r}")
+    return Frame(tuple(frame))
+
+
+def kernels(rule: str = "paper", frame: Frame | Sequence[str] | None = None) -> Kernels:
+    """The :class:`Kernels` of ``rule`` (``paper`` or ``classic``) for ``frame`` (default the
+    paper's Sp, Pa, Cy; any n >= 2 for ``classic``, n = 3 for ``paper``), generated once."""
+    f = _frame_of(frame)
+    if rule not in KERNEL_RULES:
+        raise ParameterError(f"kernels: rule {rule!r} has no generated kernels; "
+                             f"expected one of {', '.join(KERNEL_RULES)}")
+    if f.n < 2:
+        raise ParameterError(f"kernels: a frame of at least 2 hypotheses; got {f.n}")
+    if rule == "paper" and f.n != 3:
+        raise ParameterError(f"rule paper is defined for frames of 3 hypotheses; this frame has "
+                             f"{f.n} ({', '.join(f.names)}): use classic")
+    return _kernels(rule, f.names)
+
+
+@lru_cache(maxsize=16)
+def _kernels(rule: str, names: tuple[str, ...]) -> Kernels:
+    frame = Frame(names)
     obs = obs_elements(frame)
     out = target_elements(frame, rule)
     first = product_table(frame, obs, rule, right=obs, out=out)
@@ -142,78 +186,92 @@ def kernels(rule: str = "paper") -> Kernels:
               + _sum_of_products("fold", later, len(out), len(obs), len(out))
               + _lift_source(alone, len(obs), len(out)))
     namespace: dict[str, Any] = {"__builtins__": {}}
-    exec(compile(source, f"<dsmt generated {rule} kernels>", "exec"), namespace)  # noqa: S102
-    return Kernels(rule, tuple(map(str, obs)), tuple(map(str, out)), namespace["fuse"],
+    exec(compile(source, f"<dsmt generated {rule} kernels n={frame.n}>", "exec"), namespace)  # noqa: S102
+    return Kernels(rule, frame.n, tuple(map(str, obs)), tuple(map(str, out)), namespace["fuse"],
                    namespace["fold"], namespace["lift"], source)
 
 
 #: The decorator :func:`numba_source` puts on each function.
 NUMBA_DECORATOR = "@njit(cache=True, error_model='numpy', nogil=True)"
 
-#: :func:`neutro3` for numba (no defaults; the same operations in the same order).
-#: ``neutro3r`` takes the reciprocals of ``c_total`` and ``c_pair`` and multiplies: when both
-#: are powers of two (the defaults 0.125 and 0.5) the reciprocals are exact and ``x * (1/c)``
-#: is the same correctly rounded number as ``x / c``, without the slow divisions.
-_PAIR_NUMBA = """\
+#: One pair's block of the neutrosophication (SPEC section 3): ``@OP@`` is ``/`` (divide by
+#: ``c_pair``) or ``*`` (multiply by its reciprocal: when ``c_total`` and ``c_pair`` are powers
+#: of two, the defaults 0.125 and 0.5, the reciprocals are exact and ``x * (1/c)`` is the same
+#: correctly rounded number as ``x / c``, without the slow divisions).
+_PAIR = """\
     f = abs(t@A@ - t@B@) @OP@ c_pair
     if f > 1.0:
         f = 1.0
-    u@A@@B@ = slot * (1.0 - f)
+    u@A@_@B@ = slot * (1.0 - f)
     if t@B@ > t@A@:
         s@B@ += slot * f
     else:
         s@A@ += slot * f
 """
-_NEUTRO3_NUMBA = """\
-def @NAME@(t0, t1, t2, c_total, c_pair):
-    hi = t0 if t0 > t1 else t1
-    hi = t2 if t2 > hi else hi
-    lo = t0 if t0 < t1 else t1
-    lo = t2 if t2 < lo else lo
-    theta = 1.0 - (hi - lo) @OP@ c_total
-    if theta < 0.0:
-        theta = 0.0
-    slot = (1.0 - theta) / 3
-    s0 = 0.0
-    s1 = 0.0
-    s2 = 0.0
-""" + "".join(_PAIR_NUMBA.replace("@A@", a).replace("@B@", b)
-              for a, b in (("0", "1"), ("0", "2"), ("1", "2"))) + """\
-    return s0, s1, s2, u01, u02, u12, 0.0 + theta
-"""
 
 
-def _neutro3_from_template() -> Any:
-    """The pure-Python ``neutro3``: the same template as numba's, with the SPEC defaults."""
-    source = (_NEUTRO3_NUMBA.replace("@NAME@", "neutro3").replace("@OP@", "/")
-              .replace("c_total, c_pair):", f"c_total={C_TOTAL!r}, c_pair={C_PAIR!r}):", 1))
-    namespace: dict[str, Any] = {"__builtins__": {"abs": abs}}
-    exec(compile(source, "<dsmt generated neutro3>", "exec"), namespace)  # noqa: S102
-    fn = namespace["neutro3"]
-    fn.__module__ = __name__
-    fn.__doc__ = """SPEC section 3 for three truths, as the 7 masses over :func:`dsmt.neutro.obs_elements`.
+def neutro_source(n: int, name: str = "neutro", op: str = "/", defaults: bool = False) -> str:
+    """Straight-line source of SPEC section 3 for ``n`` truths: ``name(t0, ..., c_total,
+    c_pair)`` returns the masses over :func:`dsmt.neutro.obs_elements` (singletons, pair unions
+    in ``itertools.combinations`` order, Θ), the additions in :func:`dsmt.neutro.neutrosophy`'s
+    order, so the values are equal. ``op`` ``*`` takes the reciprocals of ``c_total`` and
+    ``c_pair`` (see :func:`exact_reciprocal`).
 
-    ``neutro3(t0, t1, t2, c_total=0.125, c_pair=0.5)``; the additions follow
-    :func:`dsmt.neutro.neutrosophy` in order, so the values are equal.
-
-    >>> [round(x, 4) for x in neutro3(0.4984, 0.4952, 0.4968)]
-    [0.0001, 0.0, 0.0, 0.0085, 0.0085, 0.0085, 0.9744]
+    >>> print(neutro_source(2).splitlines()[0])
+    def neutro(t0, t1, c_total, c_pair):
     """
+    if not isinstance(n, int) or n < 2:
+        raise ParameterError(f"the kernels need a frame of at least 2 hypotheses; got {n!r}")
+    ts = [f"t{i}" for i in range(n)]
+    pairs = list(itertools.combinations(range(n), 2))
+    tail = f"c_total={C_TOTAL!r}, c_pair={C_PAIR!r}" if defaults else "c_total, c_pair"
+    lines = [f"def {name}({', '.join(ts)}, {tail}):",
+             "    hi = t0 if t0 > t1 else t1",
+             *(f"    hi = t{i} if t{i} > hi else hi" for i in range(2, n)),
+             "    lo = t0 if t0 < t1 else t1",
+             *(f"    lo = t{i} if t{i} < lo else lo" for i in range(2, n)),
+             f"    theta = 1.0 - (hi - lo) {op} c_total",
+             "    if theta < 0.0:",
+             "        theta = 0.0",
+             f"    slot = (1.0 - theta) / {len(pairs)}",
+             *(f"    s{i} = 0.0" for i in range(n))]
+    body = "\n".join(lines) + "\n" + "".join(
+        _PAIR.replace("@A@", str(a)).replace("@B@", str(b)).replace("@OP@", op) for a, b in pairs)
+    if n == 2:  # the one pair's union is Θ (obs_elements lists it once)
+        outs = ["s0", "s1", "u0_1 + theta"]
+    else:
+        outs = [f"s{i}" for i in range(n)] + [f"u{a}_{b}" for a, b in pairs] + ["0.0 + theta"]
+    return body + f"    return {', '.join(outs)}\n"
+
+
+@lru_cache(maxsize=16)
+def neutro_for(n: int) -> Callable[..., tuple[float, ...]]:
+    """The pure-Python neutrosophication of ``n`` truths, ``f(t0, ..., c_total=0.125,
+    c_pair=0.5)``, from the same source as numba's (:func:`neutro_source`)."""
+    namespace: dict[str, Any] = {"__builtins__": {"abs": abs}}
+    exec(compile(neutro_source(n, defaults=True), f"<dsmt generated neutro n={n}>", "exec"),  # noqa: S102
+         namespace)
+    fn = namespace["neutro"]
+    fn.__module__ = __name__
+    fn.__qualname__ = fn.__name__ = f"neutro{n}"
+    fn.__doc__ = (f"SPEC section 3 for {n} truths, as the masses over "
+                  ":func:`dsmt.neutro.obs_elements` (generated by :func:`neutro_for`).")
     return fn
 
 
-neutro3 = _neutro3_from_template()
+#: The neutrosophication of three truths (the paper's frame):
+#: ``neutro3(t0, t1, t2, c_total=0.125, c_pair=0.5)``.
+neutro3 = neutro_for(3)
 
 
-def numba_source(rule: str = "paper", decorator: str = NUMBA_DECORATOR) -> str:
-    """numba-compilable source of ``neutro3(t0, t1, t2, c_total, c_pair)``,
-    ``neutro3r(t0, t1, t2, 1 / c_total, 1 / c_pair)`` (only for powers of two, see
-    :func:`exact_reciprocal`) and the ``fuse(a, b)``, ``fold(s, b)``, ``lift(a)`` of
-    :func:`kernels` (tuples of floats in, a tuple out), each under ``decorator``. The caller
-    provides ``njit``."""
-    text = (_NEUTRO3_NUMBA.replace("@NAME@", "neutro3").replace("@OP@", "/")
-            + _NEUTRO3_NUMBA.replace("@NAME@", "neutro3r").replace("@OP@", "*")
-            + kernels(rule).source)
+def numba_source(rule: str = "paper", frame: Frame | Sequence[str] | None = None,
+                 decorator: str = NUMBA_DECORATOR) -> str:
+    """numba-compilable source of ``neutro(t0, ..., c_total, c_pair)``, ``neutror(t0, ...,
+    1 / c_total, 1 / c_pair)`` (only for powers of two, see :func:`exact_reciprocal`) and the
+    ``fuse(a, b)``, ``fold(s, b)``, ``lift(a)`` of :func:`kernels` for the frame (default the
+    paper's), each under ``decorator``. The caller provides ``njit``."""
+    k = kernels(rule, frame)
+    text = (neutro_source(k.n, "neutro", "/") + neutro_source(k.n, "neutror", "*") + k.source)
     return "".join(f"{decorator}\n{line}" if line.startswith("def ") else line
                    for line in text.splitlines(keepends=True))
 

@@ -12,6 +12,8 @@ import math
 from collections.abc import Sequence
 from numbers import Real
 
+import numpy as np
+
 from dsmt.errors import ParameterError
 from dsmt.frame import Element, Frame
 from dsmt.mass import Mass
@@ -24,6 +26,10 @@ __all__ = [
     "obs_elements",
     "vacuous",
     "check_params",
+    "check_truths",
+    "truth_rows",
+    "discount_values",
+    "is_truth",
 ]
 
 #: Default spread at which the total ignorance m(Θ) reaches 0 (SPEC section 3).
@@ -64,24 +70,94 @@ def check_params(c_total: float, c_pair: float) -> tuple[float, float]:
     return out[0], out[1]
 
 
-def _check_truths(frame: Frame, truths: Sequence[float]) -> list[float]:
-    try:
-        values = list(truths)
-    except TypeError:
-        raise ParameterError(
-            f"observer truths must be a sequence of {frame.n} numbers "
-            f"({', '.join(frame.names)}); got {truths!r}") from None
+def is_truth(value: object) -> bool:
+    """Whether ``value`` is a truth: a real number (not a bool) in [0, 1] (SPEC section 2).
+
+    The one definition of a valid truth; the array form is :func:`truth_rows`, and the
+    generated numba check tests ``0.0 <= t <= 1.0``, which NaN fails, as here.
+
+    >>> is_truth(0.5), is_truth(float("nan")), is_truth(True), is_truth(1.5)
+    (True, False, False, False)
+    """
+    return (not isinstance(value, bool) and isinstance(value, Real)
+            and 0.0 <= value <= 1.0)  # type: ignore[operator]
+
+
+def check_truths(frame: Frame, truths: object, where: str = "observer") -> tuple[float, ...]:
+    """One observer's truths in frame order as floats, or :class:`ParameterError` naming
+    ``where`` and the hypothesis (SPEC section 2)."""
+    if isinstance(truths, (str, bytes)):
+        values = None
+    else:
+        try:
+            values = list(truths)  # type: ignore[call-overload]
+        except TypeError:
+            values = None
+    if values is None:
+        raise ParameterError(f"{where}: expected {frame.n} truths ({', '.join(frame.names)}) "
+                             f"or null; got {_excerpt(truths)}")
     if len(values) != frame.n:
-        raise ParameterError(
-            f"observer gives {len(values)} truths; expected {frame.n} "
-            f"({', '.join(frame.names)})")
-    out = []
+        raise ParameterError(f"{where}: gives {len(values)} truths; expected {frame.n} "
+                             f"({', '.join(frame.names)})")
     for name, v in zip(frame.names, values):
-        if isinstance(v, bool) or not isinstance(v, Real) or not (
-                math.isfinite(v) and 0.0 <= v <= 1.0):
-            raise ParameterError(f"truth of {name} is {v!r}; expected a number in [0, 1]")
-        out.append(float(v))
-    return out
+        if not is_truth(v):
+            raise ParameterError(f"{where}: truth of {name} is {_excerpt(v)}; "
+                                 "expected a number in [0, 1]")
+    return tuple(float(v) for v in values)  # type: ignore[arg-type]
+
+
+def _excerpt(value: object) -> str:
+    try:
+        text = repr(value)
+    except Exception:  # pragma: no cover - a hostile __repr__
+        text = f"<{type(value).__name__}>"
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def truth_rows(truths: np.ndarray, first: int = 0) -> np.ndarray:
+    """The missing-observer mask ``(F, O)`` of truths ``(F, O, n)``: a row all NaN is a
+    missing observer; any other row must hold truths in [0, 1] (else :class:`ParameterError`
+    naming the first bad frame and observer, both from 1; ``first`` is the index of the
+    array's first frame in a longer input).
+
+    >>> truth_rows(np.array([[[0.5, 0.5], [np.nan, np.nan]]])).tolist()
+    [[False, True]]
+    >>> truth_rows(np.array([[[0.5, np.nan]]]))
+    Traceback (most recent call last):
+    dsmt.errors.ParameterError: frame 1, observer 1: truths [0.5, nan]; expected numbers in [0, 1] (a row of NaN marks a missing observer)
+    """
+    t = np.asarray(truths)
+    nan = np.isnan(t)
+    missing = nan.all(axis=2)
+    with np.errstate(invalid="ignore"):
+        wrong = ~((t >= 0.0) & (t <= 1.0)).all(axis=2) & ~missing
+    if wrong.any():
+        f, o = divmod(int(np.argmax(wrong.reshape(-1))), t.shape[1])
+        raise ParameterError(bad_truths_message(first + f, o, t[f, o]))
+    return missing
+
+
+def bad_truths_message(frame: int, observer: int, truths: object) -> str:
+    """The error of bad truths at ``frame``, ``observer`` (both from 0)."""
+    return (f"frame {frame + 1}, observer {observer + 1}: truths "
+            f"{np.asarray(truths).tolist()!r}; expected numbers in [0, 1] "
+            "(a row of NaN marks a missing observer)")
+
+
+def discount_values(masses: Sequence, alpha: float) -> tuple:
+    """Shafer discounting (SPEC section 2) of masses over :func:`obs_elements` (Θ last):
+    each times ``alpha``, ``1 - alpha`` added to Θ. Works on floats and numpy columns alike;
+    :func:`dsmt.mass.discount` is the same on a :class:`~dsmt.mass.Mass`.
+
+    >>> discount_values((0.5, 0.0, 0.5), 0.5)
+    (0.25, 0.0, 0.75)
+    """
+    *rest, theta = masses
+    return (*(x * alpha for x in rest), theta * alpha + (1.0 - alpha))
+
+
+def _check_truths(frame: Frame, truths: Sequence[float]) -> list[float]:
+    return list(check_truths(frame, truths))
 
 
 def _raw(frame: Frame, truths: list[float], c_total: float, c_pair: float) -> dict[int, float]:

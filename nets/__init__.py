@@ -12,12 +12,12 @@ from pathlib import Path
 __all__ = ["DIRECTORY", "DATA_TABLES", "path", "names", "test_files", "table"]
 
 DIRECTORY: Path = Path(__file__).resolve().parent
-DATA_TABLES = frozenset({"grasps"})
-"""YAML files here that are tables, not nets (``grasps.yaml``: shape -> grasp)."""
+DATA_TABLES = frozenset({"frame"})
+"""YAML files here that are tables, not nets (``frame.yaml``: the frame, its shapes, grasps and tasks)."""
 
 
 def table(name: str) -> Path:
-    """The YAML file of the shipped data table ``name`` (``"grasps"``)."""
+    """The YAML file of the shipped data table ``name`` (``"frame"``)."""
     if name not in DATA_TABLES:
         raise KeyError(f"no shipped table {name!r}; shipped tables: {', '.join(sorted(DATA_TABLES))}")
     return DIRECTORY / f"{name}.yaml"

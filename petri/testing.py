@@ -305,6 +305,8 @@ def load_test_file(path: str | os.PathLike[str], *, resolve_net: NetResolver | N
         if not isinstance(doc["binder"], str):
             raise _error("'binder' must be the name of a registered binder", loc_of(doc, "binder"), path)
         binder = binders.get(str(doc["binder"]))
+        if callable(getattr(binder, "for_net", None)):  # a binder may depend on the net's folder
+            binder = binder.for_net(str(net_path))
     cases_doc = doc["cases"]
     if not isinstance(cases_doc, list):
         raise _error("'cases' must be a list of cases", loc_of(doc, "cases"), path)

@@ -36,7 +36,7 @@ def _run(site: Path, code: str, cwd: Path) -> str:
 def test_the_shipped_nets_are_found_after_a_plain_install(installed: Path, tmp_path: Path) -> None:
     out = _run(installed, "import nets; print(nets.DIRECTORY); print(sorted(nets.names()));"
                           "print(all(p.is_file() for p in nets.test_files()));"
-                          "print(nets.table('grasps').is_file())", tmp_path)
+                          "print(nets.table('frame').is_file())", tmp_path)
     directory, names, tests_there, table_there = out.splitlines()
     assert Path(directory).is_relative_to(installed)
     assert names == "['decision', 'sub_p1', 'sub_p2', 'sub_p3']"

@@ -35,9 +35,10 @@ EXAMPLE = ("  dsmt-grasp decide --obs 0.9,0.1,0.2 --obs 0.8,0.2,0.1\n"
 
 
 
-def parse_obs(text: str) -> tuple[float, float, float] | None:
-    """``--obs SP,PA,CY`` -> the three truths; ``null`` or ``-`` -> ``None`` (missing)."""
-    return parse_truths(text, ("Sp", "Pa", "Cy"))  # type: ignore[return-value]
+def parse_obs(text: str, hypotheses: tuple[str, ...] = ("Sp", "Pa", "Cy")) -> tuple[float, ...] | None:
+    """``--obs V1,V2,...`` -> one truth per hypothesis of the frame; ``null`` or ``-`` ->
+    ``None`` (missing)."""
+    return parse_truths(text, hypotheses)
 
 
 #: ``--tolerance TOL``: how far user masses may sum from 1 (SPEC section 7).
@@ -46,16 +47,19 @@ parse_tolerance = number_flag(low=0, high=1, high_open=True)
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     source = parser.add_argument_group("what to decide (one of)")
-    source.add_argument("--obs", metavar="SP,PA,CY", type=flag_type(parse_obs), action="append", default=None,
-                        help="one observer's truths in [0, 1]; repeat per observer; null or - for a missing one")
+    source.add_argument("--obs", metavar="SP,PA,CY", action="append", default=None,
+                        help="one observer's truths in [0, 1], one per hypothesis of the frame; "
+                             "repeat per observer; null or - for a missing one")
     source.add_argument("--masses", metavar="FILE|JSON",
                         help="fused masses: a JSON/YAML file ('-' = stdin) or inline JSON {ELEMENT: mass}")
     source.add_argument("--input", metavar="FILE",
-                        help="frames, one per row: CSV (t,obs1.Sp,obs1.Pa,obs1.Cy,...) or JSON Lines; '-' = stdin")
+                        help="frames, one per row: CSV (t,obs1.Sp,obs1.Pa,obs1.Cy,...: obsK.ID for "
+                             "the frame's ids) or JSON Lines; '-' = stdin")
     parser.add_argument("--output", metavar="FILE", default="-",
                         help="with --input: where results go ('-' = stdout, default); .csv writes CSV, else JSON Lines")
     parser.add_argument("--previous", metavar="SHAPE", choices=None, default=None,
-                        help="the decision in force before (Sp, Pa or Cy): kept when the gate holds")
+                        help="the decision in force before (a hypothesis id: Sp, Pa or Cy for the "
+                             "shipped frame): kept when the gate holds")
     parser.add_argument("--json", action="store_true", help="print the result as JSON (SPEC section 7 keys)")
     parser.add_argument("--trace", metavar="FILE",
                         help="write the firing trace: .json (data) or .svg/.png/.pdf/.dot (a picture)")
@@ -89,7 +93,13 @@ def run(args: argparse.Namespace) -> int:
                            previous=args.previous, tolerance=args.tolerance)
     want_trace = bool(args.trace)
     if args.obs is not None:
-        decision = pipeline.decide(args.obs, previous=args.previous, trace=want_trace)
+        observers = []
+        for text in args.obs:
+            try:
+                observers.append(parse_obs(text, pipeline.hypotheses))
+            except ValueError as exc:
+                raise UsageError(f"decide: argument --obs: {exc}") from None
+        decision = pipeline.decide(observers, previous=args.previous, trace=want_trace)
     else:
         masses = read_masses(args.masses)
         where = "--masses" if args.masses.strip()[:1] in ("{", "[") else (
@@ -121,7 +131,7 @@ def decide_file(pipeline: Any, source: str, target: str, dwell: int = 1,
     except OSError as exc:
         raise CliError(f"{name}: cannot read: {exc.strerror or exc}") from None
     try:  # a bad file raises frames_io.FramesFormatError (a CliError, exit status 2)
-        records = frames_io.read_frames(stream, name)
+        records = frames_io.read_frames(stream, name, hypotheses=pipeline.hypotheses)
         as_csv = target.lower().endswith(".csv")
         if as_csv:  # the observer columns need the largest observer count first
             records = list(records)

@@ -19,10 +19,7 @@ from collections.abc import Sequence
 
 from dsmt.frame import Frame
 
-__all__ = ["MassBinder", "FRAME_HYPOTHESES", "mass_key"]
-
-#: The frame of the shipped nets (SPEC section 1).
-FRAME_HYPOTHESES: tuple[str, ...] = ("Sp", "Pa", "Cy")
+__all__ = ["MassBinder", "mass_key"]
 
 
 def mass_key(element: str) -> str:
@@ -31,17 +28,22 @@ def mass_key(element: str) -> str:
 
 
 class MassBinder:
-    """Resolves ``m(EXPR)`` reads over a frame (default Sp, Pa, Cy) to ``m(<canonical>)``.
+    """Resolves ``m(EXPR)`` reads over a frame (default the shipped frame file's, Sp, Pa, Cy)
+    to ``m(<canonical>)``.
 
     Raises ``ValueError`` naming the expression and the frame's hypotheses when ``EXPR`` is
     not an element of the frame: that is how a net made for another frame is refused.
+    :meth:`for_net` gives the binder of the ``frame.yaml`` beside a net file, when there is
+    one (how a net test finds its frame, SPEC section 10).
     """
 
     functions: frozenset[str] = frozenset({"m"})
 
     def __init__(self, hypotheses: Sequence[str] | Frame | None = None) -> None:
         if hypotheses is None:
-            hypotheses = FRAME_HYPOTHESES
+            from cli.pipeline.frame import load
+
+            hypotheses = load().ids
         self.frame: Frame = hypotheses if isinstance(hypotheses, Frame) else Frame(tuple(hypotheses))
 
     def key(self, func: str, arg: str) -> str:
@@ -60,6 +62,14 @@ class MassBinder:
         if not (key.startswith("m(") and key.endswith(")")):
             raise ValueError(f"{key!r} is not a mass read m(EXPR)")
         return key[2:-1]
+
+    def for_net(self, path: str) -> "MassBinder":
+        """The binder of the frame file beside the net file ``path`` (``frame.yaml``, as
+        ``new-net`` writes it), else this one."""
+        from cli.pipeline.frame import frame_next_to, load
+
+        beside = frame_next_to(path)
+        return self if beside is None else MassBinder(load(beside).frame)
 
     @property
     def frame_names(self) -> tuple[str, ...]:

@@ -1,21 +1,24 @@
-"""The compiled paths of the pipeline: one frame in microseconds, many frames with numpy.
+"""The compiled paths of the pipeline: one frame in microseconds, many frames at machine speed.
 
-Both follow :class:`cli.pipeline.Pipeline` step by step (SPEC sections 2-5) with the fast
-kernels of :mod:`dsmt.kernels` (n = 3 neutrosophication, generated ``paper``/``classic``
-fusion) and the generated code of the net (``petri.Machine.bind``, ``petri.batch``):
+Both follow :class:`cli.pipeline.Pipeline` step by step (SPEC sections 2-5) with the kernels
+:mod:`dsmt.kernels` generates for the frame's n (neutrosophication, ``paper``/``classic``
+fusion) and the generated code of the net (``petri.Machine.bind``, ``petri.batch``,
+``petri.jit``):
 
 - :class:`FrameDecider` decides one frame from validated truths and returns the fields of a
   :class:`~cli.pipeline.Decision`;
-- :func:`run_batch` decides ``(F, O, 3)`` truths in chunks over both cores and returns the
-  per-frame outcome and path indices plus the observer and fused masses. It has two
-  backends that give the same results: ``numba`` (one generated ``prange`` loop over the
-  frames stitching :func:`dsmt.kernels.numba_source` and :func:`petri.jit.net_source`) and
-  ``numpy`` (column kernels and :class:`petri.batch.BatchMachine` on a thread pool). ``auto``
-  (the default; the environment variable ``DSMT_GRASP_BACKEND`` forces one) takes numba
-  when it imports and the net is an acyclic state machine.
+- :func:`run_batch` decides ``(F, O, n)`` truths in chunks and returns the per-frame outcome
+  and path indices plus the observer and fused masses, on one of two backends that give the
+  same results: ``numba`` (one generated ``prange`` loop over the frames stitching
+  :func:`dsmt.kernels.numba_source` and :func:`petri.jit.net_source`) or ``numpy`` (column
+  kernels and :class:`petri.batch.BatchMachine` on a thread pool over both cores).
 
-A missing observer is the vacuous mass, which is the identity of the conjunctive rules, so
-the batch path fuses every observer slot and the single path only the present ones.
+The rules of meaning are written once: a valid truth (:func:`dsmt.neutro.is_truth`, the array
+form :func:`dsmt.neutro.truth_rows`: a row all NaN is a missing observer), the
+neutrosophication (:func:`dsmt.kernels.neutro_source`) and Shafer discounting
+(:func:`dsmt.neutro.discount_values`; numba compiles :func:`discount_source`, its text).
+A missing observer is the vacuous mass, the identity of the conjunctive rules, so the batch
+path fuses every observer slot and the single path only the present ones.
 """
 from __future__ import annotations
 
@@ -27,59 +30,65 @@ from typing import Any
 
 import numpy as np
 
-from dsmt.kernels import Kernels, exact_reciprocal, kernels, neutro3, neutro3_columns
+from dsmt.kernels import (KERNEL_RULES, Kernels, exact_reciprocal, kernels, neutro_columns,
+                          neutro_for)
+from dsmt.neutro import bad_truths_message, discount_values, truth_rows
 from petri.batch import BatchMachine
 
-__all__ = ["FAST_RULES", "FrameDecider", "BatchOutput", "run_batch", "CHUNK", "BACKENDS",
-           "BACKEND_ENV", "resolve_backend", "NumbaProgram"]
+__all__ = ["FAST_RULES", "FrameDecider", "BatchOutput", "run_batch", "CHUNK", "BATCH_BACKENDS",
+           "NumbaProgram", "discount_source", "bad_truths_message"]
 
 #: Rules with generated kernels.
-FAST_RULES = ("paper", "classic")
+FAST_RULES = KERNEL_RULES
 #: Frames per chunk of the batch path.
 CHUNK = 8192
-#: The batch backends (``auto`` picks numba when it can).
-BACKENDS = ("auto", "numba", "numpy")
-#: The environment variable that forces a backend.
-BACKEND_ENV = "DSMT_GRASP_BACKEND"
+#: The batch backends (``auto`` takes numba when it can).
+BATCH_BACKENDS = ("auto", "numba", "numpy")
 
 
 class FrameDecider:
-    """The single-frame fast path of one pipeline: truths -> masses -> fused -> net outcome."""
+    """The single-frame fast path of one pipeline: truths -> masses -> fused -> net outcome.
 
-    def __init__(self, pipeline: Any) -> None:
-        k: Kernels = kernels(pipeline.rule)
-        if k.out_elements != tuple(pipeline.fused_elements) or k.obs_elements != tuple(
-                pipeline.observer_elements):
-            raise ValueError("kernel element order differs from the pipeline's")  # pragma: no cover
+    Built from what the pipeline decided (its frame, rule, params, reliabilities and bound
+    net); nothing is read back from the pipeline afterwards.
+    """
+
+    def __init__(self, frame: Any, rule: str, c_total: float, c_pair: float,
+                 reliability: Sequence[float] | None, machine: Any,
+                 net_params: Any, reads: Sequence[str]) -> None:
+        k: Kernels = kernels(rule, frame)
+        self.frame = frame
         self.kernels = k
-        self.c_total = pipeline.c_total
-        self.c_pair = pipeline.c_pair
-        self.reliability = pipeline.reliability
-        self.bound = pipeline.machine.bind(pipeline.net_params)
+        self.n = k.n
+        self.neutro = neutro_for(k.n)
+        self.c_total = c_total
+        self.c_pair = c_pair
+        self.reliability = reliability
+        self.bound = machine.bind(net_params)
         self.run_net = self.bound.run_vector
         index = {e: i for i, e in enumerate(k.out_elements)}
-        reads = [index.get(element) for _, element in pipeline.mass_reads]
-        self.read_index: list[int | None] = reads
-        self.vacuous = tuple(1.0 if e == str(pipeline.frame.theta) else 0.0 for e in k.out_elements)
-        if all(i is not None for i in reads) and len(reads) > 1:
-            self.select = operator.itemgetter(*reads)
+        read_index = [index.get(element) for element in reads]
+        self.read_index: list[int | None] = read_index
+        theta = str(frame.theta)
+        self.vacuous = tuple(1.0 if e == theta else 0.0 for e in k.out_elements)
+        if all(i is not None for i in read_index) and len(read_index) > 1:
+            self.select = operator.itemgetter(*read_index)
         else:
-            self.select = lambda fused: [fused[i] if i is not None else 0.0 for i in reads]
+            self.select = lambda fused: [fused[i] if i is not None else 0.0 for i in read_index]
+        self.numba: NumbaProgram | str | None = None
 
-    def masses(self, truths: Sequence[tuple[float, float, float] | None]
-               ) -> list[tuple[float, ...] | None]:
+    def masses(self, truths: Sequence[tuple[float, ...] | None]) -> list[tuple[float, ...] | None]:
         """Each observer's (discounted) masses over the observer elements, None if missing."""
         out: list[tuple[float, ...] | None] = []
         rel = self.reliability
+        neutro, c_total, c_pair = self.neutro, self.c_total, self.c_pair
         for i, t in enumerate(truths):
             if t is None:
                 out.append(None)
                 continue
-            m = neutro3(t[0], t[1], t[2], self.c_total, self.c_pair)
+            m = neutro(*t, c_total, c_pair)
             if rel is not None and rel[i] != 1.0:
-                a = rel[i]
-                m = (m[0] * a, m[1] * a, m[2] * a, m[3] * a, m[4] * a, m[5] * a,
-                     m[6] * a + (1.0 - a))
+                m = discount_values(m, rel[i])
             out.append(m)
         return out
 
@@ -98,58 +107,46 @@ class FrameDecider:
 
 
 class BatchOutput:
-    """What :func:`run_batch` returns: per-frame indices and the mass arrays."""
+    """What :func:`run_batch` returns: per-frame indices, the mass arrays, the backend used."""
 
     def __init__(self, outcome: np.ndarray, path: np.ndarray, observers: np.ndarray,
-                 fused: np.ndarray, machine: BatchMachine) -> None:
+                 fused: np.ndarray, backend: str) -> None:
         self.outcome = outcome
         self.path = path
         self.observers = observers
         self.fused = fused
-        self.machine = machine
-        self.backend = "numpy"
-
-
-def resolve_backend(backend: str | None = None) -> str:
-    """``backend``, else ``$DSMT_GRASP_BACKEND``, else ``auto``; checked against BACKENDS
-    (``ValueError`` naming the value and where it came from)."""
-    name = backend or os.environ.get(BACKEND_ENV, "").strip().lower() or "auto"
-    if name not in BACKENDS:
-        origin = "the caller" if backend else f"the environment variable {BACKEND_ENV}"
-        raise ValueError(f"unknown batch backend {name!r} (from {origin}); "
-                         f"expected one of: {', '.join(BACKENDS)}")
-    return name
+        self.backend = backend
 
 
 def run_batch(decider: FrameDecider, batch: BatchMachine, truths: np.ndarray,
-              threads: int | None = None, chunk: int = CHUNK,
-              backend: str | None = None) -> BatchOutput:
-    """Decide ``truths`` ``(F, O, 3)`` (a NaN row is a missing observer) in chunks.
+              backend: str = "auto", threads: int | None = None,
+              chunk: int = CHUNK) -> BatchOutput:
+    """Decide ``truths`` ``(F, O, n)`` (a NaN row is a missing observer) in chunks.
 
-    ``backend`` is ``auto``, ``numba`` or ``numpy`` (default: ``$DSMT_GRASP_BACKEND`` or
-    ``auto``); ``numba`` raises ``RuntimeError`` when numba or the net cannot serve.
+    ``backend`` is one of :data:`BATCH_BACKENDS`; ``numba`` raises ``RuntimeError`` when
+    numba or the net cannot serve, ``auto`` then takes ``numpy``. Bad truths raise
+    ``ValueError`` naming the first bad frame and observer.
     """
-    name = resolve_backend(backend)
-    decider.last_backend = "numpy"
-    if name != "numpy":
+    if backend not in BATCH_BACKENDS:
+        raise ValueError(f"unknown batch backend {backend!r}; expected one of: "
+                         f"{', '.join(BATCH_BACKENDS)}")
+    if backend != "numpy":
         program = NumbaProgram.of(decider, batch)
         reason = program if isinstance(program, str) else program.unsupported(decider, truths)
         if reason is None:
-            out = program.run(decider, batch, truths, chunk)
-            decider.last_backend = out.backend = "numba"
-            return out
-        if name == "numba":
+            return program.run(decider, batch, truths, chunk)
+        if backend == "numba":
             raise RuntimeError(f"the numba batch backend cannot run this: {reason}")
     return _run_numpy(decider, batch, truths, threads, chunk)
 
 
 def _run_numpy(decider: FrameDecider, batch: BatchMachine, truths: np.ndarray,
                threads: int | None, chunk: int) -> BatchOutput:
-    frames, count, _ = truths.shape
+    frames, count, n = truths.shape
     k = decider.kernels
-    n_out = len(k.out_elements)
-    # column-major stores (each chunk writes contiguous runs); returned as (F, O, 7), (F, E) views
-    observers = np.empty((count, 7, frames))
+    n_obs, n_out = len(k.obs_elements), len(k.out_elements)
+    # column-major stores (each chunk writes contiguous runs); returned as (F, O, K), (F, E) views
+    observers = np.empty((count, n_obs, frames))
     fused = np.empty((n_out, frames))
     outcome = np.empty(frames, dtype=np.int32)
     path = np.empty(frames, dtype=np.int32)
@@ -159,22 +156,17 @@ def _run_numpy(decider: FrameDecider, batch: BatchMachine, truths: np.ndarray,
     def one(a: int) -> None:
         b = min(frames, a + chunk)
         t = truths[a:b]
+        missing_rows = truth_rows(t, first=a)
         cols = None
-        nan = np.isnan(t)
-        inside = (t >= 0.0) & (t <= 1.0)
-        wrong = ~(inside.all(axis=2) | nan.all(axis=2))  # (frames, observers)
-        if wrong.any():  # the first frame, then the first observer of that frame
-            i, o = divmod(int(np.argmax(wrong.reshape(-1))), count)
-            raise ValueError(bad_truths_message(a + i, o, t[i, o]))
+        first = None
         for o in range(count):
             tt = np.ascontiguousarray(t[:, o, :].T)
-            nan = np.isnan(tt)
-            missing = nan[0] & nan[1] & nan[2]
-            m = neutro3_columns(tt[0], tt[1], tt[2], decider.c_total, decider.c_pair)
+            missing = missing_rows[:, o]
+            m = neutro_columns(list(tt), decider.c_total, decider.c_pair)
             if rel is not None and rel[o] != 1.0:
-                m = [x * rel[o] for x in m[:6]] + [m[6] * rel[o] + (1.0 - rel[o])]
+                m = list(discount_values(m, rel[o]))
             if missing.any():
-                m = [np.where(missing, 0.0, x) for x in m[:6]] + [np.where(missing, 1.0, m[6])]
+                m = [np.where(missing, 0.0, x) for x in m[:-1]] + [np.where(missing, 1.0, m[-1])]
             store = observers[o, :, a:b]
             for j, x in enumerate(m):
                 store[j] = x
@@ -203,42 +195,38 @@ def _run_numpy(decider: FrameDecider, batch: BatchMachine, truths: np.ndarray,
     else:
         for a in starts:
             one(a)
-    return BatchOutput(outcome, path, observers.transpose(2, 0, 1), fused.T, batch)
+    return BatchOutput(outcome, path, observers.transpose(2, 0, 1), fused.T, "numpy")
 
 
-
-def bad_truths_message(frame: int, observer: int, truths: Any) -> str:
-    """The error of bad truths at ``frame``, ``observer`` (both from 0)."""
-    return (f"frame {frame + 1}, observer {observer + 1}: truths "
-            f"{np.asarray(truths).tolist()!r}; expected numbers in [0, 1] "
-            "(a row of NaN marks a missing observer)")
+def discount_source(k: int, name: str = "discount") -> str:
+    """The text of :func:`dsmt.neutro.discount_values` for ``k`` masses (Θ last), unrolled
+    for numba (tuples of fixed size): the same operations in the same order."""
+    outs = [f"m[{j}] * r" for j in range(k - 1)] + [f"m[{k - 1}] * r + (1.0 - r)"]
+    return f"def {name}(m, r):\n    return ({', '.join(outs)},)\n"
 
 
 # ----------------------------------------------------------------------------- numba
 _LOOP = """
 @njit(cache=True, error_model='numpy', nogil=True, inline='always')
 def observe(truths, i, o, rel, c_total, c_pair, observers):
-    # c_total, c_pair < 0: their exact reciprocals, negated (see dsmt.kernels.neutro3r)
-    t0 = truths[i, o, 0]
-    t1 = truths[i, o, 1]
-    t2 = truths[i, o, 2]
-    if t0 >= 0.0 and t0 <= 1.0 and t1 >= 0.0 and t1 <= 1.0 and t2 >= 0.0 and t2 <= 1.0:
+    # c_total, c_pair < 0: their exact reciprocals, negated (see dsmt.kernels.neutro_source)
+@LOADS@
+    if @INSIDE@:
         if c_total < 0.0:
-            m = neutro3r(t0, t1, t2, -c_total, -c_pair)
+            m = neutror(@TRUTHS@, -c_total, -c_pair)
         else:
-            m = neutro3(t0, t1, t2, c_total, c_pair)
+            m = neutro(@TRUTHS@, c_total, c_pair)
         r = rel[o]
         if r != 1.0:
-            m = (m[0] * r, m[1] * r, m[2] * r, m[3] * r, m[4] * r, m[5] * r,
-                 m[6] * r + (1.0 - r))
-        for j in range(7):
+            m = discount(m, r)
+        for j in range(@K@):
             observers[i, o, j] = m[j]
         return 0, m
-    if math.isnan(t0) and math.isnan(t1) and math.isnan(t2):
-        for j in range(7):
+    if @ALLNAN@:
+        for j in range(@K@):
             observers[i, o, j] = math.nan
-        return 0, (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0)
-    return 1, (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        return 0, @VACUOUS@
+    return 1, @ZEROS@
 
 
 @njit(cache=True, error_model='numpy', nogil=True, parallel=True)
@@ -278,10 +266,32 @@ def run(truths, rel, c_total, c_pair, p, observers, fused, outcome, path, bad, c
 """
 
 
+def _loop_source(n: int, k: int, n_out: int, read_index: Sequence[int | None]) -> str:
+    ts = [f"t{h}" for h in range(n)]
+    values = {
+        "@LOADS@": "\n".join(f"    t{h} = truths[i, o, {h}]" for h in range(n)),
+        # the numba spelling of dsmt.neutro.is_truth: NaN fails both comparisons
+        "@INSIDE@": " and ".join(f"{t} >= 0.0 and {t} <= 1.0" for t in ts),
+        "@ALLNAN@": " and ".join(f"math.isnan({t})" for t in ts),
+        "@TRUTHS@": ", ".join(ts),
+        "@K@": str(k),
+        "@VACUOUS@": "(" + "0.0, " * (k - 1) + "1.0)",
+        "@ZEROS@": "(" + "0.0, " * k + ")",
+        "@STORE@": "\n".join(f"            fused[i, {e}] = f[{e}]" for e in range(n_out)),
+        "@READS@": ", ".join(f"f[{int(i)}]" if i is not None else "0.0" for i in read_index)
+                   + ("," if len(read_index) == 1 else ""),
+    }
+    loop = _LOOP
+    for key, value in values.items():
+        loop = loop.replace(key, value)
+    return loop
+
+
 class NumbaProgram:
     """The generated numba module of one pipeline's batch path (see :func:`run_batch`)."""
 
     def __init__(self, decider: FrameDecider, batch: BatchMachine) -> None:
+        from dsmt.kernels import NUMBA_DECORATOR, numba_source
         from petri import jit
 
         k = decider.kernels
@@ -291,23 +301,19 @@ class NumbaProgram:
         if src.outcomes != batch.outcomes or tuple(src.paths) != batch.fired_sequences[:len(src.paths)]:
             raise LookupError("the generated path table differs from the numpy one")  # pragma: no cover
         n_out = len(k.out_elements)
-        store = "\n".join(f"            fused[i, {e}] = f[{e}]" for e in range(n_out))
-        reads = ", ".join(f"f[{int(i)}]" if i is not None else "0.0"
-                          for i in decider.read_index)
-        if len(decider.read_index) == 1:
-            reads += ","
-        loop = _LOOP.replace("@STORE@", store).replace("@READS@", reads)
-        from dsmt.kernels import numba_source
-
-        self.source = jit.HEADER + numba_source(k.rule) + "\n" + src.source + loop
+        n_obs = len(k.obs_elements)
+        self.source = (jit.HEADER + numba_source(k.rule, decider.frame)
+                       + NUMBA_DECORATOR + "\n" + discount_source(n_obs) + "\n"
+                       + src.source + _loop_source(k.n, n_obs, n_out, decider.read_index))
         self.module = jit.load_module(self.source)
         self.n_out = n_out
+        self.n_obs = n_obs
         self.params = np.array(list(batch.bound.params.values()), dtype=np.float64)
 
     @classmethod
     def of(cls, decider: FrameDecider, batch: BatchMachine) -> "NumbaProgram | str":
         """The program of ``decider`` (built once and kept on it), or why there is none."""
-        program = getattr(decider, "_numba", None)
+        program = decider.numba
         if program is None:
             from petri import jit
 
@@ -318,7 +324,7 @@ class NumbaProgram:
                     program = cls(decider, batch)
                 except LookupError as exc:
                     program = str(exc)
-            decider._numba = program
+            decider.numba = program
         return program
 
     def unsupported(self, decider: FrameDecider, truths: np.ndarray) -> str | None:
@@ -336,7 +342,7 @@ class NumbaProgram:
         t = np.ascontiguousarray(truths, dtype=np.float64)
         rel = np.ones(count) if decider.reliability is None else np.array(
             decider.reliability[:count], dtype=np.float64)
-        observers = np.empty((frames, count, 7))
+        observers = np.empty((frames, count, self.n_obs))
         fused = np.empty((frames, self.n_out))
         outcome = np.empty(frames, dtype=np.int32)
         path = np.empty(frames, dtype=np.int32)
@@ -354,8 +360,10 @@ class NumbaProgram:
             i, o = divmod(int(bad[hit[0]]), count)
             raise ValueError(bad_truths_message(i, o, truths[i, o]))
         redo = np.flatnonzero(outcome < 0)
-        if len(redo):
+        if len(redo):  # unusual rows (a conflict, a division by zero): the numpy machine
             zeros = np.zeros(frames)
             cols = [fused[:, i] if i is not None else zeros for i in decider.read_index]
-            batch._redo(redo, cols, None, 0, outcome, path)
-        return BatchOutput(outcome, path, observers, fused, batch)
+            for i in redo.tolist():
+                o, p = batch.run_columns([c[i:i + 1] for c in cols], offset=i)
+                outcome[i], path[i] = o[0], p[0]
+        return BatchOutput(outcome, path, observers, fused, "numba")

@@ -30,6 +30,9 @@ __all__ = [
     "parse_assignments",
     "read_params_file",
     "collect",
+    "collect_with_sources",
+    "parse_number_value",
+    "add_frame_argument",
     "validate",
     "check_ranges",
     "add_run_arguments",
@@ -43,21 +46,42 @@ NEUTRO_PARAMS: Mapping[str, float] = {"c_total": 0.125, "c_pair": 0.5}
 
 
 class ParamError(UsageError):
-    """A bad param name or value (exit status 2)."""
+    """A bad param name or value (exit status 2); ``param`` names the param when known."""
+
+    def __init__(self, message: str, param: str | None = None) -> None:
+        super().__init__(message)
+        self.param = param
 
 
 def parse_value(name: str, value: object, where: str = "") -> float:
     """``value`` as a finite float, or :class:`ParamError` naming ``name`` (and ``where``)."""
     prefix = f"{where}: " if where else ""
+    shown = _excerpt(value)
     if isinstance(value, bool):
-        raise ParamError(f"{prefix}param {name}: expected a finite number, got {value!r}")
+        raise ParamError(f"{prefix}param {name}: expected a finite number, got {shown}", name)
     try:
         number = float(value)  # type: ignore[arg-type]
-    except (TypeError, ValueError):
-        raise ParamError(f"{prefix}param {name}: expected a finite number, got {value!r}") from None
+    except (TypeError, ValueError, OverflowError):
+        raise ParamError(f"{prefix}param {name}: expected a finite number, got {shown}",
+                         name) from None
     if not math.isfinite(number):
-        raise ParamError(f"{prefix}param {name}: expected a finite number, got {value!r}")
+        raise ParamError(f"{prefix}param {name}: expected a finite number, got {shown}", name)
     return number
+
+
+def _excerpt(value: object) -> str:
+    text = repr(value) if not isinstance(value, int) or abs(value) < 10 ** 40 else "a huge integer"
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def parse_number_value(name: str, value: object, where: str = "") -> float:
+    """A param value given as data (a ``--params`` file, the Python API): a number, not
+    text (``'0.3'`` in quotes is refused: YAML and JSON write numbers without them)."""
+    if isinstance(value, str):
+        prefix = f"{where}: " if where else ""
+        raise ParamError(f"{prefix}param {name}: expected a number, got the text {_excerpt(value)}"
+                         " (write numbers without quotes)", name)
+    return parse_value(name, value, where)
 
 
 def parse_assignments(items: Iterable[str] | None) -> dict[str, float]:
@@ -98,18 +122,31 @@ def read_params_file(path: str | Path) -> dict[str, float]:
     if not isinstance(data, dict):
         raise ParamError(f"--params {where}: expected a mapping NAME: VALUE, got "
                          f"{'a list' if isinstance(data, list) else repr(data)}")
-    return {str(k): parse_value(str(k), v, f"--params {where}") for k, v in data.items()}
+    return {str(k): parse_number_value(str(k), v, f"--params {where}") for k, v in data.items()}
 
 
 def collect(assignments: Iterable[str] | None = None, files: Iterable[str | Path] | str | Path | None = None) -> dict[str, float]:
     """Merge ``--params`` files (in order) and then ``--param`` assignments (they win)."""
+    return collect_with_sources(assignments, files)[0]
+
+
+def collect_with_sources(assignments: Iterable[str] | None = None,
+                         files: Iterable[str | Path] | str | Path | None = None
+                         ) -> tuple[dict[str, float], dict[str, str]]:
+    """:func:`collect` and, for each name, where its value came from (``--params FILE`` or
+    ``--param``), so a later error about it can name the file."""
     result: dict[str, float] = {}
+    sources: dict[str, str] = {}
     if isinstance(files, (str, Path)):
         files = [files]
     for path in files or ():
-        result.update(read_params_file(path))
-    result.update(parse_assignments(assignments))
-    return result
+        values = read_params_file(path)
+        result.update(values)
+        sources.update({k: f"--params {path}" for k in values})
+    values = parse_assignments(assignments)
+    result.update(values)
+    sources.update({k: "--param" for k in values})
+    return result, sources
 
 
 def validate(params: Mapping[str, object] | None, valid: Iterable[str]) -> dict[str, float]:
@@ -118,8 +155,9 @@ def validate(params: Mapping[str, object] | None, valid: Iterable[str]) -> dict[
     result: dict[str, float] = {}
     for name, value in (params or {}).items():
         if name not in names:
-            raise ParamError(f"unknown param {name!r}; valid params: {', '.join(names)}")
-        result[name] = parse_value(name, value)
+            raise ParamError(f"unknown param {_excerpt(name)}; valid params: {', '.join(names)}",
+                             name if isinstance(name, str) else None)
+        result[name] = parse_number_value(name, value)
     return result
 
 
@@ -132,20 +170,27 @@ def check_ranges(params: Mapping[str, float], machine: Any) -> None:
         rng = machine.param_ranges.get(name)
         if rng is not None and value not in rng:
             raise ParamError(f"param {name!r} = {format_number(value)} is outside its range "
-                             f"{rng} for net {machine.net.name!r}")
+                             f"{rng} for net {machine.net.name!r}", name)
 
 
 # -- the run options shared by decide, stream (and any command that builds a pipeline) ------
 def add_run_arguments(parser: Any, dwell: bool = True) -> None:
     """Add ``--rule``, ``--param``, ``--params``, ``--net``, ``--reliability`` (and ``--dwell``)."""
-    parser.add_argument("--rule", metavar="R", default="paper",
-                        help="fusion rule: paper (default), classic, hybrid, dempster, pcr5, pcr6")
+    parser.add_argument("--rule", metavar="R", default=None,
+                        help="fusion rule: paper (default for 3 hypotheses), classic (default "
+                             "otherwise), hybrid, dempster, pcr5, pcr6")
     parser.add_argument("--param", metavar="NAME=VALUE", action="append", default=[],
                         help="override a param (hold, t_A, t_B, t_C, eps, c_total, c_pair); repeatable")
     parser.add_argument("--params", metavar="FILE", action="append", default=[],
                         help="a YAML file NAME: VALUE with several params (--param wins)")
-    parser.add_argument("--net", metavar="NET", default="decision",
-                        help="the decision net: a shipped name or a YAML file (default decision)")
+    parser.add_argument("--net", metavar="NET", default=None,
+                        help="the decision net: a shipped name or a YAML file (default: the "
+                             "decision.yaml beside --frame, else the shipped decision)")
+    add_frame_argument(parser)
+    parser.add_argument("--task", metavar="TASK", default=None,
+                        help="a task of the frame (paper Table 1: transport, pour, receive, "
+                             "rotation, open for the shipped frame) whose grasps replace the "
+                             "shapes' own")
     parser.add_argument("--reliability", metavar="A1,A2,...", type=parse_reliability, default=None,
                         help="one reliability in [0, 1] per observer (Shafer discounting), e.g. 0.9,1")
     if dwell:
@@ -169,10 +214,25 @@ def parse_reliability(text: str) -> tuple[float, ...]:
 parse_dwell = number_flag(integer=True, low=1, what="a whole number of frames")
 
 
-def pipeline_from_args(args: Any) -> Any:
-    """The :class:`cli.pipeline.Pipeline` the run options in ``args`` describe."""
-    from cli.pipeline import Pipeline
+def add_frame_argument(parser: Any) -> None:
+    """Add ``--frame FRAME.yaml`` (SPEC section 10)."""
+    parser.add_argument("--frame", metavar="FRAME.yaml", default=None,
+                        help="the frame file (hypotheses, names, grasps, tasks; default: the "
+                             "frame.yaml beside the net, else the shipped nets/frame.yaml)")
 
-    params = collect(args.param, args.params)
-    return Pipeline(rule=args.rule, params=params, net=args.net,
-                    reliability=args.reliability, dwell=getattr(args, "dwell", 1))
+
+def pipeline_from_args(args: Any) -> Any:
+    """The :class:`cli.pipeline.Pipeline` the run options in ``args`` describe; an error
+    about a param names the ``--params`` file (or ``--param``) it came from."""
+    from cli.pipeline import Pipeline, PipelineError
+
+    params, sources = collect_with_sources(args.param, args.params)
+    try:
+        return Pipeline(rule=args.rule, params=params, net=args.net,
+                        reliability=args.reliability, dwell=getattr(args, "dwell", 1),
+                        frame=getattr(args, "frame", None), task=getattr(args, "task", None))
+    except PipelineError as exc:
+        name = getattr(exc, "param", None)
+        if name in sources:
+            raise ParamError(f"{sources[name]}: {exc}", name) from None
+        raise

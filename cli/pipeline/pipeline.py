@@ -10,8 +10,9 @@ frames (SPEC sections 2-5):
 3. the fused masses are bound to the net's data places (each ``m(EXPR)`` read by its canonical
    element; absent elements count 0) and the net runs (``petri``); its outcome is
    ``Sp``/``Pa``/``Cy``/``hold``;
-4. the decision is the outcome when it is a shape (a row of the grasp table), else the previous
-   decision (SPEC section 5); :meth:`Pipeline.sequence` adds the dwell semantics.
+4. the decision is the outcome when it is a shape (a hypothesis of the frame file, SPEC
+   section 10, whose grasp it takes, or the task's), else the previous decision (SPEC
+   section 5); :meth:`Pipeline.sequence` adds the dwell semantics.
 
 No decision logic lives here: the thresholds and comparisons are the net's (``nets/*.yaml``).
 
@@ -36,26 +37,40 @@ import numpy as np
 
 import petri
 import petri.batch as petri_batch
-from cli.pipeline import grasps as grasp_table
-from cli.pipeline.binder import FRAME_HYPOTHESES, MassBinder
-from cli.pipeline.fastpath import FAST_RULES, FrameDecider, resolve_backend, run_batch
+from cli.errors import CliError
 from cli.netref import resolve as resolve_net
-from cli.pipeline.params import NEUTRO_PARAMS, ParamError, check_ranges, validate
+from cli.pipeline import frame as frame_file
+from cli.pipeline.binder import MassBinder
+from cli.pipeline.fastpath import FAST_RULES, BatchOutput, FrameDecider, run_batch
+from cli.pipeline.params import NEUTRO_PARAMS, check_ranges, validate
 from cli.sequence import LabelColumn, Sequence, check_dwell, forward_fill
-from dsmt.frame import Frame
-from dsmt.mass import USER_TOLERANCE, Mass, discount
-from dsmt.neutro import neutrosophy, obs_elements
 from dsmt.errors import DsmtError
+from dsmt.mass import USER_TOLERANCE, Mass, discount
+from dsmt.neutro import check_params, check_truths, is_truth, neutrosophy, obs_elements
 from dsmt.rules import RULES, coarsen, combine, models_for, target_elements
 
-__all__ = ["Pipeline", "Decision", "FrameResults", "PipelineError", "Sequence", "RULES", "HOLD"]
+__all__ = ["Pipeline", "Decision", "FrameResults", "PipelineError", "Sequence", "RULES", "HOLD",
+           "BACKENDS"]
+
+#: The backends of :class:`Pipeline` (its ``backend`` keyword): ``interpreter`` runs every
+#: frame through ``dsmt``'s masses and ``petri``'s interpreter (the reference); ``compiled``
+#: the generated kernels and net code, numpy columns for many frames; ``numba`` the same,
+#: many frames in one generated numba loop; ``auto`` takes numba where it serves, else
+#: compiled, else (a rule without kernels) the interpreter.
+BACKENDS = ("auto", "interpreter", "compiled", "numba")
 
 #: The outcome label of the gate's hold (the previous decision stays, SPEC section 5).
 HOLD = "hold"
 
 
-class PipelineError(ParamError):
-    """A pipeline that cannot be built or an input it cannot decide (a ``ValueError``)."""
+class PipelineError(CliError, ValueError):
+    """A pipeline that cannot be built or an input it cannot decide: the Python API's error
+    (a ``ValueError``; not a command-line usage error, though the CLI prints it as one line).
+    ``param`` names the param an error is about, when it is about one."""
+
+    def __init__(self, message: str, param: str | None = None) -> None:
+        super().__init__(message)
+        self.param = param
 
 
 @dataclass(frozen=True)
@@ -123,56 +138,121 @@ class Pipeline:
 
     Parameters
     ----------
-    rule : str
-        The fusion rule (SPEC section 4), default the paper's.
+    rule : str, optional
+        The fusion rule (SPEC section 4); default the paper's (``paper``) for a frame of three
+        hypotheses, ``classic`` otherwise (SPEC section 10).
     params : mapping NAME -> float, optional
         Overrides of the net's params (``hold``, ``t_A``, ``t_B``, ``t_C``, ``eps``) and of the
         neutrosophication's ``c_total``, ``c_pair``; an unknown name is an error.
-    net : str or path
-        A shipped net's name (``decision``) or a YAML file; it must read masses of the frame
-        Sp, Pa, Cy only.
+    net : str or path, optional
+        A shipped net's name (``decision``) or a YAML file; default the ``decision.yaml``
+        beside the frame file, or the shipped one. It must read masses of the frame only.
     reliability : sequence of float, optional
         One α in [0, 1] per observer (Shafer discounting); default 1 for every observer.
     dwell : int
         The default dwell of :meth:`sequence` and :meth:`run_frames` (frames, default 1).
+    frame : path or FrameSpec, optional
+        The frame file (SPEC section 10); default the ``frame.yaml`` beside the net when
+        there is one, else the shipped ``nets/frame.yaml``.
+    task : str, optional
+        A task of the frame (paper Table 1) whose grasps replace the shapes' own.
+    backend : str
+        One of :data:`BACKENDS` (default ``auto``): the same decisions on each.
+
+    Every error is a :class:`PipelineError` (a ``ValueError``), never a command-line error.
     """
 
-    def __init__(self, rule: str = "paper", params: Mapping[str, float] | None = None,
-                 net: str | Path = "decision", reliability: SequenceABC[float] | None = None,
-                 dwell: int = 1) -> None:
-        self.frame = Frame(FRAME_HYPOTHESES)
-        if rule not in RULES:
-            raise PipelineError(f"unknown rule {rule!r}; valid rules: {', '.join(RULES)}")
+    def __init__(self, rule: str | None = None, params: Mapping[str, float] | None = None,
+                 net: str | Path | None = None, reliability: SequenceABC[float] | None = None,
+                 dwell: int = 1, *, frame: Any = None, task: str | None = None,
+                 backend: str = "auto") -> None:
         try:
-            resolve_backend()  # $DSMT_GRASP_BACKEND, refused here rather than at the first batch
-        except ValueError as exc:
-            raise PipelineError(str(exc)) from None
+            self._setup(rule, params, net, reliability, dwell, frame, task, backend)
+        except PipelineError:
+            raise
+        except (ValueError, TypeError, OverflowError) as exc:
+            raise PipelineError(str(exc), param=getattr(exc, "param", None)) from None
+
+    def _setup(self, rule: Any, params: Any, net: Any, reliability: Any, dwell: Any,
+               frame: Any, task: Any, backend: Any) -> None:
+        if not isinstance(backend, str) or backend not in BACKENDS:
+            raise PipelineError(f"unknown backend {backend!r}; expected one of: "
+                                f"{', '.join(BACKENDS)}")
+        if net is not None and not isinstance(net, (str, Path)):
+            raise PipelineError(f"net: expected a shipped net's name or a path; got {net!r}")
+        self.spec = self._frame_spec(frame, net)
+        self.frame = self.spec.frame
+        if net is None:
+            beside = (self.spec.path.parent / "decision.yaml") if self.spec.path else None
+            if self.spec.path is None or self.spec.path == frame_file.DEFAULT_PATH.resolve():
+                net = "decision"
+            elif beside is not None and beside.is_file():
+                net = beside
+            else:
+                raise PipelineError(f"frame {self.spec.path}: no decision.yaml beside it; give "
+                                    "the net (--net) or write one with dsmt-grasp new-net")
+        if rule is None:
+            rule = "paper" if self.spec.n == 3 else "classic"
+        if not isinstance(rule, str) or rule not in RULES:
+            raise PipelineError(f"unknown rule {rule!r}; valid rules: {', '.join(RULES)}")
+        if rule == "paper" and self.spec.n != 3:
+            raise PipelineError(f"rule paper is defined for frames of 3 hypotheses; the frame "
+                                f"{self._frame_name()} has {self.spec.n} "
+                                f"({', '.join(self.spec.ids)}): use --rule classic")
+        if backend in ("compiled", "numba") and rule not in FAST_RULES:
+            raise PipelineError(f"backend {backend} has kernels for the rules "
+                                f"{', '.join(FAST_RULES)} only; got rule {rule}")
         self.rule = rule
+        self.backend = backend
+        self.task = task
+        self.grasps = self.spec.grasps(task)
         self.binder = MassBinder(self.frame)
         self.net_path = resolve_net(str(net))
         self.net = petri.load(self.net_path, binder=self.binder)
         self.machine = petri.compile(self.net, binder=self.binder)
-        self.grasps = grasp_table.load()
         self._check_outcomes()
         self._reads = self._mass_reads()
         net_params = dict(self.machine.params)
+        if params is not None and not isinstance(params, Mapping):
+            raise PipelineError(f"params: expected a mapping NAME -> number; got "
+                                f"{_excerpt(params)}")
         given = validate(params, list(net_params) + list(NEUTRO_PARAMS))
         self.params: dict[str, float] = {**net_params, **NEUTRO_PARAMS, **given}
         self._net_params = {k: self.params[k] for k in net_params}
-        try:
-            check_ranges(self._net_params, self.machine)
-        except ParamError as exc:
-            raise PipelineError(str(exc)) from None
-        self.c_total = self.params["c_total"]
-        self.c_pair = self.params["c_pair"]
-        neutrosophy(self.frame, (0.0,) * self.frame.n, self.c_total, self.c_pair)  # validates c_*
+        check_ranges(self._net_params, self.machine)
+        self.c_total, self.c_pair = check_params(self.params["c_total"], self.params["c_pair"])
         self.reliability = self._check_reliability(reliability)
         self.dwell = check_dwell(dwell)
         self._obs_elements = tuple(str(e) for e in obs_elements(self.frame))
         self._fused_elements = tuple(str(e) for e in target_elements(self.frame, rule))
-        self._fast = FrameDecider(self) if rule in FAST_RULES else None
+        self._fast = (FrameDecider(self.frame, rule, self.c_total, self.c_pair, self.reliability,
+                                   self.machine, self._net_params,
+                                   [element for _, element in self._reads])
+                      if rule in FAST_RULES and backend != "interpreter" else None)
+        if self._fast is not None and (self._fast.kernels.out_elements != self._fused_elements
+                                       or self._fast.kernels.obs_elements != self._obs_elements):
+            raise PipelineError("kernel element order differs from the pipeline's")  # pragma: no cover
         self._batch: petri_batch.BatchMachine | None = None
         self._grasp_json = {s: row.to_json() for s, row in self.grasps.items()}
+        self._names = {s: row.name for s, row in self.grasps.items()}
+        self.last_backend: str | None = None
+
+    @staticmethod
+    def _frame_spec(frame: Any, net: Any) -> frame_file.FrameSpec:
+        if isinstance(frame, frame_file.FrameSpec):
+            return frame
+        if frame is None:
+            beside = None
+            if net is not None and str(net).endswith((".yaml", ".yml")):
+                beside = frame_file.frame_next_to(net)
+            return frame_file.load(beside)
+        if not isinstance(frame, (str, Path)):
+            raise PipelineError(f"frame: expected a frame file's path or a FrameSpec; got "
+                                f"{_excerpt(frame)}")
+        return frame_file.load(frame)
+
+    def _frame_name(self) -> str:
+        return str(self.spec.path) if self.spec.path else self.spec.label
 
     @property
     def net_params(self) -> Mapping[str, float]:
@@ -186,8 +266,13 @@ class Pipeline:
 
     # -- what the pipeline reads and writes ---------------------------------------------------
     @property
+    def hypotheses(self) -> tuple[str, ...]:
+        """The frame's hypothesis ids, in frame order."""
+        return self.spec.ids
+
+    @property
     def observer_elements(self) -> tuple[str, ...]:
-        """The seven observer elements, in output order (Sp, Pa, Cy, Sp|Pa, Sp|Cy, Pa|Cy, Θ)."""
+        """The observer elements, in output order (singletons, pair unions, Θ)."""
         return self._obs_elements
 
     @property
@@ -196,43 +281,38 @@ class Pipeline:
         return self._fused_elements
 
     def is_shape(self, outcome: str | None) -> bool:
-        """Whether ``outcome`` names a shape (a row of the grasp table), not ``hold``."""
+        """Whether ``outcome`` names a shape (a hypothesis of the frame), not ``hold``."""
         return outcome in self.grasps
 
     # -- single frames ------------------------------------------------------------------------
     def decide(self, observers: SequenceABC[Any], previous: str | None = None,
                trace: bool = False) -> Decision:
-        """Decide one frame from observer truths: each ``(sp, pa, cy)`` (or a mapping keyed by
-        hypothesis) in [0, 1], or ``None`` for a missing observer."""
+        """Decide one frame from observer truths: each a sequence of the frame's n truths in
+        [0, 1] (or a mapping keyed by hypothesis id), or ``None`` for a missing observer."""
+        self._check_previous(previous)
         if self._fast is not None and not trace:
-            return self._decide_fast(observers, previous)
+            fast = self._fast
+            masses = fast.masses(self._fast_truths(observers))
+            fused = fast.fuse(masses)
+            outcome, fired, stage = fast.run_net(fast.select(fused))
+            decision = outcome if outcome in self._names else previous
+            obs = self._obs_elements
+            return Decision(outcome, decision, self._names.get(decision),
+                            dict(self._grasp_json[decision]) if decision is not None else None,
+                            stage, fired,
+                            tuple(dict(zip(obs, m)) if m is not None else None for m in masses),
+                            dict(zip(self._fused_elements, fused)))
         masses = self.observer_masses(observers)
         present = [m for m in masses if m is not None]
         fused = combine(present, rule=self.rule) if present else Mass.vacuous(self.frame)
         fused_values = fused.to_dict(self._fused_elements)
         obs_out = tuple(m.to_dict(self._obs_elements) if m is not None else None for m in masses)
-        return self._run(fused_values, fused_values, obs_out, previous, trace)
+        return self._run(fused_values, obs_out, previous, trace)
 
-    def _decide_fast(self, observers: SequenceABC[Any], previous: str | None) -> Decision:
-        """:meth:`decide` on the compiled path (:mod:`cli.pipeline.fastpath`): the same Decision."""
-        truths = self._fast_truths(observers)
-        if previous is not None and previous not in self.grasps:
-            raise PipelineError(f"previous decision {previous!r} is not a shape; "
-                                f"expected one of {', '.join(self.grasps)} or none")
-        fast = self._fast
-        masses = fast.masses(truths)
-        fused = fast.fuse(masses)
-        outcome, fired, stage = fast.run_net(fast.select(fused))
-        decision = outcome if outcome in self.grasps else previous
-        row = self.grasps.get(decision) if decision is not None else None
-        obs = self._obs_elements
-        return Decision(outcome, decision, row.name if row else None,
-                        dict(self._grasp_json[decision]) if row else None, stage, fired,
-                        tuple(dict(zip(obs, m)) if m is not None else None for m in masses),
-                        dict(zip(self._fused_elements, fused)))
-
-    def _fast_truths(self, observers: Any) -> list[tuple[float, float, float] | None]:
-        """Observer truths as float triples; anything unusual goes through the full checks."""
+    def _fast_truths(self, observers: Any) -> list[tuple[float, ...] | None]:
+        """Observer truths as float tuples (the common case checked inline); anything else
+        goes through :meth:`observer_masses`' checks."""
+        n = self.spec.n
         if type(observers) in (list, tuple) and observers and (
                 self.reliability is None or len(self.reliability) == len(observers)):
             out = []
@@ -240,16 +320,18 @@ class Pipeline:
                 if item is None:
                     out.append(None)
                     continue
-                if type(item) not in (list, tuple) or len(item) != 3:
+                if type(item) not in (list, tuple) or len(item) != n:
                     break
-                a, b, c = item
-                if not (type(a) is float and type(b) is float and type(c) is float
-                        and 0.0 <= a <= 1.0 and 0.0 <= b <= 1.0 and 0.0 <= c <= 1.0):
-                    break
-                out.append((a, b, c))
+                for v in item:
+                    if not (type(v) is float and 0.0 <= v <= 1.0):
+                        break
+                else:
+                    out.append(tuple(item))
+                    continue
+                break
             else:
                 return out
-        self.observer_masses(observers)  # raises the error, if any
+        self._check_observers(observers)
         return [None if item is None else self._truths(item, i + 1)
                 for i, item in enumerate(observers)]
 
@@ -261,16 +343,37 @@ class Pipeline:
         Each element with a positive mass must be a non-empty element of the rule's target
         model (:attr:`fused_elements`, under any equivalent spelling on that model), so the
         result's ``fused`` has exactly those keys (SPEC section 7)."""
+        if not isinstance(mapping, Mapping):
+            raise PipelineError(f"masses: expected a mapping ELEMENT -> mass; got "
+                                f"{_excerpt(mapping)}")
+        if isinstance(tolerance, bool) or not isinstance(tolerance, (int, float)) or not (
+                0.0 <= tolerance < 1.0):
+            raise PipelineError(f"tolerance: expected a number in [0, 1); got {_excerpt(tolerance)}")
+        self._check_previous(previous)
         model = models_for(self.frame, self.rule)[1]
-        for key, value in (mapping.items() if isinstance(mapping, Mapping) else ()):
+        for key, value in mapping.items():
+            if not isinstance(key, str):
+                raise PipelineError(f"masses: element {_excerpt(key)} is not an expression "
+                                    "(text such as 'Sp|Pa')")
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                raise PipelineError(f"masses: mass of {key!r} is {_excerpt(value)}; "
+                                    "expected a number in [0, 1]")
+            try:
+                float(value)
+            except OverflowError:
+                raise PipelineError(f"masses: mass of {key!r} is too large "
+                                    f"({_excerpt(value)}); expected a number in [0, 1]") from None
             self._check_in_model(key, value, model)
-        mass = Mass.from_user(self.frame, mapping, tolerance=tolerance, model=model)
+        try:
+            mass = Mass.from_user(self.frame, mapping, tolerance=tolerance, model=model)
+        except DsmtError as exc:
+            raise PipelineError(str(exc)) from None
         values = mass.to_dict(self._fused_elements)
-        return self._run(values, values, (), previous, trace)
+        return self._run(values, (), previous, trace)
 
     def _check_in_model(self, key: Any, value: Any, model: Any) -> None:
         """Refuse a positive mass on an element outside the rule's target model."""
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not value > 0:
+        if not value > 0:
             return  # zero, or a bad value Mass.from_user reports
         try:
             element = model.canon(key)
@@ -296,43 +399,39 @@ class Pipeline:
     def sequence(self, dwell: int | None = None, previous: str | None = None) -> Sequence:
         """A stateful :class:`~cli.sequence.Sequence` over this pipeline (SPEC section 5),
         starting undecided or from the decision ``previous``."""
-        if previous is not None and previous not in self.grasps:
-            raise PipelineError(f"previous decision {previous!r} is not a shape; "
-                                f"expected one of {', '.join(self.grasps)} or none")
-        return Sequence(self, self.dwell if dwell is None else dwell, previous)
+        self._check_previous(previous)
+        try:
+            return Sequence(self, self.dwell if dwell is None else dwell, previous)
+        except ValueError as exc:
+            raise PipelineError(str(exc)) from None
 
     # -- many frames --------------------------------------------------------------------------
     def decide_frames(self, frames: SequenceABC[SequenceABC[Any]]) -> list[Decision]:
-        """:meth:`decide` for many frames at once, each without memory (``previous`` none);
-        on the batch path (:func:`cli.pipeline.fastpath.run_batch`) for ``paper`` and ``classic``.
-        Feed the results to :meth:`Sequence.push_decision` for the sequence semantics.
-        A bad frame raises, as :meth:`decide` does."""
+        """:meth:`decide` for many frames at once, each without memory (``previous`` none),
+        on the batch path. Feed the results to :meth:`Sequence.push_decision` for the
+        sequence semantics. A bad frame raises, as :meth:`decide` does."""
         if self._fast is None or not frames:
             return [self.decide(observers) for observers in frames]
         groups: dict[int, list[int]] = {}
         for i, observers in enumerate(frames):
+            self._check_observers(observers)
             groups.setdefault(len(observers), []).append(i)
         out: list[Decision | None] = [None] * len(frames)
+        n = self.spec.n
         for count, rows in groups.items():
-            truths = np.full((len(rows), count, self.frame.n), np.nan)
+            truths = np.full((len(rows), count, n), np.nan)
             for j, i in enumerate(rows):
                 for o, item in enumerate(self._fast_truths(frames[i])):
                     if item is not None:
                         truths[j, o] = item
-            for i, decision in zip(rows, self._batch_decisions(truths)):
+            for i, decision in zip(rows, self._decisions_of(self._run_batch(truths))):
                 out[i] = decision
         return out  # type: ignore[return-value]
 
-    def _batch_decisions(self, truths: np.ndarray) -> list[Decision]:
-        if self._batch is None:
-            self._batch = petri_batch.BatchMachine(self.machine, self._net_params)
-        try:
-            out = run_batch(self._fast, self._batch, truths)
-        except ValueError as exc:
-            raise PipelineError(str(exc)) from None
-        result = self._batch.result_of(out.outcome, out.path)
+    def _decisions_of(self, out: BatchOutput) -> list[Decision]:
+        result = self._batch.result_of(out.outcome, out.path)  # type: ignore[union-attr]
         obs, fused_elements = self._obs_elements, self._fused_elements
-        names = {s: row.name for s, row in self.grasps.items()}
+        names = self._names
         stages = [result.stages[s] for s in result.stage.tolist()]
         decisions = []
         for code, path, stage, masses, fused in zip(out.outcome.tolist(), out.path.tolist(), stages,
@@ -346,24 +445,43 @@ class Pipeline:
                 dict(zip(fused_elements, fused))))
         return decisions
 
-    def run_frames(self, truths: np.ndarray, dwell: int | None = None) -> FrameResults:
-        """Decide ``truths`` of shape ``(F, O, 3)`` in order with the sequence semantics; a row
-        of NaN is a missing observer. Runs on the batch path (numpy, both cores) for the
-        ``paper`` and ``classic`` rules; the results equal :meth:`sequence` frame by frame."""
-        array = np.asarray(truths, dtype=float)
-        if array.ndim != 3 or array.shape[2] != self.frame.n:
-            raise PipelineError(f"truths must have shape (frames, observers, {self.frame.n}); "
-                                f"got {array.shape}")
-        dwell = check_dwell(self.dwell if dwell is None else dwell)
-        if self._fast is None:
-            return self._run_frames_single(array, dwell)
+    def _run_batch(self, truths: np.ndarray) -> BatchOutput:
+        """The one batch path: truths ``(F, O, n)`` through the pipeline's backend."""
         if self._batch is None:
             self._batch = petri_batch.BatchMachine(self.machine, self._net_params)
+        if self.reliability is not None and len(self.reliability) < truths.shape[1]:
+            raise PipelineError(f"{truths.shape[1]} observers but {len(self.reliability)} "
+                                "reliabilities; give one per observer")
+        batch = {"auto": "auto", "compiled": "numpy", "numba": "numba"}[self.backend]
         try:
-            out = run_batch(self._fast, self._batch, array)
+            out = run_batch(self._fast, self._batch, truths, backend=batch)  # type: ignore[arg-type]
+        except petri.RunError:
+            raise  # the net's own run error (a conflict, the step bound), as on every path
+        except (ValueError, RuntimeError) as exc:
+            raise PipelineError(str(exc)) from None
+        self.last_backend = out.backend
+        return out
+
+    def run_frames(self, truths: np.ndarray, dwell: int | None = None) -> FrameResults:
+        """Decide ``truths`` of shape ``(F, O, n)`` in order with the sequence semantics; a
+        row of NaN is a missing observer. Runs on the batch path for the ``paper`` and
+        ``classic`` rules; the results equal :meth:`sequence` frame by frame."""
+        try:
+            array = np.asarray(truths, dtype=float)
+        except (TypeError, ValueError, OverflowError):
+            raise PipelineError("truths: expected an array of numbers (frames, observers, "
+                                f"{self.spec.n})") from None
+        if array.ndim != 3 or array.shape[2] != self.spec.n or array.shape[1] < 1:
+            raise PipelineError(f"truths must have shape (frames, observers, {self.spec.n}); "
+                                f"got {array.shape}")
+        try:
+            dwell = check_dwell(self.dwell if dwell is None else dwell)
         except ValueError as exc:
             raise PipelineError(str(exc)) from None
-        result = self._batch.result_of(out.outcome, out.path)
+        if self._fast is None:
+            return self._run_frames_single(array, dwell)
+        out = self._run_batch(array)
+        result = self._batch.result_of(out.outcome, out.path)  # type: ignore[union-attr]
         labels = result.outcomes
         shape = np.array([self.is_shape(x) for x in labels], dtype=bool)
         decision = forward_fill(out.outcome, shape, labels, dwell)
@@ -373,13 +491,20 @@ class Pipeline:
                             self._obs_elements, self._fused_elements)
 
     def _run_frames_single(self, array: np.ndarray, dwell: int) -> FrameResults:
+        from dsmt.neutro import truth_rows
+
         frames, count, _ = array.shape
+        try:
+            missing = truth_rows(array)
+        except ValueError as exc:
+            raise PipelineError(str(exc)) from None
         seq = self.sequence(dwell)
         obs = np.full((frames, count, len(self._obs_elements)), np.nan)
         fused = np.zeros((frames, len(self._fused_elements)))
         out = FrameResults([], [], [], [], obs, fused, self._obs_elements, self._fused_elements)
         for i in range(frames):
-            rows = [None if np.isnan(row).all() else tuple(float(x) for x in row) for row in array[i]]
+            rows = [None if missing[i, j] else tuple(float(x) for x in row)
+                    for j, row in enumerate(array[i])]
             d = seq.push(rows)
             out.outcome.append(d.outcome)
             out.decision.append(d.decision)
@@ -392,26 +517,29 @@ class Pipeline:
         return out
 
     # -- the steps ----------------------------------------------------------------------------
-    def observer_masses(self, observers: SequenceABC[Any]) -> list[Mass | None]:
-        """Each observer's (discounted) mass, ``None`` for a missing one (SPEC sections 2-3)."""
+    def _check_observers(self, observers: Any) -> None:
+        ids = self.spec.ids
         if isinstance(observers, (str, bytes, Mapping)) or not isinstance(observers, SequenceABC):
             raise PipelineError("observers must be a list with one entry per observer: "
-                                "[sp, pa, cy], {\"Sp\": .., \"Pa\": .., \"Cy\": ..} or null")
+                                f"[{', '.join(h.lower() for h in ids)}], "
+                                f"{{{', '.join(f'{chr(34)}{h}{chr(34)}: ..' for h in ids)}}} or null")
         if not observers:
-            raise PipelineError("no observer given; expected at least one ([sp, pa, cy] or null)")
+            raise PipelineError(f"no observer given; expected at least one "
+                                f"([{', '.join(h.lower() for h in ids)}] or null)")
         if self.reliability is not None and len(self.reliability) != len(observers):
             raise PipelineError(f"{len(observers)} observers but {len(self.reliability)} "
                                 "reliabilities; give one per observer")
+
+    def observer_masses(self, observers: SequenceABC[Any]) -> list[Mass | None]:
+        """Each observer's (discounted) mass, ``None`` for a missing one (SPEC sections 2-3)."""
+        self._check_observers(observers)
         masses: list[Mass | None] = []
         for index, item in enumerate(observers):
             if item is None:
                 masses.append(None)
                 continue
             truths = self._truths(item, index + 1)
-            try:
-                mass = neutrosophy(self.frame, truths, self.c_total, self.c_pair)
-            except ValueError as exc:
-                raise PipelineError(f"observer {index + 1}: {exc}") from None
+            mass = neutrosophy(self.frame, truths, self.c_total, self.c_pair)
             alpha = self.reliability[index] if self.reliability is not None else 1.0
             masses.append(mass if alpha == 1.0 else discount(mass, alpha))
         return masses
@@ -420,20 +548,22 @@ class Pipeline:
         """The net's input values from fused masses keyed by canonical element (absent = 0)."""
         return {key: fused.get(element, 0.0) for key, element in self._reads}
 
-    def _run(self, fused_values: Mapping[str, float], out_fused: Mapping[str, float],
-             observers: tuple, previous: str | None, trace: bool) -> Decision:
-        if previous is not None and previous not in self.grasps:
-            raise PipelineError(f"previous decision {previous!r} is not a shape; "
+    def _check_previous(self, previous: Any) -> None:
+        if previous is not None and (not isinstance(previous, str) or previous not in self.grasps):
+            raise PipelineError(f"previous decision {_excerpt(previous)} is not a shape; "
                                 f"expected one of {', '.join(self.grasps)} or none")
+
+    def _run(self, fused_values: Mapping[str, float], observers: tuple, previous: str | None,
+             trace: bool) -> Decision:
         result = self.machine.run(self.bind(fused_values), params=self._net_params, trace=trace)
         outcome = result.outcome
         decision = outcome if self.is_shape(outcome) else previous
         return self.describe(Decision(outcome, decision, None, None, result.stage,
-                                      tuple(result.fired), observers, dict(out_fused),
+                                      tuple(result.fired), observers, dict(fused_values),
                                       result.trace if trace else None))
 
     def describe(self, decision: Decision) -> Decision:
-        """``decision`` with ``shape`` and ``grasp`` filled from the grasp table for its
+        """``decision`` with ``shape`` and ``grasp`` filled from the frame (and task) for its
         ``decision`` (used again after the sequence semantics change the decision)."""
         row = self.grasps.get(decision.decision) if decision.decision is not None else None
         return replace(decision, shape=row.name if row else None,
@@ -441,13 +571,14 @@ class Pipeline:
 
     # -- checks -------------------------------------------------------------------------------
     def _check_outcomes(self) -> None:
-        """Refuse an outcome label that is neither a shape of the grasp table nor ``hold``."""
-        valid = (*self.grasps, HOLD)
+        """Refuse an outcome label that is neither a hypothesis of the frame nor ``hold``:
+        a net made for another frame."""
+        valid = (*self.spec.ids, HOLD)
         for name, place in self.machine.net.places.items():
             if place.outcome is not None and place.outcome not in valid:
                 raise PipelineError(f"net {self.net_path}: outcome place {name!r} has label "
-                                    f"{place.outcome!r}, which is neither a shape of the grasp "
-                                    f"table (nets/{grasp_table.DEFAULT_PATH.name}) nor {HOLD}; "
+                                    f"{place.outcome!r}, which is neither a hypothesis of the "
+                                    f"frame {self._frame_name()} nor {HOLD}; "
                                     f"expected one of: {', '.join(valid)}")
 
     def _mass_reads(self) -> tuple[tuple[str, str], ...]:
@@ -462,14 +593,17 @@ class Pipeline:
             reads.append((key, element))
         return tuple(reads)
 
-    def _check_reliability(self, reliability: SequenceABC[float] | None) -> tuple[float, ...] | None:
+    def _check_reliability(self, reliability: Any) -> tuple[float, ...] | None:
         if reliability is None:
             return None
+        if isinstance(reliability, (str, bytes, Mapping)) or not isinstance(
+                reliability, (SequenceABC, np.ndarray)):
+            raise PipelineError(f"reliability: expected one number in [0, 1] per observer; "
+                                f"got {_excerpt(reliability)}")
         values = tuple(reliability)
         for i, alpha in enumerate(values, 1):
-            if isinstance(alpha, bool) or not isinstance(alpha, (int, float)) or not (
-                    math.isfinite(alpha) and 0.0 <= alpha <= 1.0):
-                raise PipelineError(f"reliability of observer {i} is {alpha!r}; "
+            if not is_truth(alpha):
+                raise PipelineError(f"reliability of observer {i} is {_excerpt(alpha)}; "
                                     "expected a number in [0, 1]")
         if not values:
             raise PipelineError("reliability: expected one number in [0, 1] per observer")
@@ -484,19 +618,21 @@ class Pipeline:
             item = [item[h] for h in names]
         if isinstance(item, (str, bytes)) or not isinstance(item, (SequenceABC, np.ndarray)):
             raise PipelineError(f"observer {number}: expected [{', '.join(names)}] truths "
-                                f"or null; got {item!r}")
-        if len(item) != len(names):
-            raise PipelineError(f"observer {number}: gives {len(item)} truths; "
-                                f"expected {len(names)} ({', '.join(names)})")
-        out = []
-        for h, v in zip(names, item):
-            if isinstance(v, bool) or not isinstance(v, (int, float, np.floating, np.integer)) or not (
-                    math.isfinite(v) and 0.0 <= v <= 1.0):
-                raise PipelineError(f"observer {number}: truth of {h} is {v!r}; "
-                                    "expected a number in [0, 1]")
-            out.append(float(v))
-        return tuple(out)
+                                f"or null; got {_excerpt(item)}")
+        try:
+            return check_truths(self.frame, item, f"observer {number}")
+        except DsmtError as exc:
+            raise PipelineError(str(exc)) from None
 
     def __repr__(self) -> str:
         return (f"Pipeline(rule={self.rule!r}, net={str(self.net_path)!r}, "
-                f"reliability={self.reliability!r})")
+                f"reliability={self.reliability!r}, frame={self._frame_name()!r}, "
+                f"backend={self.backend!r})")
+
+
+def _excerpt(value: Any) -> str:
+    try:
+        text = repr(value)
+    except Exception:  # pragma: no cover - a hostile __repr__
+        text = f"<{type(value).__name__}>"
+    return text if len(text) <= 60 else text[:57] + "..."

@@ -27,33 +27,52 @@ Seeded: the same random generator state gives the same samples.
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
+from typing import Any
 from functools import lru_cache
 from itertools import combinations
 import numpy as np
 
 from petri.sampling import UniformSampler
 
-from cli.pipeline.binder import FRAME_HYPOTHESES, mass_key
+from cli.pipeline.binder import mass_key
+from cli.pipeline.cascade import cascade
+from cli.pipeline.frame import FrameSpec, load
 
-__all__ = ["ELEMENTS", "GROUPS", "edge_cases", "realistic", "dirichlet", "FusedMassSampler"]
-
-
-def _hyperpower() -> tuple[str, ...]:
-    from dsmt.frame import Frame
-
-    return tuple(str(e) for e in Frame(FRAME_HYPOTHESES).hyperpower()[1:])
+__all__ = ["ELEMENTS", "GROUPS", "edge_cases", "realistic", "dirichlet", "FusedMassSampler",
+           "Layout", "layout"]
 
 
-#: The non-empty elements of D^Θ for Θ = {Sp, Pa, Cy}, canonical spelling.
-ELEMENTS: tuple[str, ...] = _hyperpower()
-THETA = "|".join(FRAME_HYPOTHESES)
-#: SPEC section 5's groups, in the order its argmax reads them.
-GROUPS: Mapping[str, tuple[str, ...]] = {
-    "A": ("Sp&Pa|Sp&Cy", "Sp&Pa|Pa&Cy", "Sp&Cy|Pa&Cy"),
-    "B": ("Sp&Pa", "Sp&Cy", "Pa&Cy"),
-    "C": ("Sp|Pa", "Sp|Cy", "Pa|Cy"),
-    "D": FRAME_HYPOTHESES,
-}
+class Layout:
+    """What the sampler needs of a frame: D^Θ's non-empty elements, Θ, and SPEC section 10's
+    groups A, B, C, D (from :func:`cli.pipeline.cascade.cascade`) with each B and C element's
+    pair."""
+
+    def __init__(self, spec: FrameSpec) -> None:
+        c = cascade(spec)
+        self.spec = spec
+        self.elements: tuple[str, ...] = tuple(str(e) for e in spec.frame.hyperpower()[1:])
+        self.theta = spec.theta
+        self.groups: Mapping[str, tuple[str, ...]] = {
+            name: tuple(m.element for m in members) for name, members in c.groups.items()}
+        self.pairs = {m.element: m.pair for m in c.B + c.C}
+        self.bottom = str(spec.frame.parse("&".join(spec.ids)))
+
+
+@lru_cache(maxsize=8)
+def _layout(spec: FrameSpec) -> Layout:
+    return Layout(spec)
+
+
+def layout(spec: FrameSpec | None = None) -> Layout:
+    """The :class:`Layout` of ``spec`` (default the shipped frame)."""
+    return _layout(spec or load())
+
+
+#: The non-empty elements of D^Θ for the shipped frame Θ = {Sp, Pa, Cy}, canonical spelling.
+ELEMENTS: tuple[str, ...] = layout().elements
+THETA = layout().theta
+#: SPEC section 5's groups for the shipped frame, in the order its argmax reads them.
+GROUPS: Mapping[str, tuple[str, ...]] = layout().groups
 _THRESHOLD = {"A": "t_A", "B": "t_B", "C": "t_C"}
 
 
@@ -67,80 +86,98 @@ def net_defaults() -> Mapping[str, float]:
     return dict(petri.compile(load_net("decision")).params)
 
 
-def _mass(values: Mapping[str, float]) -> dict[str, float]:
+def _mass(values: Mapping[str, float], lay: Layout | None = None) -> dict[str, float]:
     """A full sample: every element of D^Θ keyed m(...), zeros included."""
-    out = {mass_key(e): 0.0 for e in ELEMENTS}
+    out = {mass_key(e): 0.0 for e in (lay or layout()).elements}
     for e, v in values.items():
         out[mass_key(e)] += float(v)
     return out
 
 
-def _rest(values: dict[str, float], onto: str = THETA) -> dict[str, float]:
-    """Put what is left of 1 on ``onto`` (Θ by default)."""
+def _rest(values: dict[str, float], onto: str) -> dict[str, float]:
+    """Put what is left of 1 on ``onto``."""
     left = 1.0 - sum(values.values())
     if left > 0:
         values[onto] = values.get(onto, 0.0) + left
     return values
 
 
-def edge_cases(params: Mapping[str, float] | None = None) -> list[dict[str, float]]:
-    """Hand-picked inputs on the net's boundaries (see the module docstring)."""
+def edge_cases(params: Mapping[str, float] | None = None,
+               spec: FrameSpec | None = None) -> list[dict[str, float]]:
+    """Hand-picked inputs on the net's boundaries (see the module docstring), for the frame
+    ``spec`` (default the shipped one)."""
+    lay = layout(spec)
+    groups, theta_e, ids = lay.groups, lay.theta, lay.spec.ids
     p = {**net_defaults(), **(params or {})}
     hold, eps = p["hold"], p["eps"]
+
+    def mass(values: Mapping[str, float]) -> dict[str, float]:
+        return _mass(values, lay)
+
     cases: list[dict[str, float]] = [
-        _mass({}),                                   # all zeros (no mass anywhere)
-        _mass({THETA: 1.0}),                         # the vacuous mass: total ignorance
-        _mass({e: 1 / 3 for e in GROUPS["B"]}),      # contradictions only, a three-way tie
-        _mass({e: 1 / 3 for e in GROUPS["A"]}),      # partial contradictions only, tied
-        _mass({"Sp&Pa&Cy": 1.0}),                    # total contradiction
-        _mass({e: 1 / len(ELEMENTS) for e in ELEMENTS}),   # everything tied
+        mass({}),                                    # all zeros (no mass anywhere)
+        mass({theta_e: 1.0}),                        # the vacuous mass: total ignorance
+        mass({lay.bottom: 1.0}),                     # total contradiction
+        mass({e: 1 / len(lay.elements) for e in lay.elements}),   # everything tied
     ]
-    for group, elems in GROUPS.items():
+    for name in ("B", "A"):                          # a group only, all tied
+        if groups[name]:
+            cases.append(mass({e: 1 / len(groups[name]) for e in groups[name]}))
+    for group, elems in groups.items():
         for a, b in combinations(elems, 2):
-            cases.append(_mass({a: 0.5, b: 0.5}))                     # exact tie of two
-            cases.append(_mass({a: 0.4, b: 0.4 + eps / 2, THETA: 0.2 - eps / 2}))  # tie within eps
+            cases.append(mass({a: 0.5, b: 0.5}))                      # exact tie of two
+            cases.append(mass({a: 0.4, b: 0.4 + eps / 2, theta_e: 0.2 - eps / 2}))  # within eps
         for e in elems:
-            cases.append(_mass({e: 1.0}))
-    for a, b in combinations(GROUPS["B"], 2):                         # contradictions only
-        cases.append(_mass({a: 0.7, b: 0.3}))
+            cases.append(mass({e: 1.0}))
+    for a, b in combinations(groups["B"], 2):                         # contradictions only
+        cases.append(mass({a: 0.7, b: 0.3}))
+    first, filler = ids[0], ids[1]
     for delta in (-eps * 2, 0.0, eps / 2, eps * 2):                   # the gate's threshold
-        cases.append(_mass(_rest({"Sp": 1.0 - hold - delta}, onto=THETA)))
-        cases.append(_mass({THETA: hold + delta, "Pa": 1.0 - hold - delta}))
+        cases.append(mass(_rest({first: 1.0 - hold - delta}, onto=theta_e)))
+        cases.append(mass({theta_e: hold + delta, filler: 1.0 - hold - delta}))
     for group, name in _THRESHOLD.items():                            # each stage's threshold
         t = p[name]
         for delta in (-eps * 2, 0.0, eps * 2):
-            for e in GROUPS[group]:
+            for e in groups[group]:
                 theta = min(0.1, hold / 2)                            # below the gate
-                cases.append(_mass({e: t + delta, THETA: theta, "Pa": 1 - t - delta - theta}))
-    for e in GROUPS["B"] + GROUPS["C"]:                                # inner comparisons:
-        a, b = e.replace("|", "&").split("&")                          # each side, and a tie
-        cases.append(_mass({e: 0.5, a: 0.3, b: 0.2}))
-        cases.append(_mass({e: 0.5, a: 0.2, b: 0.3}))
-        cases.append(_mass({e: 0.4, a: 0.3, b: 0.3}))
+                rest = {e: t + delta, theta_e: theta}
+                rest[filler] = rest.get(filler, 0.0) + 1 - t - delta - theta
+                cases.append(mass(rest))
+    for e in groups["B"] + groups["C"]:                                # inner comparisons:
+        a, b = lay.pairs[e]                                            # each side, and a tie
+        cases.append(mass({e: 0.5, a: 0.3, b: 0.2}))
+        cases.append(mass({e: 0.5, a: 0.2, b: 0.3}))
+        cases.append(mass({e: 0.4, a: 0.3, b: 0.3}))
     return cases
 
 
 def realistic(rng: np.random.Generator, count: int,
-              neutro: Mapping[str, float] | None = None) -> list[dict[str, float]]:
+              neutro: Mapping[str, float] | None = None,
+              spec: FrameSpec | None = None) -> list[dict[str, float]]:
     """``count`` fused masses from random truths of two observers through the pipeline's
-    neutrosophication and ``paper`` fusion (``neutro``: ``c_total``, ``c_pair``)."""
-    from cli.pipeline import Pipeline
+    neutrosophication and fusion (``paper`` for three hypotheses, else ``classic``;
+    ``neutro``: ``c_total``, ``c_pair``)."""
+    from dsmt.kernels import kernels, neutro_columns
 
     if count <= 0:
         return []
-    truths = rng.random((count, 2, len(FRAME_HYPOTHESES)))
+    lay = layout(spec)
+    truths = rng.random((count, 2, lay.spec.n))
     special = rng.random(count) < 0.2                                 # ties, 0 and 1
     truths[special] = rng.choice([0.0, 0.25, 0.5, 0.75, 1.0], size=truths[special].shape)
-    pipeline = Pipeline(rule="paper", params=dict(neutro or {}) or None)
-    fused = np.asarray(pipeline.run_frames(truths).fused, dtype=np.float64)
-    names = list(pipeline.fused_elements)
-    return [_mass(dict(zip(names, row))) for row in fused]
+    c = {"c_total": 0.125, "c_pair": 0.5, **(neutro or {})}
+    k = kernels("paper" if lay.spec.n == 3 else "classic", lay.spec.frame)
+    m1, m2 = (neutro_columns(list(truths[:, o].T), c["c_total"], c["c_pair"]) for o in (0, 1))
+    fused = np.array(k.fuse(m1, m2)).T
+    return [_mass(dict(zip(k.out_elements, row)), lay) for row in fused]
 
 
-def dirichlet(rng: np.random.Generator, count: int, alpha: float = 0.3) -> list[dict[str, float]]:
+def dirichlet(rng: np.random.Generator, count: int, alpha: float = 0.3,
+              spec: FrameSpec | None = None) -> list[dict[str, float]]:
     """``count`` random masses on D^Θ: Dirichlet(``alpha``) over its non-empty elements."""
-    draws = rng.dirichlet(np.full(len(ELEMENTS), alpha), size=max(0, count))
-    return [_mass(dict(zip(ELEMENTS, row))) for row in draws]
+    lay = layout(spec)
+    draws = rng.dirichlet(np.full(len(lay.elements), alpha), size=max(0, count))
+    return [_mass(dict(zip(lay.elements, row)), lay) for row in draws]
 
 
 class FusedMassSampler:
@@ -158,20 +195,21 @@ class FusedMassSampler:
 
     def __init__(self, params: Mapping[str, float] | None = None, *,
                  keys: Iterable[str] = (), realistic_share: float = 0.5,
-                 alpha: float = 0.3) -> None:
+                 alpha: float = 0.3, spec: FrameSpec | None = None) -> None:
+        self.spec = spec or load()
         params = dict(params or {})
         self.neutro = {k: params.pop(k) for k in ("c_total", "c_pair") if k in params}
         self.net_params = params
         self.realistic_share = realistic_share
         self.alpha = alpha
-        masses = {mass_key(e) for e in ELEMENTS}
+        masses = {mass_key(e) for e in layout(self.spec).elements}
         other = [k for k in dict.fromkeys(keys) if k not in masses]
         self.other: UniformSampler | None = UniformSampler(other) if other else None
         self._buffer: list[dict[str, float]] = []
 
     @property
     def edge_cases(self) -> list[dict[str, float]]:
-        cases = edge_cases(self.net_params)
+        cases = edge_cases(self.net_params, self.spec)
         if self.other is None:
             return cases
         extra = self.other.edge_cases
@@ -185,7 +223,7 @@ class FusedMassSampler:
 
     def _mass(self, rng: np.random.Generator) -> dict[str, float]:
         if rng.random() >= self.realistic_share:
-            return dirichlet(rng, 1, self.alpha)[0]
+            return dirichlet(rng, 1, self.alpha, self.spec)[0]
         if not self._buffer:
-            self._buffer = realistic(rng, self.BATCH, self.neutro)[::-1]
+            self._buffer = realistic(rng, self.BATCH, self.neutro, self.spec)[::-1]
         return dict(self._buffer.pop())

@@ -5,6 +5,9 @@ Two observers, each a template-matching truth per hypothesis (Sp, Pa, Cy) that f
     obs1(t) = 0.5 + 0.5 * (sin 1t, sin 3t, sin 2t)
     obs2(t) = 0.5 + 0.5 * (sin 4t, sin 6t, sin 5t)
 
+and for a frame of n != 3 hypotheses obs1_i(t) = 0.5 + 0.5 sin((i + 1) t),
+obs2_i(t) = 0.5 + 0.5 sin((n + i + 1) t) (SPEC section 10),
+
 on the time grid of SPEC section 5: ``frames = round(t_end / dt) + 1``, ``t_i = round(i dt, 9)``.
 
 >>> t = time_grid(0.02, 0.01)
@@ -19,10 +22,10 @@ import math
 
 import numpy as np
 
-__all__ = ["HYPOTHESES", "FREQUENCIES", "MAX_FRAMES", "frame_count", "time_grid", "paper_observers"]
+__all__ = ["FREQUENCIES", "MAX_FRAMES", "frame_count", "time_grid", "paper_observers",
+           "frequencies", "scenario_observers"]
 
-HYPOTHESES = ("Sp", "Pa", "Cy")
-# Angular frequency (rad/s) per observer and hypothesis, in HYPOTHESES order.
+# Angular frequency (rad/s) per observer and hypothesis, in frame order (Sp, Pa, Cy).
 FREQUENCIES = ((1.0, 3.0, 2.0), (4.0, 6.0, 5.0))
 # A guard against a typo such as --dt 1e-9 filling the disk (10 million frames).
 MAX_FRAMES = 10_000_000
@@ -49,8 +52,25 @@ def time_grid(t_end: float = 10.0, dt: float = 0.01) -> np.ndarray:
     return np.round(np.arange(frames, dtype=np.float64) * dt, 9)
 
 
-def paper_observers(t: np.ndarray) -> np.ndarray:
-    """Observer truths at times ``t``: an array (frames, 2 observers, 3 hypotheses)."""
+def frequencies(n: int = 3) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    """The two observers' angular frequencies for a frame of ``n`` hypotheses: the paper's
+    for n = 3, else ``(i + 1)`` and ``(n + i + 1)`` for the i-th hypothesis (SPEC section 10).
+
+    >>> frequencies(4)
+    ((1.0, 2.0, 3.0, 4.0), (5.0, 6.0, 7.0, 8.0))
+    """
+    if n == 3:
+        return FREQUENCIES
+    return (tuple(float(i + 1) for i in range(n)), tuple(float(n + i + 1) for i in range(n)))
+
+
+def scenario_observers(t: np.ndarray, n: int = 3) -> np.ndarray:
+    """Observer truths at times ``t``: an array (frames, 2 observers, n hypotheses)."""
     t = np.asarray(t, dtype=np.float64).reshape(-1)
-    omega = np.asarray(FREQUENCIES, dtype=np.float64)            # (O, n)
+    omega = np.asarray(frequencies(n), dtype=np.float64)           # (O, n)
     return 0.5 + 0.5 * np.sin(t[:, None, None] * omega[None, :, :])
+
+
+def paper_observers(t: np.ndarray) -> np.ndarray:
+    """The paper's observer truths at times ``t``: an array (frames, 2 observers, 3 hypotheses)."""
+    return scenario_observers(t, 3)

@@ -84,15 +84,6 @@ def test_bad_flags_exit_2_with_one_line(capsys, argv, message: str) -> None:
     assert status == 2 and out == "" and message in err and len(err.strip().splitlines()) == 1
 
 
-def test_an_unknown_backend_stops_decide_input_with_exit_2(capsys, tmp_path, monkeypatch) -> None:
-    source = tmp_path / "timeline.csv"
-    source.write_text(CSV_INPUT)
-    monkeypatch.setenv("DSMT_GRASP_BACKEND", "bogus")
-    status, out, err = run(capsys, "decide", "--input", str(source))
-    assert status == 2 and out == "" and len(err.strip().splitlines()) == 1
-    assert "'bogus'" in err and "DSMT_GRASP_BACKEND" in err and "auto, numba, numpy" in err
-
-
 @pytest.mark.parametrize("command", [["decide", *TABLE4_314], ["simulate", "--no-plots", "--t-end", "0.1"]])
 def test_a_net_whose_outcome_is_no_shape_is_refused_with_exit_2(capsys, tmp_path, command) -> None:
     net = tmp_path / "foo.yaml"

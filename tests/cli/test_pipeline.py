@@ -139,7 +139,7 @@ def test_params_include_the_neutrosophication() -> None:
 @pytest.mark.parametrize("params, message", [
     ({"hodl": 0.3}, "unknown param 'hodl'; valid params: c_pair, c_total, eps, hold, t_A, t_B, t_C"),
     ({"hold": float("nan")}, "expected a finite number"),
-    ({"hold": "high"}, "expected a finite number"),
+    ({"hold": "high"}, "expected a number, got the text"),
 ])
 def test_bad_params_are_refused(params: dict, message: str) -> None:
     with pytest.raises(ValueError, match=message.replace("(", r"\(").replace(")", r"\)")):

@@ -26,12 +26,21 @@ def test_scenario_frames_match_scalar():
 
 def test_missing_observers_are_vacuous():
     truths = np.array([[[0.9, 0.1, 0.2], [np.nan, np.nan, np.nan]],
-                       [[np.nan, 0.5, 0.5], [np.nan] * 3]])
+                       [[np.nan] * 3, [np.nan] * 3]])
     fused = combine_batch(neutrosophy_batch(truths), "classic")
     single = combine([neutrosophy(F, (0.9, 0.1, 0.2))], "classic")
     out = batch_elements("classic")
     assert fused[0] == pytest.approx([single[e] for e in out])
     assert fused[1].tolist() == [1.0 if str(e) == "Sp|Pa|Cy" else 0.0 for e in out]
+
+
+def test_a_row_with_one_nan_is_an_error_as_on_every_path():
+    """A row of NaN is a missing observer; one NaN among truths is a bad row (SPEC section 2),
+    the same rule as the pipeline's single, numpy and numba paths (issue 10, item 6)."""
+    from dsmt.errors import ParameterError
+
+    with pytest.raises(ParameterError, match="frame 2, observer 1: truths"):
+        neutrosophy_batch(np.array([[[0.9, 0.1, 0.2]], [[np.nan, 0.5, 0.5]]]))
 
 
 def test_other_frame_sizes():

@@ -7,7 +7,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from dsmt import Frame, combine, neutrosophy, obs_elements
-from dsmt.kernels import kernels, neutro3, neutro3_columns
+from dsmt.errors import ParameterError
+from dsmt.kernels import kernels, neutro3, neutro_columns, neutro_for
 
 FRAME = Frame(("Sp", "Pa", "Cy"))
 TRUTH = st.one_of(st.sampled_from([0.0, 1.0, 0.5, 0.25, 0.125]), st.floats(0.0, 1.0))
@@ -41,9 +42,47 @@ def test_generated_fusion_equals_combine(rule, ts):
 def test_column_kernels_equal_the_scalar_ones(rows):
     k = kernels("paper")
     t = np.array(rows)  # (F, 2, 3)
-    a = neutro3_columns(t[:, 0, 0], t[:, 0, 1], t[:, 0, 2])
-    b = neutro3_columns(t[:, 1, 0], t[:, 1, 1], t[:, 1, 2])
+    a = neutro_columns([t[:, 0, 0], t[:, 0, 1], t[:, 0, 2]])
+    b = neutro_columns([t[:, 1, 0], t[:, 1, 1], t[:, 1, 2]])
     fused = np.array(k.fuse(a, b)).T
     for i, (x, y) in enumerate(rows):
         assert np.array_equal(np.array(a).T[i], neutro3(*x))
         assert np.allclose(fused[i], k.fuse(neutro3(*x), neutro3(*y)), rtol=0, atol=1e-15)
+
+
+FRAMES = {2: Frame(("A", "B")), 4: Frame(("Sp", "Pa", "Cy", "Co")), 5: Frame(("a", "b", "c", "d", "e"))}
+
+
+@pytest.mark.parametrize("n", [2, 4, 5])
+@settings(max_examples=40, deadline=None)
+@given(data=st.data())
+def test_kernels_for_any_n_equal_the_library(n, data):
+    """SPEC section 10: neutrosophication and classic fusion generated for the frame's n."""
+    frame = FRAMES[n]
+    ts = data.draw(st.lists(st.tuples(*[TRUTH] * n), min_size=1, max_size=3))
+    neutro = neutro_for(n)
+    for t in ts:
+        want = neutrosophy(frame, t).to_dict(obs_elements(frame))
+        assert neutro(*t) == tuple(want.values())
+    cols = neutro_columns([np.array([t[h] for t in ts]) for h in range(n)])
+    assert np.array_equal(np.array(cols).T, np.array([neutro(*t) for t in ts]))
+    if n > 4:
+        return  # classic on n = 5 is exact but slow to generate here; n = 2, 4 cover it
+    k = kernels("classic", frame)
+    masses = [neutro(*t) for t in ts]
+    got = k.lift(masses[0]) if len(masses) == 1 else k.fuse(masses[0], masses[1])
+    for m in masses[2:]:
+        got = k.fold(got, m)
+    want = combine([neutrosophy(frame, t) for t in ts], "classic").to_dict(k.out_elements)
+    assert np.allclose(got, list(want.values()), rtol=0, atol=1e-12)
+
+
+def test_paper_kernels_serve_any_three_ids_and_refuse_other_n():
+    """SPEC section 10: ``paper`` for every frame of three hypotheses, whatever the ids."""
+    k = kernels("paper", ("X", "Y", "Z"))
+    ref = kernels("paper")
+    a, b = neutro3(0.9, 0.1, 0.2), neutro3(0.8, 0.2, 0.1)
+    assert k.fuse(a, b) == ref.fuse(a, b)
+    assert k.out_elements[:3] == ("X", "Y", "Z")
+    with pytest.raises(ParameterError, match="rule paper is defined for frames of 3 hypotheses"):
+        kernels("paper", FRAMES[4])

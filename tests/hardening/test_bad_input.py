@@ -83,7 +83,7 @@ STOPS = [  # exit status 2: nothing done
          {"p.yaml": b"- 1\n- 2\n"}),
     Case("params-bad-yaml", ["decide", *GOOD_OBS, "--params", "{f}"], 2, ("--params", "p.yaml"),
          {"p.yaml": b"hold: [0.3\n"}),
-    Case("params-text", ["decide", *GOOD_OBS, "--params", "{f}"], 2, ("p.yaml", "hold", "finite"),
+    Case("params-text", ["decide", *GOOD_OBS, "--params", "{f}"], 2, ("p.yaml", "hold", "expected a number"),
          {"p.yaml": b"hold: high\n"}),
     Case("params-inf", ["decide", *GOOD_OBS, "--params", "{f}"], 2, ("p.yaml", "t_A", "finite"),
          {"p.yaml": b"t_A: .inf\n"}),
