@@ -1,88 +1,83 @@
-# yaml-language-server: $schema=../petri/schema/net.schema.json
+# Written by `dsmt-grasp new-net` from the frame 'shapes' (Sp, Pa, Cy); SPEC section 10.
+# Edit the frame file and write the nets again rather than editing them by hand.
 net: sub_p2
 doc: >-
-  Stage 2 of the cascade, contradictions between two certainties (paper Figure 6; SPEC
-  section 5, sub_p2). k = argmax of B = (Sp&Pa, Sp&Cy, Pa&Cy), the first in this order within
-  eps of the maximum; when B_k >= t_B the two shapes of k are weighed by their certainty plus
-  the uncertainty each shares with the third shape, and the heavier wins (a tie goes to the
-  second shape, as in the paper's "otherwise"). Otherwise the token passes on to sub_p3.
+  Stage 2 of the cascade, contradictions between two certainties (paper Figure 6; SPEC section 10, sub_p2).
+  (x, y) = argmax of B = (Sp&Pa, Sp&Cy, Pa&Cy), the first in this order within eps of the maximum;
+  when it reaches t_B x wins when s(x) > s(y), s(z) = m(z) plus the uncertainties z shares with the other hypotheses;
+  otherwise y (a tie goes to the second, as in the paper's "otherwise"). Otherwise the
+  token passes on to sub_p3.
 ports: {in: [enter], out: [Sp, Pa, Cy, pass]}
 params:
   t_B: {default: 0.3, min: 0, max: 1, doc: "sub_p2 threshold on the largest contradiction"}
   eps: {default: 1.0e-12, min: 0, max: 0.01, doc: "values within eps are equal (SPEC section 5)"}
 reads:
-  b_SpPa: m(Sp&Pa)       # contradictions B
+  b_SpPa: m(Sp&Pa)  # contradictions B
   b_SpCy: m(Sp&Cy)
   b_PaCy: m(Pa&Cy)
-  d_Sp: m(Sp)            # certainties D
+  d_Sp: m(Sp)       # certainties D
   d_Pa: m(Pa)
   d_Cy: m(Cy)
-  c_SpPa: m(Sp|Pa)       # uncertainties C
+  c_SpPa: m(Sp|Pa)  # uncertainties C
   c_SpCy: m(Sp|Cy)
   c_PaCy: m(Pa|Cy)
 places:
-  enter: {doc: the token arrives here from sub_p1}
-  Sp: {doc: decided sphere}
-  Pa: {doc: decided parallelepiped}
-  Cy: {doc: decided cylinder}
-  pass: {doc: no contradiction reaches t_B; go on to sub_p3}
+  enter: {doc: "the token arrives here from sub_p1"}
+  Sp: {doc: "decided sphere"}
+  Pa: {doc: "decided parallelepiped"}
+  Cy: {doc: "decided cylinder"}
+  pass: {doc: "no contradiction reaches t_B; go on to sub_p3"}
 transitions:
   - id: SpPa_to_Sp
     stage: sub_p2
-    doc: Sp&Pa is the largest contradiction and reaches t_B; Sp has more support than Pa.
+    doc: "Sp&Pa is the largest contradiction and reaches t_B; Sp has more support than Pa."
     in: [enter]
     out: [Sp]
     guard: >-
-      b_SpPa >= max(b_SpPa, b_SpCy, b_PaCy) - eps
-      and b_SpPa >= t_B - eps
+      argmax(eps, b_SpPa, b_SpCy, b_PaCy) == 0 and b_SpPa >= t_B - eps
       and d_Sp + c_SpCy > d_Pa + c_PaCy + eps
   - id: SpPa_to_Pa
     stage: sub_p2
-    doc: Sp&Pa is the largest contradiction and reaches t_B; Sp has no more support than Pa.
+    doc: "Sp&Pa is the largest contradiction and reaches t_B; Sp has no more support than Pa."
     in: [enter]
     out: [Pa]
     guard: >-
-      b_SpPa >= max(b_SpPa, b_SpCy, b_PaCy) - eps
-      and b_SpPa >= t_B - eps
+      argmax(eps, b_SpPa, b_SpCy, b_PaCy) == 0 and b_SpPa >= t_B - eps
       and d_Sp + c_SpCy <= d_Pa + c_PaCy + eps
   - id: SpCy_to_Sp
     stage: sub_p2
-    doc: Sp&Cy is the largest contradiction (Sp&Pa is not) and reaches t_B; Sp has more support than Cy.
+    doc: "Sp&Cy is the largest contradiction and reaches t_B; Sp has more support than Cy."
     in: [enter]
     out: [Sp]
     guard: >-
-      b_SpPa < max(b_SpPa, b_SpCy, b_PaCy) - eps and b_SpCy >= max(b_SpPa, b_SpCy, b_PaCy) - eps
-      and b_SpCy >= t_B - eps
+      argmax(eps, b_SpPa, b_SpCy, b_PaCy) == 1 and b_SpCy >= t_B - eps
       and d_Sp + c_SpPa > d_Cy + c_PaCy + eps
   - id: SpCy_to_Cy
     stage: sub_p2
-    doc: Sp&Cy is the largest contradiction (Sp&Pa is not) and reaches t_B; Sp has no more support than Cy.
+    doc: "Sp&Cy is the largest contradiction and reaches t_B; Sp has no more support than Cy."
     in: [enter]
     out: [Cy]
     guard: >-
-      b_SpPa < max(b_SpPa, b_SpCy, b_PaCy) - eps and b_SpCy >= max(b_SpPa, b_SpCy, b_PaCy) - eps
-      and b_SpCy >= t_B - eps
+      argmax(eps, b_SpPa, b_SpCy, b_PaCy) == 1 and b_SpCy >= t_B - eps
       and d_Sp + c_SpPa <= d_Cy + c_PaCy + eps
   - id: PaCy_to_Cy
     stage: sub_p2
-    doc: Pa&Cy is the largest contradiction (neither Sp&Pa nor Sp&Cy is) and reaches t_B; Cy has more support than Pa.
+    doc: "Pa&Cy is the largest contradiction and reaches t_B; Cy has more support than Pa."
     in: [enter]
     out: [Cy]
     guard: >-
-      b_SpPa < max(b_SpPa, b_SpCy, b_PaCy) - eps and b_SpCy < max(b_SpPa, b_SpCy, b_PaCy) - eps
-      and b_PaCy >= t_B - eps
+      argmax(eps, b_SpPa, b_SpCy, b_PaCy) == 2 and b_PaCy >= t_B - eps
       and d_Cy + c_SpCy > d_Pa + c_SpPa + eps
   - id: PaCy_to_Pa
     stage: sub_p2
-    doc: Pa&Cy is the largest contradiction (neither Sp&Pa nor Sp&Cy is) and reaches t_B; Cy has no more support than Pa.
+    doc: "Pa&Cy is the largest contradiction and reaches t_B; Cy has no more support than Pa."
     in: [enter]
     out: [Pa]
     guard: >-
-      b_SpPa < max(b_SpPa, b_SpCy, b_PaCy) - eps and b_SpCy < max(b_SpPa, b_SpCy, b_PaCy) - eps
-      and b_PaCy >= t_B - eps
+      argmax(eps, b_SpPa, b_SpCy, b_PaCy) == 2 and b_PaCy >= t_B - eps
       and d_Cy + c_SpCy <= d_Pa + c_SpPa + eps
   - id: pass
-    doc: No decider is enabled (the largest contradiction is below t_B); pass on.
+    doc: "No decider is enabled (the largest contradiction is below t_B); pass on."
     in: [enter]
     out: [pass]
     priority: 1

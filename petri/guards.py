@@ -208,8 +208,9 @@ class Op:
     ``python`` is the meaning (the interpreter calls it; an exception it raises, such as
     ``ZeroDivisionError``, ends the run with a :class:`~petri.errors.RunError`); ``spell`` is
     its spelling per backend, a template over the argument texts ``{0}``, ``{1}``, ... (or
-    ``{*}``: all of them joined by ``", "``). A variadic op whose template names two
-    arguments is folded left to right. A backend without a spelling refuses a guard using
+    ``{*}``: all of them joined by ``", "``), or a function ``(printer, texts) -> text`` that
+    builds the text from other entries through ``printer.apply``. A variadic op whose
+    template names two arguments is folded left to right. A backend without a spelling refuses a guard using
     the op (generated Python calls ``python`` instead, so it accepts every guard).
     ``leaves`` holds faster spellings usable when every argument is a name or a number
     (``{t}`` is then a fresh temporary of generated Python).
@@ -223,7 +224,7 @@ class Op:
     name: str
     arity: tuple[int, int | None]
     python: Callable[..., Any]
-    spell: Mapping[str, str] = field(default_factory=dict)
+    spell: Mapping[str, Any] = field(default_factory=dict)
     args: str = "num"
     result: str = "num"
     leaves: Mapping[str, str] = field(default_factory=dict)
@@ -238,6 +239,42 @@ class Op:
 def _infix(op: str, numpy: str | None = None) -> dict[str, str]:
     return {"python": f"({{0}} {op} {{1}})", "numpy": f"({{0}} {numpy or op} {{1}})",
             "numba": f"({{0}} {op} {{1}})"}
+
+
+def _argmax(eps: float, *xs: float) -> float:
+    """``argmax(eps, x0, x1, ...)``: how many leading ``x`` lie below ``max(x0, x1, ...) -
+    eps``, as a number; that is the 0-based index of the first ``x`` within ``eps`` of the
+    maximum (SPEC section 5's argmax; ``max`` is the guard language's, as Python's builtin).
+
+    >>> _argmax(1e-12, 0.2, 0.5, 0.5), _argmax(0.0, 0.4, 0.4000000000005), _argmax(1e-12, 0.4, 0.4000000000005)
+    (1.0, 1.0, 0.0)
+    """
+    floor = max(xs) - eps
+    count = 0
+    for x in xs:
+        if not x < floor:
+            break
+        count += 1
+    return float(count)
+
+
+def _argmax_text(printer: "Printer", texts: list[str]) -> str:
+    """:func:`_argmax` for every backend, from the table's ``max``, ``-``, ``<``, ``*`` and
+    ``+``: ``(x0 < f) * (1 + (x1 < f) * (1 + ...))`` with ``f = max(x...) - eps`` (generated
+    Python keeps ``f`` in a temporary; numpy computes it once anyway; numba's compiler does)."""
+    eps, xs = texts[0], texts[1:]
+    floor = printer.apply(OPERATORS["-"], [printer.apply(FUNCTIONS["max"], list(xs), atomic=True),
+                                           eps])
+    first = floor
+    if printer.backend == "python":
+        t = printer.temp()
+        first, floor = f"({t} := {floor})", t
+    below = [printer.apply(OPERATORS["<"], [x, first if i == 0 else floor])
+             for i, x in enumerate(xs)]
+    acc = printer.apply(OPERATORS["*"], [below[-1], "1.0"])
+    for b in reversed(below[:-1]):
+        acc = printer.apply(OPERATORS["*"], [b, printer.apply(OPERATORS["+"], ["1.0", acc])])
+    return acc
 
 
 def _fold(cmp: str) -> dict[str, str]:
@@ -272,6 +309,7 @@ FUNCTIONS: dict[str, Op] = {
                                       "numba": "{p}_mx({0}, {1})"}, leaves=_fold(">")),
     "abs": Op("abs", (1, 1), abs, {"python": "abs({0})", "numpy": "_np.abs({0})",
                                    "numba": "abs({0})"}),
+    "argmax": Op("argmax", (2, None), _argmax, {b: _argmax_text for b in BACKENDS}),
 }
 """The guard functions by name. Adding one is one entry here (docs/internals.md)."""
 _KEYWORDS = frozenset({"and", "or", "not", "true", "false"})
@@ -874,6 +912,8 @@ class Printer:
         tpl = op.template(self.backend, atomic)
         if tpl is None:
             return self.unknown(op, texts)
+        if callable(tpl):  # a spelling built from other entries, for any number of arguments
+            return self.wrap(tpl(self, list(texts)))
         if "{*}" in tpl:
             return self.wrap(tpl.replace("{*}", ", ".join(texts)))
         if len(texts) == 1 and "{1}" in tpl:  # a variadic op of one argument

@@ -42,7 +42,7 @@ _ID = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 _TOP = {"frame", "doc", "hypotheses", "pairs", "tasks"}
 _HYPOTHESIS = {"id", "name", "grasp", "doc"}
 _GRASP = {"type", "family"}
-_RESERVED = {"hold", "pass", "undecided"}
+_RESERVED = {"hold", "pass", "undecided", "start", "enter", "p1", "p2", "p3", "pD"}
 
 
 class FrameFileError(CliError, ValueError):
