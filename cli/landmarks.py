@@ -17,7 +17,15 @@ from cli.timeline import Timeline
 
 __all__ = ["Landmark", "landmarks", "SHAPES"]
 
-SHAPES = {"Sp": "sphere", "Pa": "parallelepiped", "Cy": "cylinder"}
+def _shapes() -> dict[str, str]:
+    from cli.pipeline.frame import load
+
+    spec = load()
+    return dict(zip(spec.ids, spec.names))
+
+
+#: The shipped frame's shape names by id (``nets/frame.yaml``), whose scenario the landmarks are.
+SHAPES = _shapes()
 
 
 @dataclass(frozen=True)

@@ -45,16 +45,29 @@ def resolve(ref: str) -> Path:
                        f"shipped nets: {', '.join(nets.names())}") from None
 
 
-def load_net(ref: str) -> Any:
-    """Load NET (a name, a path, or ``-`` for stdin) with the app binder; a bad net raises the
-    loader's one-line error (``petri.LoadError``, file:line:column), which ``dsmt-grasp``
+def load_net(ref: str, frame: Any = None) -> Any:
+    """Load NET (a name, a path, or ``-`` for stdin) with the app binder of ``frame`` (a frame
+    file; default the ``frame.yaml`` beside the net, else the shipped frame); a bad net raises
+    the loader's one-line error (``petri.LoadError``, file:line:column), which ``dsmt-grasp``
     turns into exit status 2."""
     import petri
-    from cli.pipeline.binder import MassBinder
 
+    binder = binder_for(None if str(ref) == STDIN else resolve(ref), frame)
     if str(ref) == STDIN:
-        return petri.load(read_stdin_net(), binder=MassBinder(), filename=STDIN_NAME)
-    return petri.load(resolve(ref), binder=MassBinder())
+        return petri.load(read_stdin_net(), binder=binder, filename=STDIN_NAME)
+    return petri.load(resolve(ref), binder=binder)
+
+
+def binder_for(net_path: Any, frame: Any = None) -> Any:
+    """The mass binder of ``frame`` (a frame file), else of the frame beside ``net_path``,
+    else of the shipped frame (SPEC section 10)."""
+    from cli.pipeline.binder import MassBinder
+    from cli.pipeline.frame import load
+
+    if frame is not None:
+        return MassBinder(load(frame).frame)
+    binder = MassBinder()
+    return binder.for_net(str(net_path)) if net_path is not None else binder
 
 
 def read_stdin_net() -> str:

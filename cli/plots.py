@@ -31,7 +31,6 @@ if TYPE_CHECKING:  # pragma: no cover
 __all__ = ["FIGURES", "plot_observers", "plot_observer_masses", "plot_observers_compared",
            "plot_fused_masses", "plot_decisions", "element_groups", "hold_spans"]
 
-SHAPE_NAMES = {"Sp": "sphere", "Pa": "parallelepiped", "Cy": "cylinder"}
 HYP_COLORS = {"Sp": "#1f77b4", "Pa": "#d62728", "Cy": "#2ca02c"}
 STAGE_COLORS = {"gate": "#f2b134", "sub_p1": "#8e44ad", "sub_p2": "#e67e22",
                 "sub_p3": "#16a085", "D": "#34495e"}
@@ -118,7 +117,7 @@ def plot_observers(result: "SimulationResult", path: str | os.PathLike[str]) -> 
         ax = axes[o, 0]
         for h, hyp in enumerate(result.hypotheses):
             ax.plot(result.t, result.truths[:, o, h], color=_color(hyp, h), linewidth=1.4,
-                    label=f"{hyp} ({SHAPE_NAMES.get(hyp, hyp)})")
+                    label=f"{hyp} ({result.name_of(hyp)})")
         _style(ax, result.t, "matching value")
         ax.set_title(f"({chr(97 + o)}) observer {o + 1}", loc="left", fontsize=10)
     axes[0, 0].legend(**_OUTSIDE)
@@ -165,7 +164,7 @@ def plot_observers_compared(result: "SimulationResult", path: str | os.PathLike[
             ax.plot(result.t, result.fused_of(hyp), color=_color(hyp, h), linewidth=1.6,
                     label=f"fused m({hyp})")
         _style(ax, result.t, "mass", (-0.02, 0.72))
-        ax.set_title(f"({chr(97 + h)}) {SHAPE_NAMES.get(hyp, hyp)}", loc="left", fontsize=10)
+        ax.set_title(f"({chr(97 + h)}) {result.name_of(hyp)}", loc="left", fontsize=10)
         ax.legend(**_OUTSIDE)
     axes[-1, 0].set_xlabel("time [s]")
     fig.suptitle("Observer 1 vs observer 2 per shape, and the fused mass (paper Figure 10)", fontsize=12)
@@ -222,11 +221,11 @@ def plot_decisions(result: "SimulationResult", path: str | os.PathLike[str]) -> 
         ax.scatter(t[undecided], np.zeros(int(undecided.sum())), s=10, marker="s",
                    color=UNDECIDED_COLOR, zorder=3)
     ax.set_yticks([0] + [level[h] for h in hyps],
-                  ["undecided"] + [f"{level[h]} {SHAPE_NAMES.get(h, h)}" for h in hyps])
+                  ["undecided"] + [f"{level[h]} {result.name_of(h)}" for h in hyps])
     _style(ax, t, "decision", (-0.4, len(hyps) + 0.4))
     ax.legend(handles=[Patch(color=HOLD_COLOR, label="gate holds (decision kept)"),
                        Patch(color=UNDECIDED_COLOR, label="undecided (start pose)")]
-              + [Patch(color=HYP_COLORS.get(h, "k"), label=SHAPE_NAMES.get(h, h)) for h in hyps],
+              + [Patch(color=HYP_COLORS.get(h, "k"), label=result.name_of(h)) for h in hyps],
               loc="lower center", bbox_to_anchor=(0.5, 1.0), fontsize=8, frameon=False,
               ncol=2 + len(hyps))
     dwell = f", dwell {result.settings.dwell}" if result.settings.dwell != 1 else ""

@@ -10,7 +10,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from cli.atomic import atomic_write_text
-from cli.landmarks import SHAPES, Landmark, landmarks
+from cli.landmarks import Landmark, landmarks
 
 if TYPE_CHECKING:  # pragma: no cover
     from cli.simulate import SimulationResult
@@ -69,13 +69,19 @@ def render_report(result: "SimulationResult", *, figures: Sequence[Path] = (),
         ("traced frame", "none" if result.trace_index is None
          else f"t = {result.t[result.trace_index]:.2f} s"),
     ])
-    lines += ["", f"## Landmarks (SPEC section 5): {landmark_headline(marks)}", "",
-              "Checked in this run's `timeline.csv`. They are the paper's, for its scenario "
-              "over 0-10 s with the default rule, params and dwell; other settings may "
-              "legitimately move them. A landmark at a time this run has no frame for "
-              "(after its end, or off its `dt` grid) is not checked (n/a).", ""]
-    lines += _table(["", "landmark", "expected", "found in this run"],
-                    [(lm.status, lm.name, lm.expected, lm.found) for lm in marks])
+    if tuple(result.hypotheses) == ("Sp", "Pa", "Cy"):
+        lines += ["", f"## Landmarks (SPEC section 5): {landmark_headline(marks)}", "",
+                  "Checked in this run's `timeline.csv`. They are the paper's, for its scenario "
+                  "over 0-10 s with the default rule, params and dwell; other settings may "
+                  "legitimately move them. A landmark at a time this run has no frame for "
+                  "(after its end, or off its `dt` grid) is not checked (n/a).", ""]
+        lines += _table(["", "landmark", "expected", "found in this run"],
+                        [(lm.status, lm.name, lm.expected, lm.found) for lm in marks])
+    else:
+        lines += ["", "## Landmarks", "", "The paper's landmarks are for its frame "
+                  "(Sp, Pa, Cy); this run's frame is "
+                  f"{', '.join(f'{h} ({result.name_of(h)})' for h in result.hypotheses)} "
+                  "with the scenario of SPEC section 10, so none is checked.", ""]
 
     n = result.frames
     stage_counts = Counter(result.step)
@@ -89,7 +95,7 @@ def render_report(result: "SimulationResult", *, figures: Sequence[Path] = (),
               f"The gate held on {hold} of {n} frames (hold fraction {hold / n:.1%}); "
               f"the held decision changed {_runs(result.decision)} time(s).", ""]
     lines += _table(["decision", "frames", "share"],
-                    [(f"{SHAPES.get(d, d)} (`{d}`)", dec_counts.get(d, 0),
+                    [(f"{result.name_of(d)} (`{d}`)", dec_counts.get(d, 0),
                       f"{dec_counts.get(d, 0) / n:.1%}") for d in result.hypotheses]
                     + [("undecided", dec_counts.get(None, 0), f"{dec_counts.get(None, 0) / n:.1%}")])
 
@@ -102,7 +108,7 @@ def render_report(result: "SimulationResult", *, figures: Sequence[Path] = (),
     if result.trace_index is not None and result.traced is not None:
         i, d = result.trace_index, result.traced
         lines += [f"The net's firing trace at t = {result.t[i]:.2f} s: outcome `{d.outcome}`, "
-                  f"decision {SHAPES.get(d.decision, 'undecided')} (step `{d.step}`), fired "
+                  f"decision {result.name_of(d.decision) if d.decision else 'undecided'} (step `{d.step}`), fired "
                   + ", ".join(f"`{p}`" for p in d.fired) + ".", ""]
     if trace is not None and trace.suffix == ".svg":
         lines += [f"![firing trace]({trace.name})", ""]

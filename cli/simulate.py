@@ -66,6 +66,13 @@ class SimulationResult:
     trace_index: int | None = None
     traced: Any = None
     net: Any = field(default=None, repr=False)
+    names: tuple[str, ...] = ()
+
+    def name_of(self, hypothesis: str) -> str:
+        """The shape name of a hypothesis id (the frame file's, SPEC section 10)."""
+        if hypothesis in self.hypotheses and len(self.names) == len(self.hypotheses):
+            return self.names[self.hypotheses.index(hypothesis)]
+        return hypothesis
 
     @property
     def frames(self) -> int:
@@ -133,6 +140,7 @@ def simulate(pipeline: Any, t_end: float = 10.0, dt: float = 0.01, dwell: int = 
         trace_index=trace_index,
         traced=traced,
         net=getattr(pipeline, "net", None),
+        names=tuple(pipeline.spec.name_of(h) for h in hypotheses),
     )
 
 

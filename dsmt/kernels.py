@@ -113,7 +113,11 @@ class Kernels:
 
 def _sum_of_products(name: str, table: Sequence[Sequence[int]], n_left: int, n_right: int,
                      n_out: int) -> str:
-    """Straight-line source of ``name(a, b)``: out[e] = Σ_i a_i · Σ_{j: table[i][j] = e} b_j."""
+    """Straight-line source of ``name(a, b)``: out[e] = Σ_i a_i · Σ_{j: table[i][j] = e} b_j.
+
+    Each output is accumulated in statements (``oE = a0 * s0``, ``oE += a2 * b1``), left to
+    right in ``i``: the same additions in the same order as one long sum, without the deep
+    expression trees that a large frame's long sums would make (numba recurses on them)."""
     lines = [f"def {name}(a, b):",
              f"    {', '.join(f'a{i}' for i in range(n_left))}, = a",
              f"    {', '.join(f'b{j}' for j in range(n_right))}, = b"]
@@ -133,8 +137,13 @@ def _sum_of_products(name: str, table: Sequence[Sequence[int]], n_left: int, n_r
                     s = sums[key] = f"s{len(sums)}"
                     lines.append(f"    {s} = {' + '.join(f'b{j}' for j in js)}")
             terms[int(e)].append(f"a{i} * {s}")
-    outs = [" + ".join(t) if t else "0.0 * a0" for t in terms]
-    lines.append("    return (" + ", ".join(outs) + ",)")
+    for e, t in enumerate(terms):
+        if not t:
+            lines.append(f"    o{e} = 0.0 * a0")
+            continue
+        lines.append(f"    o{e} = {t[0]}")
+        lines += [f"    o{e} += {x}" for x in t[1:]]
+    lines.append("    return (" + ", ".join(f"o{e}" for e in range(n_out)) + ",)")
     return "\n".join(lines) + "\n"
 
 

@@ -2,13 +2,13 @@
 # Edit the frame file and write the nets again rather than editing them by hand.
 net: decision
 doc: >-
-  The grasp decision cascade (paper Figure 4; SPEC sections 5 and 10) for the frame
-  {Sp, Pa, Cy}. The gate holds when the total ignorance m(Sp|Pa|Cy) reaches `hold` (too
-  uncertain: the hand keeps its previous decision); otherwise the token goes through
-  sub_p1 (partial contradictions, Figure 5), sub_p2 (contradictions, Figure 6) and sub_p3
-  (uncertainties, Figure 7); each stage that does not decide passes it on, and the
-  certainty stage D decides by argmax of the singletons. All masses are the fused ones.
-  Params form one namespace with the sub-nets'.
+  The grasp decision cascade (paper Figure 4; SPEC sections 5 and 10) for the frame {Sp, Pa,
+  Cy}. The gate holds when the total ignorance m(Sp|Pa|Cy) reaches `hold` (too uncertain: the
+  hand keeps its previous decision); otherwise the token goes through sub_p1 (partial
+  contradictions, Figure 5), sub_p2 (contradictions, Figure 6) and sub_p3 (uncertainties, Figure
+  7); each stage that does not decide passes it on, and the certainty stage D decides by argmax
+  of the singletons. All masses are the fused ones. Params form one namespace with the
+  sub-nets'.
 params:
   hold: {default: 0.25, min: 0, max: 1, doc: "gate: hold when m(Sp|Pa|Cy) >= hold"}
   t_A: {default: 0.3, min: 0, max: 1, doc: "sub_p1 threshold on the largest partial contradiction"}

@@ -2,9 +2,9 @@
 # Edit the frame file and write the nets again rather than editing them by hand.
 net: sub_p1
 doc: >-
-  Stage 1 of the cascade, partial contradictions (paper Figure 5; SPEC section 10, sub_p1).
-  k = argmax of A = (Sp&(Pa|Cy), Pa&(Sp|Cy), Cy&(Sp|Pa)), the first in this order within eps of the maximum;
-  when A_k >= t_A the object is the hypothesis of k, otherwise the token passes on to
+  Stage 1 of the cascade, partial contradictions (paper Figure 5; SPEC section 10, sub_p1). k =
+  argmax of A = (Sp&(Pa|Cy), Pa&(Sp|Cy), Cy&(Sp|Pa)), the first in this order within eps of the
+  maximum; when A_k >= t_A the object is the hypothesis of k, otherwise the token passes on to
   sub_p2.
 ports: {in: [enter], out: [Sp, Pa, Cy, pass]}
 params:

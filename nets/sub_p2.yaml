@@ -2,11 +2,11 @@
 # Edit the frame file and write the nets again rather than editing them by hand.
 net: sub_p2
 doc: >-
-  Stage 2 of the cascade, contradictions between two certainties (paper Figure 6; SPEC section 10, sub_p2).
-  (x, y) = argmax of B = (Sp&Pa, Sp&Cy, Pa&Cy), the first in this order within eps of the maximum;
-  when it reaches t_B x wins when s(x) > s(y), s(z) = m(z) plus the uncertainties z shares with the other hypotheses;
-  otherwise y (a tie goes to the second, as in the paper's "otherwise"). Otherwise the
-  token passes on to sub_p3.
+  Stage 2 of the cascade, contradictions between two certainties (paper Figure 6; SPEC section
+  10, sub_p2). (x, y) = argmax of B = (Sp&Pa, Sp&Cy, Pa&Cy), the first in this order within eps
+  of the maximum; when it reaches t_B, x wins when s(x) > s(y), s(z) = m(z) plus the
+  uncertainties z shares with the other hypotheses; otherwise y (a tie goes to the second, as in
+  the paper's "otherwise"). Otherwise the token passes on to sub_p3.
 ports: {in: [enter], out: [Sp, Pa, Cy, pass]}
 params:
   t_B: {default: 0.3, min: 0, max: 1, doc: "sub_p2 threshold on the largest contradiction"}

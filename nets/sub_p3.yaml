@@ -2,11 +2,11 @@
 # Edit the frame file and write the nets again rather than editing them by hand.
 net: sub_p3
 doc: >-
-  Stage 3 of the cascade, uncertainties between two certainties (paper Figure 7; SPEC section 10, sub_p3).
-  (x, y) = argmax of C = (Sp|Pa, Sp|Cy, Pa|Cy), the first in this order within eps of the maximum;
-  when it exceeds t_C x wins when m(x) > m(y);
-  otherwise y (a tie goes to the second, as in the paper's "otherwise"). Otherwise the
-  token passes on to the certainty stage D.
+  Stage 3 of the cascade, uncertainties between two certainties (paper Figure 7; SPEC section
+  10, sub_p3). (x, y) = argmax of C = (Sp|Pa, Sp|Cy, Pa|Cy), the first in this order within eps
+  of the maximum; when it exceeds t_C, x wins when m(x) > m(y); otherwise y (a tie goes to the
+  second, as in the paper's "otherwise"). Otherwise the token passes on to the certainty stage
+  D.
 ports: {in: [enter], out: [Sp, Pa, Cy, pass]}
 params:
   t_C: {default: 0.3, min: 0, max: 1, doc: "sub_p3 threshold on the largest uncertainty (strict)"}

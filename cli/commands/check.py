@@ -36,6 +36,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="also print the warnings (e.g. structural conflicts no sample made real)")
     parser.add_argument("--param", metavar="NAME=VALUE", action="append", default=[],
                         help="override a param for the sampled runs (the net's, or c_total/c_pair); repeatable")
+    from cli.pipeline.params import add_frame_argument
+
+    add_frame_argument(parser)
     parser.add_argument("--params", metavar="FILE", action="append", default=[],
                         help="a YAML file NAME: VALUE with several params (--param wins)")
 
@@ -44,19 +47,23 @@ def run(args: argparse.Namespace) -> int:
     import petri
     from petri.analysis import check
 
-    from cli.pipeline.binder import MassBinder
     from cli.netref import load_net
     from cli.pipeline.params import NEUTRO_PARAMS, check_ranges, collect, validate
     from cli.pipeline.sampler import FusedMassSampler
 
-    net = load_net(args.net)
-    binder = MassBinder()
+    from cli.netref import STDIN, binder_for, resolve
+    from cli.pipeline.frame import frame_next_to, load
+
+    net = load_net(args.net, args.frame)
+    binder = binder_for(None if args.net == STDIN else resolve(args.net), args.frame)
+    beside = None if args.net == STDIN else frame_next_to(resolve(args.net))
+    spec = load(args.frame if args.frame is not None else beside)
     machine = petri.compile(net, binder=binder)
     net_params = dict(machine.params)
     params = validate(collect(args.param, args.params), list(net_params) + list(NEUTRO_PARAMS))
     overrides = {k: v for k, v in params.items() if k in net_params}
     check_ranges(overrides, machine)
-    sampler = FusedMassSampler({**net_params, **params}, keys=machine.inputs)
+    sampler = FusedMassSampler({**net_params, **params}, keys=machine.inputs, spec=spec)
     if args.samples == 0:
         sampler = None
     report = check(net, sampler=sampler, samples=args.samples, seed=args.seed,

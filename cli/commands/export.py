@@ -9,6 +9,7 @@ import sys
 
 from cli.atomic import atomic_write_text
 from cli.errors import EXIT_OK, CliError
+from cli.pipeline.params import add_frame_argument
 from cli.netref import add_net_argument, load_net
 
 __all__ = ["NAME", "HELP", "EXAMPLE", "add_arguments", "run"]
@@ -21,13 +22,14 @@ EXAMPLE = ("  dsmt-grasp export decision --pnml decision.pnml\n"
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_net_argument(parser)
+    add_frame_argument(parser)
     parser.add_argument("--pnml", metavar="FILE", required=True, help="the PNML file to write ('-' = stdout)")
 
 
 def run(args: argparse.Namespace) -> int:
     from petri.pnml import to_pnml
 
-    text = to_pnml(load_net(args.net))
+    text = to_pnml(load_net(args.net, args.frame))
     if args.pnml == "-":
         sys.stdout.write(text if text.endswith("\n") else text + "\n")
     else:

@@ -12,6 +12,7 @@ import sys
 from pathlib import Path
 
 from cli.errors import EXIT_OK
+from cli.pipeline.params import add_frame_argument
 from cli.netref import STDIN, add_net_argument, load_net, resolve
 from cli.tracepic import write_picture
 
@@ -26,6 +27,7 @@ EXAMPLE = ("  dsmt-grasp render decision -o decision.svg\n"
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_net_argument(parser)
+    add_frame_argument(parser)
     parser.add_argument("-o", "--output", metavar="FILE",
                         help="the picture to write: .svg, .png, .pdf or .dot (default NET.svg; '-' = DOT on stdout)")
 
@@ -33,7 +35,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     from petri.render import render_net
 
-    net = load_net(args.net)
+    net = load_net(args.net, args.frame)
     graph = render_net(net)
     if args.output == "-":
         sys.stdout.write(graph.source)

@@ -324,6 +324,8 @@ class NumbaProgram:
                     program = cls(decider, batch)
                 except LookupError as exc:
                     program = str(exc)
+                except Exception as exc:  # numba could not compile it: the numpy path serves
+                    program = f"numba could not compile the program ({type(exc).__name__}: {exc})"
             decider.numba = program
         return program
 

@@ -16,6 +16,7 @@ argmax(eps, a_Sp, a_Pa, a_Cy) == 0 and a_Sp >= t_A - eps
 from __future__ import annotations
 
 import json
+import textwrap
 from pathlib import Path
 
 from cli.pipeline.cascade import Cascade, Member, cascade
@@ -34,6 +35,13 @@ PARAMS = (
     ("t_C", 0.3, 0, 1, "sub_p3 threshold on the largest uncertainty (strict)"),
     ("eps", 1.0e-12, 0, 0.01, "values within eps are equal (SPEC section 5)"),
 )
+
+
+def _folded(text: str, indent: str = "  ", width: int = 96) -> list[str]:
+    """``text`` as the lines of a folded block scalar (``>-``: YAML joins them with spaces)."""
+    return [indent + line for line in textwrap.wrap(text, width - len(indent),
+                                                      break_long_words=False,
+                                                      break_on_hyphens=False)]
 
 
 def _q(text: str) -> str:
@@ -81,7 +89,12 @@ def _transition(tid: str, doc: str, inp: str, out: str, guard: str | None = None
     if priority is not None:
         lines.append(f"    priority: {priority}")
     if guard is not None:
-        lines.append(f"    guard: {guard}")
+        if len(guard) + 11 > 96 or "\n" in guard:
+            lines.append("    guard: >-")
+            for part in guard.split("\n"):
+                lines += _folded(part, "      ")
+        else:
+            lines.append(f"    guard: {guard}")
     return lines
 
 
@@ -105,13 +118,14 @@ def _decision(c: Cascade) -> str:
     lines = _header(s) + [
         "net: decision",
         "doc: >-",
-        f"  The grasp decision cascade (paper Figure 4; SPEC sections 5 and 10) for the frame",
-        f"  {{{ids}}}. The gate holds when the total ignorance m({theta}) reaches `hold` (too",
-        "  uncertain: the hand keeps its previous decision); otherwise the token goes through",
-        "  sub_p1 (partial contradictions, Figure 5), sub_p2 (contradictions, Figure 6) and sub_p3",
-        "  (uncertainties, Figure 7); each stage that does not decide passes it on, and the",
-        "  certainty stage D decides by argmax of the singletons. All masses are the fused ones.",
-        "  Params form one namespace with the sub-nets'.",
+        *_folded(f"The grasp decision cascade (paper Figure 4; SPEC sections 5 and 10) for the "
+                 f"frame {{{ids}}}. The gate holds when the total ignorance m({theta}) reaches "
+                 "`hold` (too uncertain: the hand keeps its previous decision); otherwise the "
+                 "token goes through sub_p1 (partial contradictions, Figure 5), sub_p2 "
+                 "(contradictions, Figure 6) and sub_p3 (uncertainties, Figure 7); each stage "
+                 "that does not decide passes it on, and the certainty stage D decides by argmax "
+                 "of the singletons. All masses are the fused ones. Params form one namespace "
+                 "with the sub-nets'."),
     ]
     lines += _params(("hold", "t_A", "t_B", "t_C", "eps"), theta)
     lines += _reads([("theta", theta, "total ignorance")]
@@ -147,10 +161,10 @@ def _sub_p1(c: Cascade) -> str:
     lines = _header(s) + [
         "net: sub_p1",
         "doc: >-",
-        "  Stage 1 of the cascade, partial contradictions (paper Figure 5; SPEC section 10, sub_p1).",
-        f"  k = argmax of A = ({labels}), the first in this order within eps of the maximum;",
-        "  when A_k >= t_A the object is the hypothesis of k, otherwise the token passes on to",
-        "  sub_p2.",
+        *_folded("Stage 1 of the cascade, partial contradictions (paper Figure 5; SPEC section "
+                 f"10, sub_p1). k = argmax of A = ({labels}), the first in this order within eps "
+                 "of the maximum; when A_k >= t_A the object is the hypothesis of k, otherwise "
+                 "the token passes on to sub_p2."),
         f"ports: {{in: [enter], out: [{', '.join(s.ids)}, pass]}}",
     ]
     lines += _params(("t_A", "eps"), s.theta)
@@ -177,15 +191,15 @@ def _pair_stage(c: Cascade, stage: str) -> str:
     lines = _header(s) + [
         f"net: {stage}",
         "doc: >-",
-        f"  Stage {2 if two else 3} of the cascade, {what} between two certainties (paper "
-        f"Figure {6 if two else 7}; SPEC section 10, {stage}).",
-        f"  (x, y) = argmax of {'B' if two else 'C'} = ({', '.join(m.label for m in group)}), "
-        "the first in this order within eps of the maximum;",
-        f"  when it {'reaches' if two else 'exceeds'} {t} x wins when "
-        + ("s(x) > s(y), s(z) = m(z) plus the uncertainties z shares with the other hypotheses;"
-           if two else "m(x) > m(y);"),
-        "  otherwise y (a tie goes to the second, as in the paper's \"otherwise\"). Otherwise the",
-        f"  token passes on to {'sub_p3' if two else 'the certainty stage D'}.",
+        *_folded(f"Stage {2 if two else 3} of the cascade, {what} between two certainties "
+                 f"(paper Figure {6 if two else 7}; SPEC section 10, {stage}). (x, y) = argmax of "
+                 f"{'B' if two else 'C'} = ({', '.join(m.label for m in group)}), the first in "
+                 f"this order within eps of the maximum; when it "
+                 f"{'reaches' if two else 'exceeds'} {t}, x wins when "
+                 + ("s(x) > s(y), s(z) = m(z) plus the uncertainties z shares with the other "
+                    "hypotheses;" if two else "m(x) > m(y);")
+                 + " otherwise y (a tie goes to the second, as in the paper's \"otherwise\"). "
+                 f"Otherwise the token passes on to {'sub_p3' if two else 'the certainty stage D'}."),
         f"ports: {{in: [enter], out: [{', '.join(s.ids)}, pass]}}",
     ]
     lines += _params((t, "eps"), s.theta)
@@ -213,11 +227,11 @@ def _pair_stage(c: Cascade, stage: str) -> str:
         head = f"{_argmax(group, k)} and {m.read} {cmp} {t} {at} eps"
         lines += _transition(f"{name}_to_{x}", f"{m.label} is the largest {what[:-1] if two else 'uncertainty'} "
                              f"and {'reaches' if two else 'exceeds'} {t}; {x} has more {why} "
-                             f"than {y}.", "enter", x, f">-\n      {head}\n      and {sx} > {sy} + eps",
+                             f"than {y}.", "enter", x, f"{head}\nand {sx} > {sy} + eps",
                              stage=stage)
         lines += _transition(f"{name}_to_{y}", f"{m.label} is the largest {what[:-1] if two else 'uncertainty'} "
                              f"and {'reaches' if two else 'exceeds'} {t}; {x} has no more {why} "
-                             f"than {y}.", "enter", y, f">-\n      {head}\n      and {sx} <= {sy} + eps",
+                             f"than {y}.", "enter", y, f"{head}\nand {sx} <= {sy} + eps",
                              stage=stage)
     lines += _transition("pass", f"No decider is enabled (the largest {what[:-3] + 'y' if not two else 'contradiction'} "
                          f"is {'below' if two else 'not above'} {t}); pass on.", "enter", "pass",
@@ -225,13 +239,15 @@ def _pair_stage(c: Cascade, stage: str) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _test_file(net: str, header: str, cases: list[tuple[str, dict, str, list[str]]]) -> str:
+def _test_file(net: str, header: str, cases: list[tuple]) -> str:
     lines = [f"# {header}", "# Written by `dsmt-grasp new-net`: every transition fires in some case.",
              f"net: ../{net}.yaml", "binder: dsmt", "cases:"]
-    for name, inputs, outcome, fired in cases:
+    for name, inputs, outcome, fired, *params in cases:
         shown = ", ".join(f"{_q(f'm({k})')}: {v!r}" for k, v in inputs.items())
-        lines += [f"  - name: {_q(name)}", f"    inputs: {{{shown}}}", f"    outcome: {outcome}",
-                  f"    fired: [{', '.join(fired)}]"]
+        lines += [f"  - name: {_q(name)}", f"    inputs: {{{shown}}}"]
+        if params and params[0]:
+            lines.append(f"    params: {{{', '.join(f'{k}: {v!r}' for k, v in params[0].items())}}}")
+        lines += [f"    outcome: {outcome}", f"    fired: [{', '.join(fired)}]"]
     return "\n".join(lines) + "\n"
 
 
@@ -245,17 +261,19 @@ def _tests(c: Cascade) -> dict[str, str]:
         dec.append((f"a certainty of {m.hypothesis} alone decides {m.hypothesis} in D",
                     {m.element: 1.0}, m.hypothesis,
                     gate + list(passes.values()) + [f"decision/D_{m.hypothesis}"]))
-    if c.A:
-        m = c.A[0]
+    for m in c.A:
         dec.append((f"{m.label} decides {m.hypothesis} in sub_p1", {m.element: 1.0},
                     m.hypothesis, gate + [f"decision/sub_p1/A_{m.read[2:]}"]))
     for stage, group in (("sub_p2", c.B), ("sub_p3", c.C)):
-        m = group[0]
-        x = m.pair[0]  # type: ignore[index]
         before = [passes["sub_p1"]] + ([passes["sub_p2"]] if stage == "sub_p3" else [])
-        dec.append((f"{m.label} with more for {x} decides {x} in {stage}",
-                    {m.element: 0.7, x: 0.3}, x,
-                    gate + before + [f"decision/{stage}/{m.read[2:]}_to_{x}"]))
+        for m in group:
+            for z in m.pair:  # type: ignore[union-attr]
+                inputs = {m.element: 0.5, z: 0.3}
+                params = {}
+                if m.element == s.theta:  # two hypotheses: their union is Θ, which the gate reads
+                    params = {"hold": 0.9}
+                dec.append((f"{m.label} with more for {z} decides {z} in {stage}", inputs, z,
+                            gate + before + [f"decision/{stage}/{m.read[2:]}_to_{z}"], params))
     p1 = [(f"{m.label} is the largest and reaches t_A -> {m.hypothesis}", {m.element: 0.5},
            m.hypothesis, [f"sub_p1/A_{m.read[2:]}"]) for m in c.A]
     p1.append(("nothing reaches t_A: pass on", {}, "pass", ["sub_p1/pass"]))

@@ -58,6 +58,8 @@ __all__ = ["Pipeline", "Decision", "FrameResults", "PipelineError", "Sequence", 
 #: many frames in one generated numba loop; ``auto`` takes numba where it serves, else
 #: compiled, else (a rule without kernels) the interpreter.
 BACKENDS = ("auto", "interpreter", "compiled", "numba")
+#: The largest frame ``auto`` sends to numba (its compile time grows fast with n).
+NUMBA_AUTO_MAX_N = 3
 
 #: The outcome label of the gate's hold (the previous decision stays, SPEC section 5).
 HOLD = "hold"
@@ -453,6 +455,8 @@ class Pipeline:
             raise PipelineError(f"{truths.shape[1]} observers but {len(self.reliability)} "
                                 "reliabilities; give one per observer")
         batch = {"auto": "auto", "compiled": "numpy", "numba": "numba"}[self.backend]
+        if batch == "auto" and self.spec.n > NUMBA_AUTO_MAX_N:
+            batch = "numpy"  # numba takes minutes to compile the large kernels: ask for it by name
         try:
             out = run_batch(self._fast, self._batch, truths, backend=batch)  # type: ignore[arg-type]
         except petri.RunError:
