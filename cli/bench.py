@@ -7,6 +7,8 @@
   (``resource.getrusage`` in the child);
 - the hand-written baseline (:mod:`cli.bench_baseline`) on the same frames, so the ratios
   come from one run;
+- for n = 4 beside n = 3 (SPEC section 10, rule ``classic``): batch frames per second
+  (``batch_frames_per_s_n4``) and the single-frame median, on a generated four-shape cascade;
 - ``scale``: ``classic`` fusion of 10 sources on n = 4 and n = 5 (5 focal elements per
   source, drawn seeded from the unions of hypotheses) and the hyper-power set n = 5.
 """
@@ -28,7 +30,7 @@ from cli.pipeline import Pipeline
 from cli.pipeline.scenario import paper_observers
 
 __all__ = ["single_latency", "baseline_latency", "batch_throughput", "peak_memory",
-           "scale", "run_all", "scenario_truths"]
+           "scale", "run_all", "scenario_truths", "four_shape_pipeline", "n4_figures"]
 
 _CHILD = """\
 import json, resource, sys, time
@@ -102,6 +104,52 @@ def batch_throughput(frames: int = 1_000_000, repeats: int = 3) -> tuple[float, 
     return frames / best, p.last_backend or "numpy"
 
 
+def four_shape_pipeline(backend: str = "auto") -> Pipeline:
+    """A pipeline of four hypotheses (the shipped three and a cone, rule ``classic``) on
+    the cascade :mod:`cli.pipeline.netgen` writes for it, in a temporary folder."""
+    import tempfile
+    from pathlib import Path
+
+    from cli.pipeline.frame import parse
+    from cli.pipeline.netgen import write_cascade
+
+    spec = parse({"frame": "bench-four", "hypotheses": [
+        {"id": h, "name": n, "grasp": {"type": g, "family": "power"}} for h, n, g in (
+            ("Sp", "sphere", "spherical"), ("Pa", "parallelepiped", "prismatic"),
+            ("Cy", "cylinder", "cylindrical"), ("Co", "cone", "lateral"))]}, "<bench frame>")
+    folder = Path(tempfile.mkdtemp(prefix="dsmt-bench-"))
+    write_cascade(spec, folder)
+    return Pipeline(frame=folder / "frame.yaml", backend=backend)
+
+
+def n4_figures(frames: int = 200_000, calls: int = 5_000, repeats: int = 3) -> dict[str, Any]:
+    """SPEC section 10's speed for n = 4 beside n = 3, both ``classic``: batch frames per
+    second (scenario of SPEC section 10) and the single-frame median (µs)."""
+    from cli.pipeline.scenario import scenario_observers
+
+    out: dict[str, Any] = {}
+    t = (np.arange(frames, dtype=np.float64) % 1001) * 0.01
+    for n, pipe in ((3, Pipeline(rule="classic")), (4, four_shape_pipeline())):
+        truths = scenario_observers(t, n)
+        pipe.run_frames(truths[:1000])
+        best = float("inf")
+        for _ in range(repeats):
+            start = time.perf_counter()
+            pipe.run_frames(truths)
+            best = min(best, time.perf_counter() - start)
+        items = [[tuple(map(float, o)) for o in row] for row in truths[:calls]]
+        _timed(pipe.decide, items[:100])
+        key = "n4" if n == 4 else "n3_classic"
+        out[f"batch_frames_per_s_{key}"] = frames / best
+        out[f"batch_backend_{key}"] = pipe.last_backend
+        out[f"single_us_median_{key}"] = _stats(_timed(pipe.decide, items))[0]
+    out["batch_n4_over_n3_time_per_frame"] = (out["batch_frames_per_s_n3_classic"]
+                                              / out["batch_frames_per_s_n4"])
+    out["single_n4_over_n3_time_per_frame"] = (out["single_us_median_n4"]
+                                               / out["single_us_median_n3_classic"])
+    return out
+
+
 def peak_memory(frames: int = 1_000_000) -> dict[str, float]:
     """``{"seconds", "peak_mib"}`` of a fresh process doing only the batch run."""
     out = subprocess.run([sys.executable, "-c", _CHILD, str(frames)], capture_output=True,
@@ -142,7 +190,9 @@ def run_all(frames: int = 1_000_000, calls: int = 20_000) -> dict[str, float]:
     per_s, backend = batch_throughput(frames)
     child = peak_memory(frames)
     base_per_s = 1e6 / base_median
+    n4 = n4_figures(min(frames, 200_000), min(calls, 5_000))
     return {
+        **n4,
         "single_us_median": single_median,
         "single_us_p99": single_p99,
         "baseline_us_median": base_median,

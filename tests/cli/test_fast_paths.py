@@ -76,12 +76,20 @@ def test_the_scenario_batch_equals_single_frames_and_bad_rows_are_named():
         p.run_frames(truths)
 
 
-def test_the_baseline_decides_the_scenario_as_the_pipeline():
-    p = Pipeline()
-    for row in paper_observers(time_grid()):
-        obs = [tuple(map(float, o)) for o in row]
-        d = p.decide(obs)
-        assert decide_baseline(obs) == (d.outcome, d.step)
+def test_the_baseline_decides_the_scenario_as_frozen_before_the_nets_were_generated():
+    """The baseline is tied to frozen expected outputs, not to the live nets (issue 10, item
+    3): the outcome and stage of every frame of the paper's scenario as ``simulate`` gave them
+    on main before the shapes became data (tests/cli/golden/outcomes.json.gz)."""
+    import gzip
+    from pathlib import Path
+
+    golden = Path(__file__).parent / "golden" / "outcomes.json.gz"
+    with gzip.open(golden, "rt", encoding="utf-8") as f:
+        frozen = json.load(f)["simulate/paper"]  # [t, outcome, decision, step] per frame
+    rows = paper_observers(time_grid())
+    assert len(rows) == len(frozen) == 1001
+    for row, (_, outcome, _, step) in zip(rows, frozen):
+        assert decide_baseline([tuple(map(float, o)) for o in row]) == (outcome, step)
 
 
 @settings(max_examples=100, deadline=None)
