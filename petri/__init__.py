@@ -42,21 +42,22 @@ _EXPORTS: dict[str, str] = {
     "Guard": "guards", "compile_guard": "guards", "parse_guard": "guards",
     "Binder": "binders",
     # running
-    "compile": "engine", "Machine": "engine", "RunResult": "engine",
+    "compile": "engine", "Machine": "engine", "RunResult": "engine", "Simulator": "engine",
     "DEFAULT_MAX_STEPS": "engine", "BoundMachine": "compiled",
     "BatchMachine": "batch", "BatchResult": "batch",
     "Trace": "trace", "Step": "trace",
-    "is_enabled": "semantics", "fire": "semantics",
+    "is_enabled": "semantics", "fire": "semantics", "CHOICES": "semantics",
     # tools
     "check": "analysis", "check_path": "analysis", "Report": "analysis", "Finding": "analysis",
-    "p_invariants": "invariants",
+    "p_invariants": "invariants", "t_invariants": "invariants",
+    "statespace": "statespace", "StateSpace": "statespace",
     "render_net": "render", "render_trace": "render", "write": "render",
-    "to_pnml": "pnml", "write_pnml": "pnml", "from_pnml": "pnml",
+    "to_pnml": "pnml", "write_pnml": "pnml", "from_pnml": "pnml", "read_pnml": "pnml",
     "run_file": "testing", "run_paths": "testing", "Summary": "testing",
     # errors
     "PetriError": "errors", "LoadError": "errors", "GuardError": "errors",
     "RunError": "errors", "InputError": "errors", "BinderNotFound": "errors",
-    "BackendError": "errors",
+    "BackendError": "errors", "ConflictError": "errors", "StepBoundError": "errors",
     "RenderError": "render",
 }
 

@@ -19,21 +19,35 @@ EXAMPLE = ("  dsmt-grasp bench\n"
            "  dsmt-grasp bench --scale --json")
 
 
-def _positive(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number >= 1, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected a whole number >= 1, got {text!r}")
-    return value
+#: The batch run's size SPEC section 8's targets are stated for (and --frames' default).
+TARGET_FRAMES = 1_000_000
+
+#: Upper bounds of --frames and --calls: their inputs are held in memory (48 bytes a frame,
+#: about 200 bytes a timed call), so larger values would fail allocating, not measure.
+MAX_FRAMES = 20_000_000
+MAX_CALLS = 1_000_000
+
+
+def _count(flag: str, most: int):
+    def parse(text: str) -> int:
+        expected = f"expected a whole number in [1, {most:,}] ({flag} {most:,} at most: its inputs are held in memory)"
+        try:
+            number = float(text) if any(c in text for c in ".eE") else int(text)
+        except (ValueError, OverflowError):
+            raise argparse.ArgumentTypeError(f"{text[:40]!r}: {expected}") from None
+        if isinstance(number, float) and not number.is_integer():
+            raise argparse.ArgumentTypeError(f"{text[:40]!r}: {expected}")
+        if not 1 <= number <= most:
+            raise argparse.ArgumentTypeError(f"{text[:40]!r}: {expected}")
+        return int(number)
+    return parse
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
-    parser.add_argument("--frames", type=_positive, default=1_000_000, metavar="N",
+    parser.add_argument("--frames", type=_count("--frames", MAX_FRAMES), default=TARGET_FRAMES, metavar="N",
                         help="frames of the batch run (default 1000000)")
-    parser.add_argument("--calls", type=_positive, default=20_000, metavar="N",
+    parser.add_argument("--calls", type=_count("--calls", MAX_CALLS), default=20_000, metavar="N",
                         help="single-frame calls timed (default 20000)")
     parser.add_argument("--scale", action="store_true",
                         help="measure classic fusion of 10 sources (n = 4, 5) and D^Θ for n = 5")
@@ -62,6 +76,11 @@ def format_table(figures: dict) -> str:
     backend = figures.get("batch_backend")
     lines.append(f"(batch over {figures['batch_frames']:,} frames"
                  + (f", {backend} backend)" if backend else ")"))
+    if figures["batch_frames"] < TARGET_FRAMES:
+        lines.append(f"note: the targets are for {TARGET_FRAMES:,} frames; over "
+                     f"{figures['batch_frames']:,} the batch path's fixed costs (start-up, "
+                     "kernel compilation, threads) weigh more, so batch / baseline reads low: "
+                     "run without --frames for figures to compare with the targets")
     return "\n".join(lines)
 
 

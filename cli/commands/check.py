@@ -46,6 +46,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     import petri
     from petri.analysis import check
+    from petri.sampling import input_ranges
 
     from cli.netref import load_net
     from cli.pipeline.params import NEUTRO_PARAMS, check_ranges, collect, validate
@@ -63,9 +64,10 @@ def run(args: argparse.Namespace) -> int:
     params = validate(collect(args.param, args.params), list(net_params) + list(NEUTRO_PARAMS))
     overrides = {k: v for k, v in params.items() if k in net_params}
     check_ranges(overrides, machine)
-    sampler = FusedMassSampler({**net_params, **params}, keys=machine.inputs, spec=spec)
-    if args.samples == 0:
-        sampler = None
+    sampler = FusedMassSampler({**net_params, **params}, keys=machine.inputs,
+                               ranges=input_ranges(machine.net), spec=spec)
+    if args.samples == 0 or not sampler.reads_masses:
+        sampler = None  # petri's own: each input uniform over its declared range
     report = check(net, sampler=sampler, samples=args.samples, seed=args.seed,
                    params=overrides or None, binder=binder)
     if report.load_error is not None:

@@ -1,6 +1,6 @@
 """``dsmt-grasp simulate``: the paper's scenario through the pipeline (SPEC sections 2, 5, 7).
 
-A thin layer over :func:`cli.simulate.simulate` and :func:`cli.simulate.write_outputs`:
+A thin layer over :func:`cli.report.simulate.simulate` and :func:`cli.report.simulate.write_outputs`:
 writes ``timeline.csv``, the plots like the paper's Figures 8-12, ``trace.svg`` (the net with
 the firing trace of the frame at ``--trace-at``: by default the paper's 4.08 s, or the last
 frame when the run ends before it) and ``report.md`` into ``--out``, every file atomically. A progress bar is drawn on stderr when stderr is a terminal.
@@ -14,6 +14,7 @@ from pathlib import Path
 from cli.argtypes import number_flag
 from cli.pipeline.params import add_run_arguments, pipeline_from_args
 from cli.errors import EXIT_OK, CliError, UsageError
+from cli.report.tracepic import add_trace_picture_arguments, trace_picture_options
 
 __all__ = ["NAME", "HELP", "EXAMPLE", "TRACE_AT", "add_arguments", "run"]
 
@@ -41,13 +42,15 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--trace-at", metavar="T", type=_seconds("trace-at"), default=None,
                         help="the frame whose firing trace is drawn in trace.svg (default 4.08 s, "
                              "or the last frame when --t-end is earlier)")
+    add_trace_picture_arguments(parser, "trace.svg")
     parser.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
 
 
 def run(args: argparse.Namespace) -> int:
+    from cli.atomic import atomic_folder
     from cli.progress import Progress
     from cli.pipeline.scenario import frame_count
-    from cli.simulate import simulate, write_outputs
+    from cli.report.simulate import simulate, write_outputs
 
     try:
         frames = frame_count(args.t_end, args.dt)
@@ -63,13 +66,17 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.out)
     if out.exists() and not out.is_dir():
         raise UsageError(f"simulate: --out {out}: exists and is not a folder")
-    steps = 4 + (0 if args.no_plots else 5)   # frames, timeline, plots, trace, report
+    steps = 5 + (0 if args.no_plots else 5)   # frames, timeline, plots, trace, viewer, report
     bar = Progress(steps, f"simulate {frames} frames")
     try:
         result = simulate(pipeline, t_end=args.t_end, dt=args.dt, dwell=args.dwell,
                           trace_at=trace_at)
         bar.advance("frames decided")
-        written = write_outputs(result, out, plots=not args.no_plots, progress=bar.advance)
+        with atomic_folder(out) as staging:   # a killed run leaves --out as it was
+            written = write_outputs(result, staging, plots=not args.no_plots,
+                                    progress=bar.advance,
+                                    trace_options=trace_picture_options(args))
+        written = [out / p.name for p in written]
     except OSError as exc:
         raise CliError(f"simulate: --out {out}: cannot write: {exc.strerror or exc}") from None
     finally:
