@@ -70,11 +70,24 @@ def test_the_report_counts_holds_per_stage_and_lists_stages_in_net_order(two_hol
     assert stage_rows == ["gate", "pick"]
 
 
+def _configured_packages(config: dict) -> set[str]:
+    """The packages ``[tool.setuptools]`` gives setuptools: a list, or ``packages.find``
+    (namespace packages included, the pyproject default)."""
+    packages = config.get("packages")
+    if isinstance(packages, list):
+        return set(packages)
+    from setuptools import find_namespace_packages
+
+    find = packages["find"]
+    return set(find_namespace_packages(where=str(ROOT), include=find.get("include", ["*"]),
+                                       exclude=find.get("exclude", [])))
+
+
 def test_every_folder_of_the_packages_is_in_the_packages_configuration():
     """setuptools warns once per file (about 80 lines in ``make demo``) for a folder of a
-    package that is not listed itself (``petri/schema``, ``nets/tests``)."""
+    package that is not configured itself (``petri/schema``, ``nets/tests``)."""
     config = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["tool"]["setuptools"]
-    listed = set(config["packages"])
+    listed = _configured_packages(config)
     folders = {".".join(p.relative_to(ROOT).parts) for top in ("dsmt", "petri", "nets", "cli")
                for p in [ROOT / top, *(ROOT / top).rglob("*")]
                if p.is_dir() and p.name != "__pycache__" and any(f.is_file() for f in p.iterdir())}
