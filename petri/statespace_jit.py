@@ -44,6 +44,7 @@ STATUS = {0: "complete", 1: "max-states", 2: "overflow"}
 
 _EMPTY = -1
 _NO_PRIORITY = np.int64(1) << np.int64(62)
+_NEVER = np.uint64(0xFFFFFFFFFFFFFFFF)
 _HEADER = 4
 """Entries before the per-transition segments in a rule array."""
 TESTS = (">=", "<", "<=")
@@ -156,12 +157,13 @@ def explore_kernel(m0, word, shift, fmask, nwords, rule, prio, order, guard_ok,
     eff_at = rule[3]
     size = 1024
     states = np.zeros((size, nwords), np.uint64)
-    parent = np.full(size, -1, np.int64)
-    parent_t = np.full(size, -1, np.int64)
+    tree = size if accelerate else 1  # the BFS tree is only walked to accelerate
+    parent = np.full(tree, -1, np.int32)
+    parent_t = np.full(tree, -1, np.int32)
     table = np.zeros((2 * size, nwords + 1), np.uint64)
     row = np.zeros(size + 1, np.int64)
     edge_size = 4096
-    dst = np.zeros(edge_size, np.int64)
+    dst = np.zeros(edge_size, np.int32)
     via = np.zeros(edge_size, np.int32)
     bounds = np.zeros(n_places, np.int64)
     fired = np.zeros(n_trans, np.bool_)
@@ -170,6 +172,9 @@ def explore_kernel(m0, word, shift, fmask, nwords, rule, prio, order, guard_ok,
     anc = np.zeros(n_places, np.int64)
     key = np.zeros(nwords, np.uint64)
     chosen = np.zeros(n_trans, np.int64)
+    succ = np.zeros((n_trans, nwords), np.uint64)
+    m2buf = np.zeros((n_trans, n_places), np.int64)
+    hs = np.zeros(n_trans, np.uint64)
     deadlocks = 0
     n_edges = 0
     status = 0
@@ -211,7 +216,9 @@ def explore_kernel(m0, word, shift, fmask, nwords, rule, prio, order, guard_ok,
             deadlocks += 1
         elif n_chosen > 1 and conflict < 0:
             conflict = head
-        for c in range(n_chosen):
+        for c in range(n_chosen):  # the successors: keys, then their hashes
+            key = succ[c]
+            m2 = m2buf[c]
             k = chosen[c]
             over = -1
             if fast:  # no ω here, no acceleration: add the packed delta of k
@@ -257,7 +264,20 @@ def explore_kernel(m0, word, shift, fmask, nwords, rule, prio, order, guard_ok,
                 status = 2
                 bad_place = over
                 break
-            h = mix(key)
+            hs[c] = mix(key)
+        if status != 0:
+            break
+        sink = np.uint64(0)
+        mask = np.uint64(table.shape[0] - 1)
+        for c in range(n_chosen):  # touch their slots: the misses overlap
+            sink += table[np.int64(hs[c] & mask), 0]
+        if sink == _NEVER:
+            status = 3
+        for c in range(n_chosen):
+            k = chosen[c]
+            key = succ[c]
+            m2 = m2buf[c]
+            h = hs[c]
             slot = find(table, key, h)
             target = np.int64(table[slot, 0]) - 1
             if target == _EMPTY:
@@ -269,19 +289,21 @@ def explore_kernel(m0, word, shift, fmask, nwords, rule, prio, order, guard_ok,
                     grown = np.zeros((size, nwords), np.uint64)
                     grown[:count] = states[:count]
                     states = grown
-                    g1 = np.full(size, -1, np.int64)
-                    g1[:count] = parent[:count]
-                    parent = g1
-                    g2 = np.full(size, -1, np.int64)
-                    g2[:count] = parent_t[:count]
-                    parent_t = g2
+                    if accelerate:
+                        g1 = np.full(size, -1, np.int32)
+                        g1[:count] = parent[:count]
+                        parent = g1
+                        g2 = np.full(size, -1, np.int32)
+                        g2[:count] = parent_t[:count]
+                        parent_t = g2
                     g3 = np.zeros(size + 1, np.int64)
                     g3[:count + 1] = row[:count + 1]
                     row = g3
                 target = count
                 states[count] = key
-                parent[count] = head
-                parent_t[count] = k
+                if accelerate:
+                    parent[count] = head
+                    parent_t[count] = k
                 if fast:
                     for e in range(rule[_HEADER + 4 * k + 2], rule[_HEADER + 4 * k + 3]):
                         p = rule[eff_at + 2 * e]
@@ -299,13 +321,13 @@ def explore_kernel(m0, word, shift, fmask, nwords, rule, prio, order, guard_ok,
                     table[slot, 1:] = key
             if n_edges == edge_size:
                 edge_size *= 2
-                d2 = np.zeros(edge_size, np.int64)
+                d2 = np.zeros(edge_size, np.int32)
                 d2[:n_edges] = dst[:n_edges]
                 dst = d2
                 v2 = np.zeros(edge_size, np.int32)
                 v2[:n_edges] = via[:n_edges]
                 via = v2
-            dst[n_edges] = target
+            dst[n_edges] = np.int32(target)
             via[n_edges] = k
             n_edges += 1
             fired[k] = True
