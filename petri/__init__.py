@@ -29,6 +29,7 @@ from typing import Any
 # ``petri.flatten`` is both a module and its function: bind the function now, so that a later
 # ``import petri.flatten`` cannot leave the module object under the public name.
 from petri.flatten import flatten
+from petri.statespace import statespace  # the same: module and function share the name
 
 #: Public name -> the module that defines it.
 _EXPORTS: dict[str, str] = {
@@ -50,7 +51,7 @@ _EXPORTS: dict[str, str] = {
     # tools
     "check": "analysis", "check_path": "analysis", "Report": "analysis", "Finding": "analysis",
     "p_invariants": "invariants", "t_invariants": "invariants",
-    "statespace": "statespace", "StateSpace": "statespace",
+    "StateSpace": "statespace",
     "render_net": "render", "render_trace": "render", "write": "render",
     "to_pnml": "pnml", "write_pnml": "pnml", "from_pnml": "pnml", "read_pnml": "pnml",
     "run_file": "testing", "run_paths": "testing", "Summary": "testing",
@@ -61,7 +62,7 @@ _EXPORTS: dict[str, str] = {
     "RenderError": "render",
 }
 
-__all__ = ["flatten", *_EXPORTS]
+__all__ = ["flatten", "statespace", *_EXPORTS]
 
 
 def __getattr__(name: str) -> Any:

@@ -39,14 +39,24 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-import numpy as np
-
 from petri._common import as_flat
 from petri.errors import InputError, PetriError
 from petri.model import FlatNet, Marking, Net
 
 __all__ = ["StateSpace", "StateSpaceError", "DEFAULT_MAX_STATES", "statespace", "tables",
            "Tables", "guard_mask", "MAYBE"]
+
+class _Numpy:
+    """numpy, imported on first use: ``petri`` binds :func:`statespace` when it is imported
+    (the module and the function share a name), and ``import petri`` stays cheap."""
+
+    def __getattr__(self, name: str) -> Any:
+        import numpy
+
+        return getattr(numpy, name)
+
+
+np: Any = _Numpy()
 
 DEFAULT_MAX_STATES = 10_000_000
 """Default bound on the states one exploration stores."""
