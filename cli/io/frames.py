@@ -446,7 +446,8 @@ MAX_MESSAGE_CHARS = 500
 
 
 def _one_line(text: str) -> str:
-    line = " ".join(str(text).split()) or "error"
+    # a lone surrogate (from a JSON "\ud800") cannot be written as UTF-8: escape it
+    line = " ".join(str(text).encode("utf-8", "backslashreplace").decode("utf-8").split()) or "error"
     return line if len(line) <= MAX_MESSAGE_CHARS else line[:MAX_MESSAGE_CHARS] + "..."
 
 
