@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from cli.pipeline.scenario import HYPOTHESES, paper_observers, time_grid
+from cli.pipeline.scenario import scenario_observers, time_grid
 from cli.report.timeline import Timeline, timeline_columns, write_timeline_csv
 
 __all__ = ["Settings", "SimulationResult", "simulate", "write_timeline", "write_trace",
@@ -67,6 +67,13 @@ class SimulationResult:
     traced: Any = None
     net: Any = field(default=None, repr=False)
     pipeline: Any = field(default=None, repr=False)
+    names: tuple[str, ...] = ()
+
+    def name_of(self, hypothesis: str) -> str:
+        """The shape name of a hypothesis id (the frame file's, SPEC section 10)."""
+        if hypothesis in self.hypotheses and len(self.names) == len(self.hypotheses):
+            return self.names[self.hypotheses.index(hypothesis)]
+        return hypothesis
 
     @property
     def frames(self) -> int:
@@ -107,7 +114,8 @@ def simulate(pipeline: Any, t_end: float = 10.0, dt: float = 0.01, dwell: int = 
     if not isinstance(dwell, int) or dwell < 1:
         raise ValueError(f"dwell must be an integer >= 1 frame, got {dwell!r}")
     t = time_grid(t_end, dt)
-    truths = paper_observers(t)
+    hypotheses = tuple(pipeline.hypotheses)
+    truths = scenario_observers(t, len(hypotheses))
     runs = pipeline.run_frames(truths, dwell=dwell)
     decision = tuple(None if d is None else str(d) for d in runs.decision)
     trace_index = traced = None
@@ -119,7 +127,7 @@ def simulate(pipeline: Any, t_end: float = 10.0, dt: float = 0.01, dwell: int = 
     rule, net, params = _pipeline_settings(pipeline)
     return SimulationResult(
         settings=Settings(float(t_end), float(dt), rule, net, dwell, params, trace_at),
-        hypotheses=HYPOTHESES,
+        hypotheses=hypotheses,
         observer_elements=tuple(pipeline.observer_elements),
         fused_elements=tuple(pipeline.fused_elements),
         t=t,
@@ -134,6 +142,7 @@ def simulate(pipeline: Any, t_end: float = 10.0, dt: float = 0.01, dwell: int = 
         traced=traced,
         net=getattr(pipeline, "net", None),
         pipeline=pipeline,
+        names=tuple(pipeline.spec.name_of(h) for h in hypotheses),
     )
 
 
