@@ -168,3 +168,13 @@ def test_calibrate_learns_a_threshold_that_helps() -> None:
 def test_pignistic_choice_splits_unions_evenly() -> None:
     assert pignistic_choice({"Sp": 0.3, "Pa|Cy": 0.7}) == "Pa"
     assert pignistic_choice({"Sp": 0.4, "Pa|Cy": 0.6}) == "Sp"
+
+
+def test_dask_gives_the_same_records_as_processes() -> None:
+    pytest.importorskip("distributed")
+    local = observe_objects(2, seed=3, conditions=["nominal"], resolution=(64, 48), workers=1)
+    on_dask = observe_objects(2, seed=3, conditions=["nominal"], resolution=(64, 48), workers=1,
+                              dask=True)
+    drop = lambda rs: [[{k: v for k, v in o.items() if k != "cpu_s"} for o in r["conditions"]["nominal"]]
+                       for r in rs]
+    assert drop(local) == drop(on_dask)
