@@ -39,14 +39,24 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-import numpy as np
-
 from petri._common import as_flat
 from petri.errors import InputError, PetriError
 from petri.model import FlatNet, Marking, Net
 
 __all__ = ["StateSpace", "StateSpaceError", "DEFAULT_MAX_STATES", "statespace", "tables",
            "Tables", "guard_mask", "MAYBE"]
+
+class _Numpy:
+    """numpy, imported on first use: ``petri`` binds :func:`statespace` when it is imported
+    (the module and the function share a name), and ``import petri`` stays cheap."""
+
+    def __getattr__(self, name: str) -> Any:
+        import numpy
+
+        return getattr(numpy, name)
+
+
+np: Any = _Numpy()
 
 DEFAULT_MAX_STATES = 10_000_000
 """Default bound on the states one exploration stores."""
@@ -403,8 +413,9 @@ def statespace(
         Use the numba kernel (default); ``False`` runs the same kernel as plain Python.
     """
     flat = as_flat(net_or_flat)
-    if not isinstance(max_states, int) or isinstance(max_states, bool) or max_states < 1:
-        raise StateSpaceError(f"max_states must be a whole number >= 1, got {max_states!r}")
+    if not isinstance(max_states, int) or isinstance(max_states, bool) or not 1 <= max_states < 2**31:
+        raise StateSpaceError(f"max_states must be a whole number from 1 to 2**31 - 1, got "
+                              f"{max_states!r}")
     t = tables(flat)
     guard = (np.asarray(mask, np.int8) if mask is not None
              else guard_mask(flat, values, params, binder=binder))

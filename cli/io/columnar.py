@@ -172,7 +172,7 @@ class BlockDecider:
                 truths[i] = np.nan
                 for k, item in enumerate(record.observers):
                     if item is not None:
-                        truths[i, k] = [item[h] for h in self.pipeline.frame.names] \
+                        truths[i, k] = [item[h] for h in self.pipeline.hypotheses] \
                             if isinstance(item, dict) else item
             if obj is not None:
                 obj[i] = record.obj

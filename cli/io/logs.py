@@ -121,7 +121,7 @@ def decide_log(pipeline: Any, source: str, target: str, options: LogOptions = Lo
     out_fmt = fmt or ("jsonl" if target == "-" else output_format(target))
     if out_fmt == "parquet" and target == "-":
         raise UsageError("--output -: Parquet cannot go to stdout; give a file name")
-    hypotheses = pipeline.frame.names
+    hypotheses = pipeline.hypotheses
     decider = BlockDecider(pipeline, options.dwell, options.previous, options.tolerance)
     with _source(source, name) as raw:
         in_fmt = input_format(source if source != "-" else "", _head(raw))

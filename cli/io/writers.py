@@ -178,7 +178,7 @@ class _ColumnSetWriter:
         self.decider = decider
         self.mode = columns
         self.width = width
-        self.columns = output_columns(columns, width, p.frame.names, p.observer_elements,
+        self.columns = output_columns(columns, width, p.hypotheses, p.observer_elements,
                                       p.fused_elements)
         self.render = _Rendered(decider)
 
@@ -383,7 +383,7 @@ class ParquetBlockWriter(_ColumnSetWriter):
 
         if full:
             for k in range(self.width):
-                for j, h in enumerate(self.decider.pipeline.frame.names):
+                for j, h in enumerate(self.decider.pipeline.hypotheses):
                     data[f"obs{k + 1}.{h}"] = floats(block.truths[:, k, j]) \
                         if k < block.truths.shape[1] else pa.nulls(count, pa.float64())
         if self.mode in ("masses", "all"):
