@@ -9,6 +9,7 @@ import sys
 
 from cli.atomic import atomic_write_text, refuse_same_file
 from cli.errors import EXIT_OK, CliError
+from cli.pipeline.params import add_frame_argument
 from cli.netref import STDIN, add_net_argument, load_net, resolve
 
 __all__ = ["NAME", "HELP", "EXAMPLE", "add_arguments", "run"]
@@ -21,6 +22,7 @@ EXAMPLE = ("  dsmt-grasp export decision --pnml decision.pnml\n"
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_net_argument(parser)
+    add_frame_argument(parser)
     parser.add_argument("--pnml", metavar="FILE", required=True, help="the PNML file to write ('-' = stdout)")
 
 
@@ -29,7 +31,7 @@ def run(args: argparse.Namespace) -> int:
 
     if args.net != STDIN:
         refuse_same_file(args.pnml, "--pnml", [("NET", resolve(args.net))])
-    text = to_pnml(load_net(args.net))
+    text = to_pnml(load_net(args.net, args.frame))
     if args.pnml == "-":
         sys.stdout.write(text if text.endswith("\n") else text + "\n")
     else:

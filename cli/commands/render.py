@@ -15,6 +15,7 @@ from pathlib import Path
 
 from cli.atomic import refuse_same_file
 from cli.errors import EXIT_OK, UsageError
+from cli.pipeline.params import add_frame_argument
 from cli.netref import STDIN, add_net_argument, load_net, resolve
 from cli.report.tracepic import write_picture
 
@@ -31,6 +32,7 @@ EXAMPLE = ("  dsmt-grasp render decision -o decision.svg\n"
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_net_argument(parser)
+    add_frame_argument(parser)
     parser.add_argument("-o", "--output", metavar="FILE",
                         help="the picture to write: .svg, .png, .pdf or .dot (default NET.svg; '-' = DOT on stdout)")
     parser.add_argument("--read-arcs", action="store_true",
@@ -43,7 +45,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     from petri.render import RenderError, render_net
 
-    net = load_net(args.net)
+    net = load_net(args.net, args.frame)
     collapse = False if args.collapse is None else (args.collapse or True)
     try:
         graph = render_net(net, show_reads=args.read_arcs, collapse=collapse)
