@@ -126,7 +126,7 @@ STOPS = [  # exit status 2: nothing done
     Case("decide-net-bad", ["decide", *GOOD_OBS, "--net", "{f}"], 2, ("n.yaml", "places"),
          {"n.yaml": b"net: x\n"}),
     Case("decide-net-missing", ["decide", *GOOD_OBS, "--net", "nowhere.yaml"], 2, ("nowhere.yaml",)),
-    Case("decide-net-other-frame", ["decide", *GOOD_OBS, "--net", "{f}"], 2, ("n.yaml", "Xx"),
+    Case("decide-net-other-frame", ["decide", *GOOD_OBS, "--net", "{f}"], 2, ("n.yaml", "frame"),
          {"n.yaml": w(SUB_NET.replace("m(Sp&(Pa|Cy))", "m(Xx&(Pa|Cy))"))}),
     Case("decide-trace-type", ["decide", *GOOD_OBS, "--trace", "t.txt"], 2, ("--trace", ".txt")),
     Case("decide-modes", ["decide", *GOOD_OBS, "--masses", '{"Sp": 1}'], 2, ("exactly one",)),
