@@ -70,7 +70,8 @@ def cascades(draw):
 
 @st.composite
 def pt_nets(draw):
-    """Any P/T net: several tokens, weights, inhibitor arcs, cycles (the step bound)."""
+    """Any P/T net: several tokens, weights, inhibitor arcs, capacities, cycles (the step
+    bound)."""
     places = [f"s{i}" for i in range(draw(st.integers(2, 4)))]
     tokens = {p: draw(st.integers(0, 2)) for p in places}
     lines = []
@@ -79,7 +80,9 @@ def pt_nets(draw):
         outs = draw(st.dictionaries(st.sampled_from(places + ["A", "B"]), st.integers(1, 2), max_size=2))
         inhibit = draw(st.dictionaries(st.sampled_from(places), st.integers(1, 2), max_size=1))
         lines.append(_transition(f"u{k}", ins, outs, draw(GUARD), draw(st.integers(0, 2)), inhibit))
-    spec = {p: f"{{tokens: {n}}}" if n else "{}" for p, n in tokens.items()}
+    caps = {p: draw(st.one_of(st.none(), st.integers(n, n + 2))) for p, n in tokens.items()}
+    spec = {p: "{" + ", ".join([f"tokens: {n}"] + ([f"capacity: {caps[p]}"] if caps[p] is not None
+                                                  else [])) + "}" for p, n in tokens.items()}
     return _net(spec, lines, draw(st.sampled_from(["error", "first", "random"])))
 
 
