@@ -14,8 +14,8 @@ have no capacity, no inhibitor arc, and no consumer of a lower priority number t
 that grew them), gets ω on the grown places, as in Murata's coverability tree.
 
 The firing rule is :mod:`petri.semantics`' (one definition): its token conditions and
-effects are tabulated by :func:`petri.statespace.rule_array`, which :func:`enabled` and
-:func:`fire` below only read; guards are constant for given inputs and arrive as a mask. The module is one source run two
+effects are tabulated by :func:`petri.statespace.rule_array`, which the kernel's enabling
+test and :func:`fire` below only read; guards are constant for given inputs and arrive as a mask. The module is one source run two
 ways: imported normally its functions are numba-compiled (``cache=True``); loaded by
 :func:`plain` they stay Python (the fallback, and the reference the tests compare against).
 """
@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["OMEGA", "STATUS", "TESTS", "enabled", "fire", "explore_kernel", "reverse_kernel", "plain"]
+__all__ = ["OMEGA", "STATUS", "TESTS", "fire", "explore_kernel", "reverse_kernel", "plain"]
 
 PLAIN = globals().get("PLAIN", False)
 """True in the copy :func:`plain` loads: no numba."""
@@ -52,30 +52,6 @@ TESTS = (">=", "<", "<=")
 
 
 @_jit
-def enabled(m, k, rule):
-    """Whether every token condition of transition ``k`` holds at ``m`` (guards aside).
-
-    ``rule`` is :func:`petri.statespace.rule_array`: the conditions of
-    :func:`petri.semantics.conditions` as ``(place, test, bound)`` with the tests numbered as
-    in :data:`TESTS`. ω passes ``>=`` and fails ``<`` and ``<=`` (no ω place has those)."""
-    base = _HEADER + 4 * k
-    at = rule[2]
-    for c in range(rule[base], rule[base + 1]):
-        v = m[rule[at + 3 * c]]
-        test = rule[at + 3 * c + 1]
-        bound = rule[at + 3 * c + 2]
-        if test == 0:
-            if v < bound:
-                return False
-        elif test == 1:
-            if v >= bound:
-                return False
-        elif v > bound:
-            return False
-    return True
-
-
-@_jit
 def fire(m, k, rule):
     """Fire transition ``k`` on ``m`` in place: add :func:`petri.semantics.effect` (a place
     at ω stays ω)."""
@@ -88,25 +64,32 @@ def fire(m, k, rule):
 
 
 @_jit
-def mix(words):
+def mix(a, r):
+    """A 64-bit hash of row ``r`` of the packed markings ``a`` (splitmix64 steps). Rows are
+    named by index, never sliced: a view in the hot loop costs reference counting."""
     h = np.uint64(0x9E3779B97F4A7C15)
-    for x in words:
-        z = h ^ x
+    for w in range(a.shape[1]):
+        z = h ^ a[r, w]
         z = (z ^ (z >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
         z = (z ^ (z >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
         h = z ^ (z >> np.uint64(31))
     return h
 
-@_jit
-def unpack(words, word, shift, fmask, m):
-    for p in range(m.shape[0]):
-        v = np.int64((words[word[p]] >> np.uint64(shift[p])) & fmask[p])
-        m[p] = OMEGA if v == np.int64(fmask[p]) else v
 
 @_jit
-def pack(m, word, shift, fmask, out):
-    """Pack ``m`` into ``out``; returns the first place too big for its field, else -1."""
-    out[:] = 0
+def unpack(a, r, word, shift, fmask, m):
+    """Row ``r`` of ``a`` unpacked into the token counts ``m`` (ω as :data:`OMEGA`)."""
+    for p in range(m.shape[0]):
+        v = np.int64((a[r, word[p]] >> np.uint64(shift[p])) & fmask[p])
+        m[p] = OMEGA if v == np.int64(fmask[p]) else v
+
+
+@_jit
+def pack(m, word, shift, fmask, a, r):
+    """Pack ``m`` into row ``r`` of ``a``; returns the first place too big for its field,
+    else -1."""
+    for w in range(a.shape[1]):
+        a[r, w] = 0
     for p in range(m.shape[0]):
         v = m[p]
         if v == OMEGA:
@@ -115,22 +98,23 @@ def pack(m, word, shift, fmask, out):
             if v >= np.int64(fmask[p]):
                 return p
             f = np.uint64(v)
-        out[word[p]] |= f << np.uint64(shift[p])
+        a[r, word[p]] |= f << np.uint64(shift[p])
     return -1
 
+
 @_jit
-def find(table, key, h):
-    """The slot of ``key`` in ``table``: the row holding it (column 0: its state + 1, then
-    the key's words), or the empty row (column 0 is 0) where it belongs."""
+def find(table, a, r, h):
+    """The slot of row ``r`` of ``a`` in ``table``: the row holding it (column 0: its state
+    + 1, then the key's words), or the empty row (column 0 is 0) where it belongs."""
     n = table.shape[0] - 1
     i = np.int64(h & np.uint64(n))
-    w = key.shape[0]
+    w = a.shape[1]
     while True:
         if table[i, 0] == 0:
             return i
         same = True
         for j in range(w):
-            if table[i, j + 1] != key[j]:
+            if table[i, j + 1] != a[r, j]:
                 same = False
                 break
         if same:
@@ -139,13 +123,19 @@ def find(table, key, h):
 
 
 @_jit
+def store(table, slot, state, a, r):
+    """Put row ``r`` of ``a`` into ``table`` at ``slot`` as state ``state``."""
+    table[slot, 0] = np.uint64(state + 1)
+    for j in range(a.shape[1]):
+        table[slot, j + 1] = a[r, j]
+
+
+@_jit
 def rehash(states, count, size):
     """A table of ``size`` rows (a power of two) holding the first ``count`` states."""
     table = np.zeros((size, states.shape[1] + 1), np.uint64)
     for s in range(count):
-        i = find(table, states[s], mix(states[s]))
-        table[i, 0] = np.uint64(s + 1)
-        table[i, 1:] = states[s]
+        store(table, find(table, states, s, mix(states, s)), s, states, s)
     return table
 
 
@@ -154,6 +144,7 @@ def explore_kernel(m0, word, shift, fmask, nwords, rule, prio, order, guard_ok,
                    grow_ok, consumer_prio, accelerate, max_states, dword):
     n_places = m0.shape[0]
     n_trans = prio.shape[0]
+    cond_at = rule[2]
     eff_at = rule[3]
     size = 1024
     states = np.zeros((size, nwords), np.uint64)
@@ -168,9 +159,7 @@ def explore_kernel(m0, word, shift, fmask, nwords, rule, prio, order, guard_ok,
     bounds = np.zeros(n_places, np.int64)
     fired = np.zeros(n_trans, np.bool_)
     m = np.zeros(n_places, np.int64)
-    m2 = np.zeros(n_places, np.int64)
     anc = np.zeros(n_places, np.int64)
-    key = np.zeros(nwords, np.uint64)
     chosen = np.zeros(n_trans, np.int64)
     succ = np.zeros((n_trans, nwords), np.uint64)
     m2buf = np.zeros((n_trans, n_places), np.int64)
@@ -181,19 +170,18 @@ def explore_kernel(m0, word, shift, fmask, nwords, rule, prio, order, guard_ok,
     bad_place = -1
     conflict = -1
 
-    over = pack(m0, word, shift, fmask, key)
+    over = pack(m0, word, shift, fmask, succ, 0)
     if over >= 0:
         return (2, over, states[:0], row[:1], dst[:0], via[:0], bounds, fired, 0, 0, -1)
-    states[0] = key
-    slot = find(table, key, mix(key))
-    table[slot, 0] = 1
-    table[slot, 1:] = key
+    for w in range(nwords):
+        states[0, w] = succ[0, w]
+    store(table, find(table, succ, 0, mix(succ, 0)), 0, succ, 0)
     for p in range(n_places):
         bounds[p] = m0[p]
     count = 1
     head = 0
     while head < count:
-        unpack(states[head], word, shift, fmask, m)
+        unpack(states, head, word, shift, fmask, m)
         fast = not accelerate
         if fast:
             for p in range(n_places):
@@ -207,7 +195,28 @@ def explore_kernel(m0, word, shift, fmask, nwords, rule, prio, order, guard_ok,
             if prio[k] > best:
                 break
             g = guard_ok[k]
-            if g != 0 and enabled(m, k, rule):
+            if g == 0:
+                continue
+            # Token conditions of petri.semantics.conditions, tabulated as (place, test,
+            # bound) with the tests numbered as in TESTS: >=, <, <=. ω passes >= and fails
+            # < and <= (no ω place has those). Written here, not called: the hot loop.
+            ok = True
+            for cc in range(rule[_HEADER + 4 * k], rule[_HEADER + 4 * k + 1]):
+                v = m[rule[cond_at + 3 * cc]]
+                test = rule[cond_at + 3 * cc + 1]
+                bound = rule[cond_at + 3 * cc + 2]
+                if test == 0:
+                    if v < bound:
+                        ok = False
+                        break
+                elif test == 1:
+                    if v >= bound:
+                        ok = False
+                        break
+                elif v > bound:
+                    ok = False
+                    break
+            if ok:
                 chosen[n_chosen] = k
                 n_chosen += 1
                 if g == 1:  # certainly fires: nothing of a higher number can
@@ -217,8 +226,6 @@ def explore_kernel(m0, word, shift, fmask, nwords, rule, prio, order, guard_ok,
         elif n_chosen > 1 and conflict < 0:
             conflict = head
         for c in range(n_chosen):  # the successors: keys, then their hashes
-            key = succ[c]
-            m2 = m2buf[c]
             k = chosen[c]
             over = -1
             if fast:  # no ω here, no acceleration: add the packed delta of k
@@ -228,15 +235,16 @@ def explore_kernel(m0, word, shift, fmask, nwords, rule, prio, order, guard_ok,
                     if d > 0 and m[p] + d >= np.int64(fmask[p]):
                         over = p
                 for w in range(nwords):
-                    key[w] = states[head, w] + dword[k, w]
+                    succ[c, w] = states[head, w] + dword[k, w]
             else:
+                m2 = m2buf[c]
                 m2[:] = m
                 fire(m2, k, rule)
                 if accelerate:
                     a = head
                     step_prio = prio[k]
                     while a >= 0:
-                        unpack(states[a], word, shift, fmask, anc)
+                        unpack(states, a, word, shift, fmask, anc)
                         covers = True
                         strict = False
                         for p in range(n_places):
@@ -259,12 +267,12 @@ def explore_kernel(m0, word, shift, fmask, nwords, rule, prio, order, guard_ok,
                         if parent_t[a] >= 0 and prio[parent_t[a]] > step_prio:
                             step_prio = prio[parent_t[a]]
                         a = parent[a]
-                over = pack(m2, word, shift, fmask, key)
+                over = pack(m2, word, shift, fmask, succ, c)
             if over >= 0:
                 status = 2
                 bad_place = over
                 break
-            hs[c] = mix(key)
+            hs[c] = mix(succ, c)
         if status != 0:
             break
         sink = np.uint64(0)
@@ -275,10 +283,8 @@ def explore_kernel(m0, word, shift, fmask, nwords, rule, prio, order, guard_ok,
             status = 3
         for c in range(n_chosen):
             k = chosen[c]
-            key = succ[c]
-            m2 = m2buf[c]
             h = hs[c]
-            slot = find(table, key, h)
+            slot = find(table, succ, c, h)
             target = np.int64(table[slot, 0]) - 1
             if target == _EMPTY:
                 if count >= max_states:
@@ -300,7 +306,8 @@ def explore_kernel(m0, word, shift, fmask, nwords, rule, prio, order, guard_ok,
                     g3[:count + 1] = row[:count + 1]
                     row = g3
                 target = count
-                states[count] = key
+                for w in range(nwords):
+                    states[count, w] = succ[c, w]
                 if accelerate:
                     parent[count] = head
                     parent_t[count] = k
@@ -311,14 +318,13 @@ def explore_kernel(m0, word, shift, fmask, nwords, rule, prio, order, guard_ok,
                             bounds[p] = m[p] + rule[eff_at + 2 * e + 1]
                 else:
                     for p in range(n_places):
-                        if m2[p] > bounds[p]:
-                            bounds[p] = m2[p]
+                        if m2buf[c, p] > bounds[p]:
+                            bounds[p] = m2buf[c, p]
                 count += 1
                 if 2 * count > table.shape[0]:
                     table = rehash(states, count, 2 * table.shape[0])
                 else:
-                    table[slot, 0] = np.uint64(target + 1)
-                    table[slot, 1:] = key
+                    store(table, slot, target, succ, c)
             if n_edges == edge_size:
                 edge_size *= 2
                 d2 = np.zeros(edge_size, np.int32)
