@@ -24,13 +24,12 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import networkx as nx
-import numpy as np
 
 from petri._common import as_flat
 from petri.errors import PetriError
 from petri.invariants import InvariantLimit, invariant_text, p_invariants
 from petri.model import FlatNet, FlatTransition, Marking, Net
-from petri.sampling import Sampler, SamplingResult, input_ranges, sample_net, short_inputs
+from petri.sampling import Sampler, SamplingResult, conflict_pair, sample_net, short_inputs
 from petri.statespace import MAYBE, StateSpace, statespace
 
 __all__ = [
@@ -261,11 +260,8 @@ class Skeleton:
 
     def terminal(self) -> list[Marking]:
         """The dead markings (nothing may fire)."""
-        row = self.space._row
-        out_degree = np.diff(row)
         marks = self.space.markings()
-        return [self._marking(marks[s]) for s in np.flatnonzero(out_degree == 0)
-                if s < len(marks)]
+        return [self._marking(marks[s]) for s in self.space.dead_states()]
 
     def bounds(self) -> dict[str, int]:
         return {p: b for p, b in zip(self.flat.places, self.space.bounds.values()) if b}
@@ -409,9 +405,7 @@ def check(
     if exact and sk.complete:  # no guards: the skeleton is the state space, nothing to sample
         sampled = SamplingResult(count=1, enabled=dict.fromkeys(sk.fired(), 1))
         if sk.space.conflict is not None and choice == "error":
-            marking = Marking(dict(zip(flat.places, (int(v) for v in sk.space.conflict))))
-            low, pair = _lowest_enabled(flat, marking)
-            sampled.conflicts[frozenset(pair[:2])] = {}
+            sampled.conflicts[frozenset(conflict_pair(flat, sk.space.conflict))] = {}
     elif samples > 0 or sampler is not None:
         sampled = sample_net(net_or_flat, sampler=sampler, samples=samples, seed=seed,
                              params=params, binder=binder)
@@ -459,16 +453,6 @@ def check(
             f"{len(paths)} transitions share input place {place!r} at equal priority {priority} "
             f"({note}; their guards must exclude each other): {', '.join(paths)}", place))
     return report
-
-
-def _lowest_enabled(flat: FlatNet, marking: Marking) -> tuple[int, list[str]]:
-    """The lowest priority number token-enabled at ``marking`` and its transitions."""
-    from petri.semantics import capacities, is_enabled
-
-    caps = capacities(flat)
-    on = [t for t in flat.transitions if is_enabled(t, marking, caps)]
-    low = min(t.priority for t in on)
-    return low, [t.path for t in on if t.priority == low]
 
 
 def check_path(path: str | os.PathLike[str], *, binder: Any = None, **options: Any) -> Report:

@@ -30,7 +30,7 @@ from petri.errors import ConflictError, RunError, StepBoundError
 from petri.model import FlatNet, Marking, Net
 
 __all__ = ["Sampler", "UniformSampler", "SamplingResult", "sample_net", "input_keys",
-           "input_ranges", "short_inputs", "EXPLORE_STATES"]
+           "input_ranges", "short_inputs", "conflict_pair", "EXPLORE_STATES"]
 
 Sampler = Callable[[np.random.Generator], Mapping[str, float]]
 """``sampler(rng) -> {input key: value}``; keys it leaves out count 0."""
@@ -165,6 +165,18 @@ class _Enabling:
 
     def mask(self, env: Mapping[str, float]) -> tuple[int, ...]:
         return tuple(int(self.guard(fn, env)) for _, fn in self.checks)
+
+
+def conflict_pair(flat: FlatNet, counts: Sequence[int], rule: "_Enabling | None" = None,
+                  env: Mapping[str, float] | None = None) -> list[str]:
+    """The first two transitions that may fire at the lowest priority at the marking
+    ``counts`` (token counts in place order): the conflict a state space found there."""
+    rule = rule if rule is not None else _Enabling(flat)
+    marking = Marking(dict(zip(flat.places, (int(v) for v in counts))))
+    now = set(rule.enabled(marking, env or {}))
+    ts = [t for t in flat.transitions if t.path in now]
+    low = min((t.priority for t in ts), default=0)
+    return [t.path for t in ts if t.priority == low][:2]
 
 
 def _markings(result: Any, initial: Marking) -> Sequence[Marking]:
@@ -331,11 +343,7 @@ def _explore_samples(flat, rule, samples, run_params) -> SamplingResult:
                                f"{EXPLORE_STATES:,} states: transitions it did not reach are "
                                "not reported as never enabled")
             if space.conflict is not None and getattr(flat, "choice", "error") == "error":
-                marking = Marking(dict(zip(flat.places, (int(v) for v in space.conflict))))
-                env = rule.env(values, run_params)
-                now = rule.enabled(marking, env)
-                low = min(t.priority for t in flat.transitions if t.path in now)
-                pair = [t.path for t in flat.transitions if t.path in now and t.priority == low][:2]
+                pair = conflict_pair(flat, space.conflict, rule, rule.env(values, run_params))
                 if len(pair) == 2:
                     out.conflicts.setdefault(frozenset(pair), values)
                     out.failures += 1

@@ -41,7 +41,7 @@ from typing import Any
 
 from petri._common import as_flat
 from petri.errors import InputError, PetriError
-from petri.model import FlatNet, Marking, Net
+from petri.model import FlatNet, Net
 
 __all__ = ["StateSpace", "StateSpaceError", "DEFAULT_MAX_STATES", "statespace", "tables",
            "Tables", "guard_mask", "MAYBE"]
@@ -306,6 +306,13 @@ class StateSpace:
         n = len(src)
         return src, self._dst[:n], self._via[:n]
 
+    def dead_states(self) -> np.ndarray:
+        """The numbers of the states with no successor (the deadlocks), in BFS order."""
+        if self._row is None:
+            raise StateSpaceError("the graph was not kept: call statespace(..., keep_graph=True)")
+        dead = np.flatnonzero(np.diff(self._row) == 0)
+        return dead[dead < len(self._packed[0])]
+
     def marking(self, state: int) -> dict[str, int | float]:
         """The marking of ``state`` as ``{place path: tokens}`` (non-zero only; ω as inf)."""
         row = self.markings()[state]
@@ -527,8 +534,3 @@ def _result(flat, t, kernel, status, words, row, dst, via, bounds, fired, deadlo
         _dst=dst if keep_graph else None,
         _via=via if keep_graph else None,
     )
-
-
-def initial_marking(flat: FlatNet) -> Marking:
-    """The initial marking of ``flat`` (a convenience for tests and docs)."""
-    return flat.initial_marking
