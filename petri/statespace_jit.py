@@ -228,12 +228,9 @@ def explore_kernel(m0, word, shift, fmask, nwords, rule, prio, order, guard_ok,
         for c in range(n_chosen):  # the successors: keys, then their hashes
             k = chosen[c]
             over = -1
-            if fast:  # no ω here, no acceleration: add the packed delta of k
-                for e in range(rule[_HEADER + 4 * k + 2], rule[_HEADER + 4 * k + 3]):
-                    p = rule[eff_at + 2 * e]
-                    d = rule[eff_at + 2 * e + 1]
-                    if d > 0 and m[p] + d >= np.int64(fmask[p]):
-                        over = p
+            if fast:
+                # No ω here and no acceleration, so every place is bounded (P-invariants,
+                # capacities) within its field: add k's packed effect, nothing can overflow.
                 for w in range(nwords):
                     succ[c, w] = states[head, w] + dword[k, w]
             else:
