@@ -46,11 +46,15 @@ def xml_id(prefix: str, name: str, taken: set[str]) -> str:
     >>> xml_id("p", "a b", taken), xml_id("p", "a:b", taken)
     ('p_a_b', 'p_a_b-2')
     """
-    base = f"{prefix}_" + _NOT_NCNAME.sub("_", name.replace("/", "."))
+    return _unique(f"{prefix}_" + _NOT_NCNAME.sub("_", name.replace("/", ".")), taken, "-")
+
+
+def _unique(base: str, taken: set[str], sep: str) -> str:
+    """``base``, or ``base{sep}2``, ``base{sep}3``, ... the first not in ``taken`` (now taken)."""
     candidate, n = base, 1
     while candidate in taken:
         n += 1
-        candidate = f"{base}-{n}"
+        candidate = f"{base}{sep}{n}"
     taken.add(candidate)
     return candidate
 
@@ -244,13 +248,7 @@ class _Reader:
         base = re.sub(r"[^A-Za-z0-9_]", "_", raw) or prefix
         if not _NAME.match(base):
             base = f"{prefix}_{base}"
-        taken = self.taken.setdefault(prefix, set())
-        candidate, n = base, 1
-        while candidate in taken:
-            n += 1
-            candidate = f"{base}_{n}"
-        taken.add(candidate)
-        return candidate
+        return _unique(base, self.taken.setdefault(prefix, set()), "_")
 
     def marking(self, node: ET.Element, pid: str) -> int:
         """The initial marking of a place: ``<initialMarking><text>N`` (PNML), or a

@@ -12,7 +12,7 @@ from cli.errors import EXIT_OK, CliError
 from cli.pipeline.params import add_frame_argument
 from cli.netref import STDIN, add_net_argument, load_net, resolve
 
-__all__ = ["NAME", "HELP", "EXAMPLE", "add_arguments", "run"]
+__all__ = ["NAME", "HELP", "EXAMPLE", "add_arguments", "run", "write_text_output"]
 
 NAME = "export"
 HELP = "export a net as PNML (ISO/IEC 15909-2 place/transition net) for other Petri-net tools"
@@ -31,13 +31,19 @@ def run(args: argparse.Namespace) -> int:
 
     if args.net != STDIN:
         refuse_same_file(args.pnml, "--pnml", [("NET", resolve(args.net))])
-    text = to_pnml(load_net(args.net, args.frame))
-    if args.pnml == "-":
-        sys.stdout.write(text if text.endswith("\n") else text + "\n")
-    else:
-        try:
-            atomic_write_text(args.pnml, text)
-        except OSError as exc:
-            raise CliError(f"--pnml {args.pnml}: cannot write: {exc.strerror or exc}") from None
-        print(f"wrote {args.pnml}", file=sys.stderr)
+    write_text_output(args.pnml, to_pnml(load_net(args.net, args.frame)), "--pnml")
     return EXIT_OK
+
+
+def write_text_output(target: str, text: str, flag: str) -> None:
+    """``text`` to stdout (``-``, with a final newline) or atomically to the file ``target``
+    (then ``wrote FILE`` on stderr); a file that cannot be written is one line naming
+    ``flag``."""
+    if target == "-":
+        sys.stdout.write(text if text.endswith("\n") else text + "\n")
+        return
+    try:
+        atomic_write_text(target, text)
+    except OSError as exc:
+        raise CliError(f"{flag} {target}: cannot write: {exc.strerror or exc}") from None
+    print(f"wrote {target}", file=sys.stderr)

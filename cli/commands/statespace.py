@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 
 from cli.argtypes import number_flag
 from cli.errors import EXIT_OK, CliError, UsageError
@@ -58,7 +57,7 @@ def run(args: argparse.Namespace) -> int:
     from petri.invariants import InvariantLimit, invariant_text, p_invariants, t_invariants
     from petri.statespace import statespace
 
-    from cli.atomic import atomic_write_text
+    from cli.commands.export import write_text_output
     from cli.netref import load_net
     from cli.pipeline.params import collect, validate
 
@@ -110,12 +109,5 @@ def run(args: argparse.Namespace) -> int:
         print("\n".join(lines))
     if args.graph:
         text = space.write_graph(args.graph if args.graph != "-" else "graph.dot")
-        if args.graph == "-":
-            sys.stdout.write(text)
-        else:
-            try:
-                atomic_write_text(args.graph, text)
-            except OSError as exc:
-                raise CliError(f"--graph {args.graph}: cannot write: {exc.strerror or exc}") from None
-            print(f"wrote {args.graph}", file=sys.stderr)
+        write_text_output(args.graph, text, "--graph")
     return EXIT_OK
