@@ -8,8 +8,8 @@ shipped frame (a test keeps them equal). Each argmax is the guard function
 maximum, ``petri.guards``), so a guard reads as its stage does in SPEC section 5.
 
 >>> files = cascade_files()
->>> sorted(files)[:4]
-['decision.yaml', 'sub_p1.yaml', 'sub_p2.yaml', 'sub_p3.yaml']
+>>> sorted(files)[:3]
+['decision.yaml', 'frame.yaml', 'sub_p1.yaml']
 >>> print(files["sub_p1.yaml"].split("guard: ")[1].splitlines()[0])
 argmax(eps, a_Sp, a_Pa, a_Cy) == 0 and a_Sp >= t_A - eps
 """

@@ -11,7 +11,7 @@ import nets
 from cli.main import main
 from cli.pipeline.sampler import ELEMENTS, GROUPS, FusedMassSampler
 
-D_PA_GUARD = "guard: d_Sp < max(d_Sp, d_Pa, d_Cy) - eps and d_Pa >= max(d_Sp, d_Pa, d_Cy) - eps"
+D_PA_GUARD = "guard: argmax(eps, d_Sp, d_Pa, d_Cy) == 1"
 GATE_PASS_GUARD = "guard: theta < hold - eps"
 
 
