@@ -138,7 +138,7 @@ def test_data_places_that_are_not_masses_are_sampled_too(tmp_path, capsys):
     assert main(["check", str(path), "--samples", "200"]) == 1
     out = capsys.readouterr().out
     assert "sample-no-outcome" in out
-    assert "inputs {'x': " in out                    # the counterexample's input is shown
+    assert "inputs {x: " in out                      # the counterexample's input is shown
     assert "never-enabled" not in out                 # both guards were met by some sample
 
 
