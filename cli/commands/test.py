@@ -21,8 +21,11 @@ EXAMPLE = "  dsmt-grasp test\n  dsmt-grasp test nets/tests/test_sub_p2.yaml my_t
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
+    from cli.pipeline.params import add_frame_argument
+
     parser.add_argument("paths", nargs="*", metavar="PATH",
                         help="test files (test_*.yaml) or folders holding them (default: the shipped tests)")
+    add_frame_argument(parser)
 
 
 def run(args: argparse.Namespace) -> int:

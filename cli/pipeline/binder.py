@@ -15,11 +15,29 @@ True
 """
 from __future__ import annotations
 
-from collections.abc import Sequence
+import contextlib
+from collections.abc import Iterator, Sequence
+from typing import Any
 
 from dsmt.frame import Frame
 
-__all__ = ["MassBinder", "mass_key"]
+__all__ = ["MassBinder", "mass_key", "default_frame"]
+
+# The frame file a binder built without hypotheses uses (None: the shipped one); set for one
+# command by default_frame (``dsmt-grasp test --frame``).
+_DEFAULT_FRAME: list = [None]
+
+
+@contextlib.contextmanager
+def default_frame(path: Any) -> Iterator[None]:
+    """Within the block, binders built without hypotheses (as ``petri``'s net tests build the
+    registered one) use the frame file ``path``; a net's own ``frame.yaml`` still wins."""
+    before = _DEFAULT_FRAME[0]
+    _DEFAULT_FRAME[0] = path
+    try:
+        yield
+    finally:
+        _DEFAULT_FRAME[0] = before
 
 
 def mass_key(element: str) -> str:
@@ -43,7 +61,7 @@ class MassBinder:
         if hypotheses is None:
             from cli.pipeline.frame import load
 
-            hypotheses = load().ids
+            hypotheses = load(_DEFAULT_FRAME[0]).ids
         self.frame: Frame = hypotheses if isinstance(hypotheses, Frame) else Frame(tuple(hypotheses))
 
     def key(self, func: str, arg: str) -> str:
