@@ -124,12 +124,15 @@ def four_shape_pipeline(backend: str = "auto") -> Pipeline:
 
 def n4_figures(frames: int = 200_000, calls: int = 5_000, repeats: int = 3) -> dict[str, Any]:
     """SPEC section 10's speed for n = 4 beside n = 3, both ``classic``: batch frames per
-    second (scenario of SPEC section 10) and the single-frame median (µs)."""
+    second (scenario of SPEC section 10) and the single-frame median (µs); n = 3 also on the
+    ``compiled`` backend, the one ``auto`` takes for n = 4."""
     from cli.pipeline.scenario import scenario_observers
 
     out: dict[str, Any] = {}
     t = (np.arange(frames, dtype=np.float64) % 1001) * 0.01
-    for n, pipe in ((3, Pipeline(rule="classic")), (4, four_shape_pipeline())):
+    runs = ((3, "n3_classic", Pipeline(rule="classic")), (4, "n4", four_shape_pipeline()),
+            (3, "n3_classic_compiled", Pipeline(rule="classic", backend="compiled")))
+    for n, key, pipe in runs:
         truths = scenario_observers(t, n)
         pipe.run_frames(truths[:1000])
         best = float("inf")
@@ -139,12 +142,13 @@ def n4_figures(frames: int = 200_000, calls: int = 5_000, repeats: int = 3) -> d
             best = min(best, time.perf_counter() - start)
         items = [[tuple(map(float, o)) for o in row] for row in truths[:calls]]
         _timed(pipe.decide, items[:100])
-        key = "n4" if n == 4 else "n3_classic"
         out[f"batch_frames_per_s_{key}"] = frames / best
         out[f"batch_backend_{key}"] = pipe.last_backend
         out[f"single_us_median_{key}"] = _stats(_timed(pipe.decide, items))[0]
     out["batch_n4_over_n3_time_per_frame"] = (out["batch_frames_per_s_n3_classic"]
                                               / out["batch_frames_per_s_n4"])
+    out["batch_n4_over_n3_compiled_time_per_frame"] = (
+        out["batch_frames_per_s_n3_classic_compiled"] / out["batch_frames_per_s_n4"])
     out["single_n4_over_n3_time_per_frame"] = (out["single_us_median_n4"]
                                                / out["single_us_median_n3_classic"])
     return out
