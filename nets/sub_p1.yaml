@@ -11,9 +11,9 @@ params:
   t_A: {default: 0.3, min: 0, max: 1, doc: "sub_p1 threshold on the largest partial contradiction"}
   eps: {default: 1.0e-12, min: 0, max: 0.01, doc: "values within eps are equal (SPEC section 5)"}
 reads:
-  a_Sp: m(Sp&Pa|Sp&Cy)  # Sp&(Pa|Cy)
-  a_Pa: m(Sp&Pa|Pa&Cy)  # Pa&(Sp|Cy)
-  a_Cy: m(Sp&Cy|Pa&Cy)  # Cy&(Sp|Pa)
+  a_Sp: m(Sp&(Pa|Cy))  # partial contradictions A
+  a_Pa: m(Pa&(Sp|Cy))
+  a_Cy: m(Cy&(Sp|Pa))
 places:
   enter: {doc: "the token arrives here from the gate"}
   Sp: {doc: "decided sphere"}

@@ -168,7 +168,8 @@ def _sub_p1(c: Cascade) -> str:
         f"ports: {{in: [enter], out: [{', '.join(s.ids)}, pass]}}",
     ]
     lines += _params(("t_A", "eps"), s.theta)
-    lines += _reads([(m.read, m.element, m.label) for m in c.A]) if c.A else ["reads: {}"]
+    lines += (_reads([(m.read, m.label, "partial contradictions A" if i == 0 else "")
+                      for i, m in enumerate(c.A)]) if c.A else ["reads: {}"])
     lines += _places(s, "the token arrives here from the gate",
                      "no partial contradiction reaches t_A; go on to sub_p2", "")
     lines.append("transitions:")

@@ -12,18 +12,18 @@ params:
   t_A: {default: 0.3, min: 0, max: 1, doc: "sub_p1 threshold on the largest partial contradiction"}
   eps: {default: 1.0e-12, min: 0, max: 0.01, doc: "values within eps are equal (SPEC section 5)"}
 reads:
-  a_Sp_PaCy: m(Sp&Pa|Sp&Cy)  # Sp&(Pa|Cy)
-  a_Sp_PaCo: m(Sp&Pa|Sp&Co)  # Sp&(Pa|Co)
-  a_Sp_CyCo: m(Sp&Cy|Sp&Co)  # Sp&(Cy|Co)
-  a_Pa_SpCy: m(Sp&Pa|Pa&Cy)  # Pa&(Sp|Cy)
-  a_Pa_SpCo: m(Sp&Pa|Pa&Co)  # Pa&(Sp|Co)
-  a_Pa_CyCo: m(Pa&Cy|Pa&Co)  # Pa&(Cy|Co)
-  a_Cy_SpPa: m(Sp&Cy|Pa&Cy)  # Cy&(Sp|Pa)
-  a_Cy_SpCo: m(Sp&Cy|Cy&Co)  # Cy&(Sp|Co)
-  a_Cy_PaCo: m(Pa&Cy|Cy&Co)  # Cy&(Pa|Co)
-  a_Co_SpPa: m(Sp&Co|Pa&Co)  # Co&(Sp|Pa)
-  a_Co_SpCy: m(Sp&Co|Cy&Co)  # Co&(Sp|Cy)
-  a_Co_PaCy: m(Pa&Co|Cy&Co)  # Co&(Pa|Cy)
+  a_Sp_PaCy: m(Sp&(Pa|Cy))  # partial contradictions A
+  a_Sp_PaCo: m(Sp&(Pa|Co))
+  a_Sp_CyCo: m(Sp&(Cy|Co))
+  a_Pa_SpCy: m(Pa&(Sp|Cy))
+  a_Pa_SpCo: m(Pa&(Sp|Co))
+  a_Pa_CyCo: m(Pa&(Cy|Co))
+  a_Cy_SpPa: m(Cy&(Sp|Pa))
+  a_Cy_SpCo: m(Cy&(Sp|Co))
+  a_Cy_PaCo: m(Cy&(Pa|Co))
+  a_Co_SpPa: m(Co&(Sp|Pa))
+  a_Co_SpCy: m(Co&(Sp|Cy))
+  a_Co_PaCy: m(Co&(Pa|Cy))
 places:
   enter: {doc: "the token arrives here from the gate"}
   Sp: {doc: "decided sphere"}
