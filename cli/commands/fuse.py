@@ -45,7 +45,12 @@ _MISSING = {"null", "none", "-"}
 
 
 def parse_frame(text: str) -> Frame:
-    """``--frame Sp,Pa,Cy`` -> a :class:`dsmt.Frame`."""
+    """``--frame Sp,Pa,Cy`` -> a :class:`dsmt.Frame`; a value ending in ``.yaml``/``.yml`` is
+    a frame file (SPEC section 10), whose ids are taken."""
+    if text.lower().endswith((".yaml", ".yml")):
+        from cli.pipeline.frame import load
+
+        return load(text).frame
     try:
         return Frame(part.strip() for part in text.split(","))
     except DsmtError as exc:
@@ -78,7 +83,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="one observer's truths in [0, 1], in frame order; null for a "
                              "missing one; repeat per observer")
     parser.add_argument("--frame", metavar="H1,H2,...", default="Sp,Pa,Cy",
-                        help="the hypotheses, in order (default Sp,Pa,Cy)")
+                        help="the hypotheses, in order (default Sp,Pa,Cy), or a frame file FRAME.yaml")
     parser.add_argument("--rule", metavar="R", type=_rule, default="paper",
                         help=f"fusion rule: {', '.join(RULES)} (default paper)")
     parser.add_argument("--model", choices=("free", "shafer"), default=None,

@@ -261,3 +261,10 @@ def test_params_file_errors_name_the_file(capsys, tmp_path):
         path.write_text(text)
         status, out, err = run(capsys, "decide", *PA, "--params", str(path))
         assert status == 2 and out == "" and f"--params {path}" in err and message in err
+
+
+def test_fuse_takes_a_frame_file_or_a_list_of_ids(capsys):
+    for frame in (str(FOUR / "frame.yaml"), "Sp,Pa,Cy,Co"):
+        status, out, _ = run(capsys, "fuse", "--frame", frame, "--obs", "0.9,0.1,0.2,0.3",
+                             "--obs", "0.8,0.2,0.1,0.2", "--rule", "classic", "--json")
+        assert status == 0 and "Sp|Pa|Cy|Co" in json.loads(out)["fused"]
