@@ -3,6 +3,7 @@ the net tests and the JSON Schemas, and they are found from any directory (issue
 from __future__ import annotations
 
 import os
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -12,15 +13,32 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 
 
+def _source_tree(folder: Path) -> Path:
+    """The files git knows (tracked, or new and not ignored) copied to ``folder``, so a stale
+    ``build/`` of the working tree cannot leak old files into the install; the tree itself
+    outside a git checkout."""
+    listed = subprocess.run(["git", "ls-files", "-z", "--cached", "--others", "--exclude-standard"],
+                            cwd=ROOT, capture_output=True)
+    if listed.returncode != 0:
+        return ROOT
+    for name in filter(None, listed.stdout.decode().split("\0")):
+        source = ROOT / name
+        if source.is_file():
+            (folder / name).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(source, folder / name)
+    return folder
+
+
 @pytest.fixture(scope="module")
 def installed(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """The project installed non-editable into a folder of its own (no dependencies)."""
     target = tmp_path_factory.mktemp("site")
     build = tmp_path_factory.mktemp("build")
+    source = _source_tree(tmp_path_factory.mktemp("source"))
     env = {**os.environ, "PIP_DISABLE_PIP_VERSION_CHECK": "1"}
     subprocess.run(
         [sys.executable, "-m", "pip", "install", "--quiet", "--no-deps", "--no-build-isolation",
-         "--target", str(target), str(ROOT)],
+         "--target", str(target), str(source)],
         check=True, cwd=build, env=env, capture_output=True,
     )
     return target
