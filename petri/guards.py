@@ -257,9 +257,11 @@ def _argmax(eps: float, *xs: float) -> float:
 
 
 def _argmax_text(printer: "Printer", texts: list[str]) -> str:
-    """:func:`_argmax` for every backend, from the table's ``max``, ``-``, ``<``, ``*`` and
-    ``+``: ``(x0 < f) * (1 + (x1 < f) * (1 + ...))`` with ``f = max(x...) - eps`` (generated
-    Python keeps ``f`` in a temporary; numpy computes it once anyway; numba's compiler does)."""
+    """:func:`_argmax` for every backend, from the table's ``max``, ``-`` and ``<``, with
+    ``f = max(x...) - eps``: generated Python and numba stop at the first ``x`` not below
+    ``f`` (``0.0 if not x0 < f else 1.0 if not x1 < f else ... n``; Python keeps ``f`` in a
+    temporary, numba's compiler computes it once); numpy, over whole columns, counts
+    ``(x0 < f) * (1 + (x1 < f) * (1 + ...))``, the same number."""
     eps, xs = texts[0], texts[1:]
     floor = printer.apply(OPERATORS["-"], [printer.apply(FUNCTIONS["max"], list(xs), atomic=True),
                                            eps])
@@ -269,6 +271,11 @@ def _argmax_text(printer: "Printer", texts: list[str]) -> str:
         first, floor = f"({t} := {floor})", t
     below = [printer.apply(OPERATORS["<"], [x, first if i == 0 else floor])
              for i, x in enumerate(xs)]
+    if printer.backend != "numpy":
+        acc = f"{float(len(xs))!r}"
+        for i in reversed(range(len(xs))):
+            acc = f"({float(i)!r} if not {below[i]} else {acc})"
+        return acc
     acc = printer.apply(OPERATORS["*"], [below[-1], "1.0"])
     for b in reversed(below[:-1]):
         acc = printer.apply(OPERATORS["*"], [b, printer.apply(OPERATORS["+"], ["1.0", acc])])
