@@ -66,6 +66,9 @@ _ROWS = (
     ("baseline throughput", "baseline_frames_per_s", "frames/s"),
     ("batch / baseline", "batch_over_baseline", "x (target >= 50)"),
     ("batch peak memory (fresh process)", "batch_peak_mib", "MiB (target <= 1536)"),
+    ("decide --input, CSV log", "csv_rows_per_s", "rows/s, end to end (cli.bench_logs)"),
+    ("decide --input, Parquet log", "parquet_rows_per_s", "rows/s, end to end"),
+    ("decide --input, JSON Lines log", "jsonl_rows_per_s", "rows/s, end to end"),
 )
 
 
@@ -73,6 +76,8 @@ def format_table(figures: dict) -> str:
     """The figures as an aligned text table."""
     lines = [f"{'measure':36} {'value':>14}  unit"]
     for label, key, unit in _ROWS:
+        if key not in figures:  # e.g. the log figures of cli.bench_logs
+            continue
         value = figures[key]
         text = f"{value:,.0f}" if value >= 1000 else f"{value:.2f}"
         lines.append(f"{label:36} {text:>14}  {unit}")
@@ -109,5 +114,8 @@ def run(args: argparse.Namespace) -> int:
     if args.frames < 1 or args.calls < 1:  # pragma: no cover - argparse checks
         raise UsageError("--frames and --calls must be >= 1")
     figures = bench.run_all(frames=args.frames, calls=args.calls)
+    from cli import bench_logs  # logs of --frames rows: read, decide, write (issue 12)
+
+    figures.update(bench_logs.figures(args.frames))
     print(json.dumps(figures) if args.json else format_table(figures))
     return EXIT_OK
