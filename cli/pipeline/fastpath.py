@@ -22,6 +22,7 @@ path fuses every observer slot and the single path only the present ones.
 """
 from __future__ import annotations
 
+import math
 import operator
 import os
 from collections.abc import Sequence
@@ -36,7 +37,7 @@ from dsmt.neutro import bad_truths_message, discount_values, truth_rows
 from petri.batch import BatchMachine
 
 __all__ = ["FAST_RULES", "FrameDecider", "BatchOutput", "run_batch", "CHUNK", "BATCH_BACKENDS",
-           "NumbaProgram", "discount_source", "bad_truths_message"]
+           "NumbaProgram", "FrameKernel", "discount_source", "bad_truths_message"]
 
 #: Rules with generated kernels.
 FAST_RULES = KERNEL_RULES
@@ -229,40 +230,49 @@ def observe(truths, i, o, rel, c_total, c_pair, observers):
     return 1, @ZEROS@
 
 
+@njit(cache=True, error_model='numpy', nogil=True, inline='always')
+def decide(truths, i, rel, c_total, c_pair, p, observers, fused, outcome, path):
+    # frame i: masses, fusion, the net; -1, or the flat index i * count + o of a bad truth
+    count = truths.shape[1]
+    st, m = observe(truths, i, 0, rel, c_total, c_pair, observers)
+    if st:
+        return i * count
+    if count == 1:
+        f = lift(m)
+    else:
+        st, m1 = observe(truths, i, 1, rel, c_total, c_pair, observers)
+        if st:
+            return i * count + 1
+        f = fuse(m, m1)
+        for o in range(2, count):
+            st, m1 = observe(truths, i, o, rel, c_total, c_pair, observers)
+            if st:
+                return i * count + o
+            f = fold(f, m1)
+@STORE@
+    oc, pc = net((@READS@), p)
+    outcome[i] = oc
+    path[i] = pc
+    return -1
+
+
 @njit(cache=True, error_model='numpy', nogil=True, parallel=True)
 def run(truths, rel, c_total, c_pair, p, observers, fused, outcome, path, bad, chunk):
     frames = truths.shape[0]
-    count = truths.shape[1]
     for c in prange((frames + chunk - 1) // chunk):
         a = c * chunk
         b = min(frames, a + chunk)
         for i in range(a, b):
-            st, m = observe(truths, i, 0, rel, c_total, c_pair, observers)
-            if st:
-                bad[c] = i * count
+            err = decide(truths, i, rel, c_total, c_pair, p, observers, fused, outcome, path)
+            if err >= 0:
+                bad[c] = err
                 break
-            if count == 1:
-                f = lift(m)
-            else:
-                st, m1 = observe(truths, i, 1, rel, c_total, c_pair, observers)
-                if st:
-                    bad[c] = i * count + 1
-                    break
-                f = fuse(m, m1)
-                err = -1
-                for o in range(2, count):
-                    st, m1 = observe(truths, i, o, rel, c_total, c_pair, observers)
-                    if st:
-                        err = i * count + o
-                        break
-                    f = fold(f, m1)
-                if err >= 0:
-                    bad[c] = err
-                    break
-@STORE@
-            oc, pc = net((@READS@), p)
-            outcome[i] = oc
-            path[i] = pc
+
+
+@njit(cache=True, error_model='numpy', nogil=True)
+def decide_one(truths, rel, c_total, c_pair, p, observers, fused, outcome, path):
+    # one frame (row 0) on the caller's thread: no thread launch, for Pipeline.decide
+    return decide(truths, 0, rel, c_total, c_pair, p, observers, fused, outcome, path)
 """
 
 
@@ -277,7 +287,7 @@ def _loop_source(n: int, k: int, n_out: int, read_index: Sequence[int | None]) -
         "@K@": str(k),
         "@VACUOUS@": "(" + "0.0, " * (k - 1) + "1.0)",
         "@ZEROS@": "(" + "0.0, " * k + ")",
-        "@STORE@": "\n".join(f"            fused[i, {e}] = f[{e}]" for e in range(n_out)),
+        "@STORE@": "\n".join(f"    fused[i, {e}] = f[{e}]" for e in range(n_out)),
         "@READS@": ", ".join(f"f[{int(i)}]" if i is not None else "0.0" for i in read_index)
                    + ("," if len(read_index) == 1 else ""),
     }
@@ -329,6 +339,16 @@ class NumbaProgram:
             decider.numba = program
         return program
 
+    @staticmethod
+    def constants(decider: FrameDecider) -> tuple[float, float]:
+        """``c_total, c_pair`` as the program takes them: their exact reciprocals negated
+        when both have one (multiply instead of divide), else themselves."""
+        c_total, c_pair = float(decider.c_total), float(decider.c_pair)
+        r_total, r_pair = exact_reciprocal(c_total), exact_reciprocal(c_pair)
+        if r_total is not None and r_pair is not None:
+            return -r_total, -r_pair
+        return c_total, c_pair
+
     def unsupported(self, decider: FrameDecider, truths: np.ndarray) -> str | None:
         """Why these truths go to the numpy path, or None."""
         count = truths.shape[1]
@@ -350,10 +370,7 @@ class NumbaProgram:
         path = np.empty(frames, dtype=np.int32)
         chunk = max(1, int(chunk))
         bad = np.full((frames + chunk - 1) // chunk, -1, dtype=np.int64)
-        c_total, c_pair = float(decider.c_total), float(decider.c_pair)
-        r_total, r_pair = exact_reciprocal(c_total), exact_reciprocal(c_pair)
-        if r_total is not None and r_pair is not None:  # multiply instead of divide
-            c_total, c_pair = -r_total, -r_pair
+        c_total, c_pair = self.constants(decider)
         if frames:
             self.module.run(t, rel, c_total, c_pair, self.params,
                             observers, fused, outcome, path, bad, chunk)
@@ -369,3 +386,66 @@ class NumbaProgram:
                 o, p = batch.run_columns([c[i:i + 1] for c in cols], offset=i)
                 outcome[i], path[i] = o[0], p[0]
         return BatchOutput(outcome, path, observers, fused, "numba")
+
+
+class FrameKernel:
+    """The compiled single-frame path: :class:`NumbaProgram`'s ``decide_one`` (the batch
+    loop's per-frame function, compiled without ``parallel``) on buffers made once.
+
+    One kernel serves one observer count; :meth:`decide` returns the frame's
+    ``(outcome, fired, stage, observers, fused)`` as the Python path gives them (masses as
+    lists over the observer and output elements, ``None`` for a missing observer), or
+    ``None`` when the frame needs the Python path (a bad truth, an unusual net run).
+    """
+
+    def __init__(self, program: "NumbaProgram", decider: FrameDecider, batch: BatchMachine,
+                 count: int) -> None:
+        n = decider.n
+        self.count = count
+        self.truths = np.empty((1, count, n))
+        self.observers = np.empty((1, count, program.n_obs))
+        self.fused = np.empty((1, program.n_out))
+        self.outcome = np.empty(1, dtype=np.int32)
+        self.path = np.empty(1, dtype=np.int32)
+        self.rel = np.ones(count) if decider.reliability is None else np.array(
+            decider.reliability[:count], dtype=np.float64)
+        self.c_total, self.c_pair = program.constants(decider)
+        self.params = program.params
+        self.call = program.module.decide_one
+        self.call(self.truths_of([None] * count), *self._args())  # compile or load the cache
+        signatures = self.call.signatures
+        if len(signatures) == 1:  # the compiled entry point: no argument type dispatch
+            self.call = self.call.overloads[signatures[0]].entry_point
+        paths = np.arange(len(batch.fired_sequences), dtype=np.int32)
+        table = batch.result_of(np.zeros(len(paths), dtype=np.int32), paths)
+        self.outcomes = table.outcomes
+        self.rows = tuple((table.paths[p], table.stages[s])
+                          for p, s in zip(paths.tolist(), table.stage.tolist()))
+
+    def _args(self) -> tuple[Any, ...]:
+        return (self.rel, self.c_total, self.c_pair, self.params, self.observers, self.fused,
+                self.outcome, self.path)
+
+    def truths_of(self, truths: Sequence[tuple[float, ...] | None]) -> np.ndarray:
+        """``truths`` (validated tuples, ``None`` missing) in the input buffer."""
+        buf = self.truths[0]
+        for o, t in enumerate(truths):
+            buf[o] = math.nan if t is None else t
+        return self.truths
+
+    def decide(self, truths: Sequence[tuple[float, ...] | None]
+               ) -> tuple[str, tuple[str, ...], str | None, list[Any], list[float]] | None:
+        """One frame of ``count`` validated truths (see the class docstring)."""
+        if self.call(self.truths_of(truths), self.rel, self.c_total, self.c_pair, self.params,
+                     self.observers, self.fused, self.outcome, self.path) >= 0:
+            return None
+        code = int(self.outcome[0])
+        p = int(self.path[0])
+        if code < 0 or p >= len(self.rows):
+            return None
+        fired, stage = self.rows[p]
+        masses = self.observers[0].tolist()
+        for o, t in enumerate(truths):
+            if t is None:
+                masses[o] = None
+        return self.outcomes[code], fired, stage, masses, self.fused[0].tolist()

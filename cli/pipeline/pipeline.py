@@ -41,7 +41,8 @@ from cli.errors import CliError
 from cli.netref import resolve as resolve_net
 from cli.pipeline import frame as frame_file
 from cli.pipeline.binder import MassBinder
-from cli.pipeline.fastpath import FAST_RULES, BatchOutput, FrameDecider, run_batch
+from cli.pipeline.fastpath import (FAST_RULES, BatchOutput, FrameDecider, FrameKernel,
+                                    NumbaProgram, run_batch)
 from cli.pipeline.params import NEUTRO_PARAMS, check_ranges, validate
 from cli.sequence import LabelColumn, Sequence, check_dwell, forward_fill
 from dsmt.errors import DsmtError
@@ -60,6 +61,9 @@ __all__ = ["Pipeline", "Decision", "FrameResults", "PipelineError", "Sequence", 
 BACKENDS = ("auto", "interpreter", "compiled", "numba")
 #: The largest frame ``auto`` sends to numba (its compile time grows fast with n).
 NUMBA_AUTO_MAX_N = 3
+#: ``auto`` calls of :meth:`Pipeline.decide` before it takes the compiled single-frame kernel
+#: (importing numba and loading its cache cost more than a short run of decisions saves).
+SINGLE_WARMUP = 100
 
 #: The outcome label of the gate's hold (the previous decision stays, SPEC section 5).
 HOLD = "hold"
@@ -235,6 +239,8 @@ class Pipeline:
                                        or self._fast.kernels.obs_elements != self._obs_elements):
             raise PipelineError("kernel element order differs from the pipeline's")  # pragma: no cover
         self._batch: petri_batch.BatchMachine | None = None
+        self._frame_kernels: dict[int, FrameKernel | None] = {}
+        self._calls = 0
         self._grasp_json = {s: row.to_json() for s, row in self.grasps.items()}
         self._names = {s: row.name for s, row in self.grasps.items()}
         self.last_backend: str | None = None
@@ -294,9 +300,17 @@ class Pipeline:
         self._check_previous(previous)
         if self._fast is not None and not trace:
             fast = self._fast
-            masses = fast.masses(self._fast_truths(observers))
-            fused = fast.fuse(masses)
-            outcome, fired, stage = fast.run_net(fast.select(fused))
+            truths = self._fast_truths(observers)
+            kernel = self._frame_kernels.get(len(truths), False)
+            if kernel is False:
+                kernel = self._frame_kernel(len(truths))
+            got = kernel.decide(truths) if kernel is not None else None
+            if got is not None:
+                outcome, fired, stage, masses, fused = got
+            else:
+                masses = fast.masses(truths)
+                fused = fast.fuse(masses)
+                outcome, fired, stage = fast.run_net(fast.select(fused))
             decision = outcome if outcome in self._names else previous
             obs = self._obs_elements
             return Decision(outcome, decision, self._names.get(decision),
@@ -310,6 +324,30 @@ class Pipeline:
         fused_values = fused.to_dict(self._fused_elements)
         obs_out = tuple(m.to_dict(self._obs_elements) if m is not None else None for m in masses)
         return self._run(fused_values, obs_out, previous, trace)
+
+    def _frame_kernel(self, count: int) -> FrameKernel | None:
+        """The compiled single-frame kernel for ``count`` observers (built once), or None
+        while ``auto`` warms up or where it cannot serve (then the Python fast path decides:
+        the same results, :mod:`cli.pipeline.fastpath`)."""
+        if self.backend == "auto":
+            self._calls += 1
+            if self._calls < SINGLE_WARMUP:
+                return None
+        kernel = None
+        fast = self._fast
+        if (fast is not None and count > 0 and self.backend in ("auto", "numba")
+                and (self.backend == "numba" or self.spec.n <= NUMBA_AUTO_MAX_N)
+                and (self.reliability is None or len(self.reliability) >= count)):
+            if self._batch is None:
+                self._batch = petri_batch.BatchMachine(self.machine, self._net_params)
+            program = NumbaProgram.of(fast, self._batch)
+            if not isinstance(program, str):
+                try:
+                    kernel = FrameKernel(program, fast, self._batch, count)
+                except Exception:  # numba could not compile it: the Python path serves
+                    kernel = None
+        self._frame_kernels[count] = kernel
+        return kernel
 
     def _fast_truths(self, observers: Any) -> list[tuple[float, ...] | None]:
         """Observer truths as float tuples (the common case checked inline); anything else
