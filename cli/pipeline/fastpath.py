@@ -25,7 +25,7 @@ from __future__ import annotations
 import math
 import operator
 import os
-from collections.abc import Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from typing import Any
 
@@ -37,7 +37,7 @@ from dsmt.neutro import bad_truths_message, discount_values, truth_rows
 from petri.batch import BatchMachine
 
 __all__ = ["FAST_RULES", "FrameDecider", "BatchOutput", "run_batch", "CHUNK", "BATCH_BACKENDS",
-           "NumbaProgram", "FrameKernel", "discount_source", "bad_truths_message"]
+           "NumbaProgram", "FrameKernel", "MassView", "discount_source", "bad_truths_message"]
 
 #: Rules with generated kernels.
 FAST_RULES = KERNEL_RULES
@@ -270,9 +270,18 @@ def run(truths, rel, c_total, c_pair, p, observers, fused, outcome, path, bad, c
 
 
 @njit(cache=True, error_model='numpy', nogil=True)
-def decide_one(truths, rel, c_total, c_pair, p, observers, fused, outcome, path):
-    # one frame (row 0) on the caller's thread: no thread launch, for Pipeline.decide
-    return decide(truths, 0, rel, c_total, c_pair, p, observers, fused, outcome, path)
+def decide_one(work, count, rel, c_total, c_pair, p):
+    # one frame on the caller's thread (no thread launch), for Pipeline.decide: work holds
+    # the truths (count, n) then the observer masses (count, k) then the fused masses
+    a = count * @N@
+    b = a + count * @K@
+    truths = work[:a].reshape((1, count, @N@))
+    observers = work[a:b].reshape((1, count, @K@))
+    fused = work[b:b + @E@].reshape((1, @E@))
+    outcome = np.empty(1, dtype=np.int32)
+    path = np.empty(1, dtype=np.int32)
+    err = decide(truths, 0, rel, c_total, c_pair, p, observers, fused, outcome, path)
+    return err, outcome[0], path[0]
 """
 
 
@@ -285,6 +294,8 @@ def _loop_source(n: int, k: int, n_out: int, read_index: Sequence[int | None]) -
         "@ALLNAN@": " and ".join(f"math.isnan({t})" for t in ts),
         "@TRUTHS@": ", ".join(ts),
         "@K@": str(k),
+        "@N@": str(n),
+        "@E@": str(n_out),
         "@VACUOUS@": "(" + "0.0, " * (k - 1) + "1.0)",
         "@ZEROS@": "(" + "0.0, " * k + ")",
         "@STORE@": "\n".join(f"    fused[i, {e}] = f[{e}]" for e in range(n_out)),
@@ -390,7 +401,8 @@ class NumbaProgram:
 
 class FrameKernel:
     """The compiled single-frame path: :class:`NumbaProgram`'s ``decide_one`` (the batch
-    loop's per-frame function, compiled without ``parallel``) on buffers made once.
+    loop's per-frame function ``decide``, compiled without ``parallel``) on one work buffer
+    made once (truths, then observer masses, then fused masses: one array to pass).
 
     One kernel serves one observer count; :meth:`decide` returns the frame's
     ``(outcome, fired, stage, observers, fused)`` as the Python path gives them (masses as
@@ -402,17 +414,19 @@ class FrameKernel:
                  count: int) -> None:
         n = decider.n
         self.count = count
-        self.truths = np.empty((1, count, n))
-        self.observers = np.empty((1, count, program.n_obs))
-        self.fused = np.empty((1, program.n_out))
-        self.outcome = np.empty(1, dtype=np.int32)
-        self.path = np.empty(1, dtype=np.int32)
+        self.work = np.zeros(count * (n + program.n_obs) + program.n_out)
+        self.slots = memoryview(self.work).cast("B").cast("d")  # float stores without numpy
+        self.n = n
+        self.spans = tuple((count * n + o * program.n_obs, count * n + (o + 1) * program.n_obs)
+                           for o in range(count))
+        self.fused_at = count * (n + program.n_obs)
         self.rel = np.ones(count) if decider.reliability is None else np.array(
             decider.reliability[:count], dtype=np.float64)
         self.c_total, self.c_pair = program.constants(decider)
         self.params = program.params
         self.call = program.module.decide_one
-        self.call(self.truths_of([None] * count), *self._args())  # compile or load the cache
+        self.fill([None] * count)
+        self.call(self.work, count, self.rel, self.c_total, self.c_pair, self.params)  # compile
         signatures = self.call.signatures
         if len(signatures) == 1:  # the compiled entry point: no argument type dispatch
             self.call = self.call.overloads[signatures[0]].entry_point
@@ -422,30 +436,98 @@ class FrameKernel:
         self.rows = tuple((table.paths[p], table.stages[s])
                           for p, s in zip(paths.tolist(), table.stage.tolist()))
 
-    def _args(self) -> tuple[Any, ...]:
-        return (self.rel, self.c_total, self.c_pair, self.params, self.observers, self.fused,
-                self.outcome, self.path)
+    def fill(self, truths: Sequence[tuple[float, ...] | None]) -> None:
+        """``truths`` (validated tuples, ``None`` missing: a NaN row) into the work buffer."""
+        slots, n = self.slots, self.n
+        j = 0
+        for t in truths:
+            if t is None:
+                for h in range(j, j + n):
+                    slots[h] = math.nan
+            else:
+                for v in t:
+                    slots[j] = v
+                    j += 1
+                continue
+            j += n
 
-    def truths_of(self, truths: Sequence[tuple[float, ...] | None]) -> np.ndarray:
-        """``truths`` (validated tuples, ``None`` missing) in the input buffer."""
-        buf = self.truths[0]
-        for o, t in enumerate(truths):
-            buf[o] = math.nan if t is None else t
-        return self.truths
+    def fill_checked(self, observers: Any) -> bool:
+        """Store ``observers`` when they are the common case (a list or tuple of ``count``
+        items, each ``None`` or a list or tuple of n floats in [0, 1], the check of
+        :meth:`cli.pipeline.Pipeline.decide`'s inline path); False (anything else) leaves
+        them to the full checks."""
+        if type(observers) not in (list, tuple) or len(observers) != self.count:
+            return False
+        slots, n = self.slots, self.n
+        j = 0
+        for t in observers:
+            if t is None:
+                for h in range(j, j + n):
+                    slots[h] = math.nan
+                j += n
+                continue
+            if type(t) not in (list, tuple) or len(t) != n:
+                return False
+            for v in t:
+                if not (type(v) is float and 0.0 <= v <= 1.0):
+                    return False
+                slots[j] = v
+                j += 1
+        return True
 
-    def decide(self, truths: Sequence[tuple[float, ...] | None]
+    def decide(self, truths: Sequence[tuple[float, ...] | None], filled: bool = False
                ) -> tuple[str, tuple[str, ...], str | None, list[Any], list[float]] | None:
-        """One frame of ``count`` validated truths (see the class docstring)."""
-        if self.call(self.truths_of(truths), self.rel, self.c_total, self.c_pair, self.params,
-                     self.observers, self.fused, self.outcome, self.path) >= 0:
-            return None
-        code = int(self.outcome[0])
-        p = int(self.path[0])
-        if code < 0 or p >= len(self.rows):
+        """One frame of ``count`` validated truths (see the class docstring); ``filled``:
+        :meth:`fill_checked` stored them already."""
+        if not filled:
+            self.fill(truths)
+        err, code, p = self.call(self.work, self.count, self.rel, self.c_total, self.c_pair,
+                                 self.params)
+        if err >= 0 or code < 0 or p >= len(self.rows):
             return None
         fired, stage = self.rows[p]
-        masses = self.observers[0].tolist()
-        for o, t in enumerate(truths):
-            if t is None:
-                masses[o] = None
-        return self.outcomes[code], fired, stage, masses, self.fused[0].tolist()
+        values = self.work.tolist()
+        masses = [values[a:b] if t is not None else None for (a, b), t in zip(self.spans, truths)]
+        return self.outcomes[code], fired, stage, masses, values[self.fused_at:]
+
+
+class MassView(Mapping):
+    """Masses keyed by element (a read-only mapping, equal to the dict of the same items)
+    whose dict is made on first access: a decision's masses cost nothing until read.
+
+    >>> m = MassView(("Sp", "Pa"), [0.25, 0.75])
+    >>> m["Pa"], m == {"Sp": 0.25, "Pa": 0.75}, m
+    (0.75, True, {'Sp': 0.25, 'Pa': 0.75})
+    """
+
+    __slots__ = ("_keys", "_values", "_dict")
+
+    def __init__(self, keys: Sequence[str], values: Sequence[float]) -> None:
+        self._keys = keys
+        self._values = values
+        self._dict: dict[str, float] | None = None
+
+    def _items(self) -> dict[str, float]:
+        d = self._dict
+        if d is None:
+            d = self._dict = dict(zip(self._keys, self._values))
+        return d
+
+    def __getitem__(self, key: str) -> float:
+        return self._items()[key]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._items())
+
+    def __len__(self) -> int:
+        return len(self._items())
+
+    def __eq__(self, other: object) -> bool:
+        if isinstance(other, MassView):
+            other = other._items()
+        return self._items() == other if isinstance(other, dict) else super().__eq__(other)
+
+    __hash__ = None  # type: ignore[assignment]  # as a dict's
+
+    def __repr__(self) -> str:
+        return repr(self._items())

@@ -29,7 +29,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence as SequenceABC
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
 from typing import Any
 
@@ -42,7 +42,7 @@ from cli.netref import resolve as resolve_net
 from cli.pipeline import frame as frame_file
 from cli.pipeline.binder import MassBinder
 from cli.pipeline.fastpath import (FAST_RULES, BatchOutput, FrameDecider, FrameKernel,
-                                    NumbaProgram, run_batch)
+                                    MassView, NumbaProgram, run_batch)
 from cli.pipeline.params import NEUTRO_PARAMS, check_ranges, validate
 from cli.sequence import LabelColumn, Sequence, check_dwell, forward_fill
 from dsmt.errors import DsmtError
@@ -114,6 +114,70 @@ class Decision:
             "observers": [dict(o) if o is not None else None for o in self.observers],
             "fused": dict(self.fused),
         }
+
+
+_DECISION_FIELDS = tuple(f.name for f in fields(Decision))
+
+
+def _decision(*values: Any) -> Decision:
+    """``Decision(*values)`` (every field, in order) without the frozen dataclass's
+    per-field ``object.__setattr__``: the single-frame fast path's constructor."""
+    decision = object.__new__(Decision)
+    decision.__dict__.update(zip(_DECISION_FIELDS, values))
+    return decision
+
+
+class DeferredLabels(SequenceABC):
+    """A :class:`cli.sequence.LabelColumn` made on first use: :meth:`Pipeline.run_frames`'
+    decision column (its forward fill, SPEC section 5), which callers that read only the
+    outcomes and masses never pay for.
+
+    >>> col = DeferredLabels(lambda: LabelColumn(np.array([1, 0]), ("hold", "Sp")))
+    >>> col[0], list(col), col == ["Sp", "hold"], col.labels
+    ('Sp', ['Sp', 'hold'], True, ('hold', 'Sp'))
+    """
+
+    __slots__ = ("_make", "_column")
+
+    def __init__(self, make: Any) -> None:
+        self._make = make
+        self._column: LabelColumn | None = None
+
+    @property
+    def column(self) -> LabelColumn:
+        """The column (computed once)."""
+        if self._column is None:
+            self._column = self._make()
+            self._make = None
+        return self._column
+
+    @property
+    def codes(self) -> np.ndarray:
+        return self.column.codes
+
+    @property
+    def labels(self) -> tuple[Any, ...]:
+        return self.column.labels
+
+    def __len__(self) -> int:
+        return len(self.column)
+
+    def __getitem__(self, index):  # type: ignore[override]
+        return self.column[index]
+
+    def __iter__(self):
+        return iter(self.column)
+
+    def tolist(self) -> list[Any]:
+        return self.column.tolist()
+
+    def __eq__(self, other: object) -> bool:
+        return self.column == (other.column if isinstance(other, DeferredLabels) else other)
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def __repr__(self) -> str:
+        return repr(self.column)
 
 
 @dataclass(frozen=True)
@@ -300,11 +364,16 @@ class Pipeline:
         self._check_previous(previous)
         if self._fast is not None and not trace:
             fast = self._fast
-            truths = self._fast_truths(observers)
-            kernel = self._frame_kernels.get(len(truths), False)
-            if kernel is False:
-                kernel = self._frame_kernel(len(truths))
-            got = kernel.decide(truths) if kernel is not None else None
+            kernel = (self._frame_kernels.get(len(observers), False)
+                      if type(observers) in (list, tuple) else None)
+            if kernel and kernel.fill_checked(observers):
+                truths = observers
+                got = kernel.decide(truths, filled=True)
+            else:
+                truths = self._fast_truths(observers)
+                if kernel is False:
+                    kernel = self._frame_kernel(len(truths))
+                got = kernel.decide(truths) if kernel is not None else None
             if got is not None:
                 outcome, fired, stage, masses, fused = got
             else:
@@ -313,11 +382,11 @@ class Pipeline:
                 outcome, fired, stage = fast.run_net(fast.select(fused))
             decision = outcome if outcome in self._names else previous
             obs = self._obs_elements
-            return Decision(outcome, decision, self._names.get(decision),
-                            dict(self._grasp_json[decision]) if decision is not None else None,
-                            stage, fired,
-                            tuple(dict(zip(obs, m)) if m is not None else None for m in masses),
-                            dict(zip(self._fused_elements, fused)))
+            return _decision(outcome, decision, self._names.get(decision),
+                             dict(self._grasp_json[decision]) if decision is not None else None,
+                             stage, fired,
+                             tuple(MassView(obs, m) if m is not None else None for m in masses),
+                             MassView(self._fused_elements, fused), None)
         masses = self.observer_masses(observers)
         present = [m for m in masses if m is not None]
         fused = combine(present, rule=self.rule) if present else Mass.vacuous(self.frame)
@@ -526,7 +595,7 @@ class Pipeline:
         result = self._batch.result_of(out.outcome, out.path)  # type: ignore[union-attr]
         labels = result.outcomes
         shape = np.array([self.is_shape(x) for x in labels], dtype=bool)
-        decision = forward_fill(out.outcome, shape, labels, dwell)
+        decision = DeferredLabels(lambda: forward_fill(out.outcome, shape, labels, dwell))
         return FrameResults(LabelColumn(out.outcome, labels), decision,
                             LabelColumn(result.stage, result.stages),
                             LabelColumn(out.path, result.paths), out.observers, out.fused,
