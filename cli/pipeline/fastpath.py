@@ -425,7 +425,7 @@ class FrameKernel:
         self.c_total, self.c_pair = program.constants(decider)
         self.params = program.params
         self.call = program.module.decide_one
-        self.fill([None] * count)
+        self.fill_checked([None] * count)
         self.call(self.work, count, self.rel, self.c_total, self.c_pair, self.params)  # compile
         signatures = self.call.signatures
         if len(signatures) == 1:  # the compiled entry point: no argument type dispatch
@@ -435,21 +435,6 @@ class FrameKernel:
         self.outcomes = table.outcomes
         self.rows = tuple((table.paths[p], table.stages[s])
                           for p, s in zip(paths.tolist(), table.stage.tolist()))
-
-    def fill(self, truths: Sequence[tuple[float, ...] | None]) -> None:
-        """``truths`` (validated tuples, ``None`` missing: a NaN row) into the work buffer."""
-        slots, n = self.slots, self.n
-        j = 0
-        for t in truths:
-            if t is None:
-                for h in range(j, j + n):
-                    slots[h] = math.nan
-            else:
-                for v in t:
-                    slots[j] = v
-                    j += 1
-                continue
-            j += n
 
     def fill_checked(self, observers: Any) -> bool:
         """Store ``observers`` when they are the common case (a list or tuple of ``count``
@@ -479,8 +464,8 @@ class FrameKernel:
                ) -> tuple[str, tuple[str, ...], str | None, list[Any], list[float]] | None:
         """One frame of ``count`` validated truths (see the class docstring); ``filled``:
         :meth:`fill_checked` stored them already."""
-        if not filled:
-            self.fill(truths)
+        if not filled and not self.fill_checked(truths):
+            return None
         err, code, p = self.call(self.work, self.count, self.rel, self.c_total, self.c_pair,
                                  self.params)
         if err >= 0 or code < 0 or p >= len(self.rows):
