@@ -250,10 +250,7 @@ def decide(truths, i, rel, c_total, c_pair, p, observers, fused, outcome, path):
                 return i * count + o
             f = fold(f, m1)
 @STORE@
-    oc, pc = net((@READS@), p)
-    outcome[i] = oc
-    path[i] = pc
-    return -1
+@NET@    return -1
 
 
 @njit(cache=True, error_model='numpy', nogil=True, parallel=True)
@@ -284,10 +281,19 @@ def decide_one(work, count, rel, c_total, c_pair, p):
     return err, outcome[0], path[0]
 """
 
+#: The net step of the per-frame function (left out where the numpy net serves).
+_NET = """\
+    oc, pc = net((@READS@), p)
+    outcome[i] = oc
+    path[i] = pc
+"""
 
-def _loop_source(n: int, k: int, n_out: int, read_index: Sequence[int | None]) -> str:
+
+def _loop_source(n: int, k: int, n_out: int, read_index: Sequence[int | None],
+                 with_net: bool = True) -> str:
     ts = [f"t{h}" for h in range(n)]
     values = {
+        "@NET@": _NET if with_net else "",
         "@LOADS@": "\n".join(f"    t{h} = truths[i, o, {h}]" for h in range(n)),
         # the numba spelling of dsmt.neutro.is_truth: NaN fails both comparisons
         "@INSIDE@": " and ".join(f"{t} >= 0.0 and {t} <= 1.0" for t in ts),

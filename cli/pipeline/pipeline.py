@@ -410,7 +410,7 @@ class Pipeline:
             if self._batch is None:
                 self._batch = petri_batch.BatchMachine(self.machine, self._net_params)
             program = NumbaProgram.of(fast, self._batch)
-            if not isinstance(program, str):
+            if not isinstance(program, str) and getattr(program, "with_net", True):
                 try:
                     kernel = FrameKernel(program, fast, self._batch, count)
                 except Exception:  # numba could not compile it: the Python path serves
