@@ -12,7 +12,9 @@ rows: the columns of ``C`` are eliminated one at a time, cheapest first, by posi
 combinations of a row with a positive and a row with a negative entry, each scaled down by
 its gcd, and a combination is kept only when its support contains no other row's support
 (so every result is a minimal support invariant). Work is bounded: more than
-:data:`MAX_ROWS` intermediate rows is an :class:`InvariantLimit`, a one-line refusal.
+:data:`MAX_ROWS` intermediate rows, or an incidence matrix of more than :data:`MAX_CELLS`
+entries (the elimination works on dense rows, so its cost grows with the cube of the net's
+size), is an :class:`InvariantLimit`, a one-line refusal.
 """
 from __future__ import annotations
 
@@ -24,10 +26,14 @@ from petri._common import as_flat
 from petri.model import FlatNet, Net
 
 __all__ = ["incidence_matrix", "farkas", "p_invariants", "t_invariants", "invariant_text",
-           "InvariantLimit", "MAX_ROWS"]
+           "InvariantLimit", "MAX_ROWS", "MAX_CELLS"]
 
 MAX_ROWS = 20_000
 """Most intermediate rows the Farkas algorithm keeps before it refuses."""
+MAX_CELLS = 250_000
+"""Largest incidence matrix (rows x columns, e.g. 500 places x 500 transitions) whose
+invariants are computed; a larger net is refused before any work (a chain of 1,500
+transitions took two minutes without this bound)."""
 
 
 class InvariantLimit(PetriError, ValueError):
@@ -80,6 +86,10 @@ def farkas(matrix: np.ndarray, *, max_rows: int = MAX_ROWS) -> list[dict[int, in
     """
     a = np.asarray(matrix)
     n = a.shape[0]
+    if a.size > MAX_CELLS:
+        raise InvariantLimit(f"invariants: the incidence matrix has {a.shape[0]} x "
+                             f"{a.size // max(n, 1)} entries, above the limit of {MAX_CELLS:,} "
+                             "(petri.invariants.MAX_CELLS); they are not computed for a net this large")
     rest = a.reshape(n, -1).astype(np.int64) if n else np.zeros((0, 0), np.int64)
     rest = rest[:, np.any(rest != 0, axis=0)]
     weights = np.eye(n, dtype=np.int64)

@@ -196,11 +196,17 @@ def _structural_bounds(flat: FlatNet, places: Sequence[str]) -> dict[str, int]:
     """Bounds that the P-invariants prove: ``y·M0 / y_p`` for a place in an invariant's support."""
     from petri.invariants import InvariantLimit, p_invariants
 
+    m0 = {p: flat.places[p].tokens for p in places}
     try:
         invariants = p_invariants(flat)
     except InvariantLimit:
+        # Too large for the invariants: a net none of whose transitions adds tokens (every
+        # output weight sum at most the input weight sum) keeps every place within the
+        # initial token count, a bound found in one pass over the arcs.
+        if all(sum(t.outputs.values()) <= sum(t.inputs.values()) for t in flat.transitions):
+            total = sum(m0.values())
+            return {p: total for p in places}
         return {}
-    m0 = {p: flat.places[p].tokens for p in places}
     out: dict[str, int] = {}
     for y in invariants:
         total = sum(w * m0[p] for p, w in y.items())
