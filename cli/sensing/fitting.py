@@ -33,6 +33,7 @@ sensor's truths (template-matching percentages in the paper's words).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -41,7 +42,7 @@ from cli.sensing import SensingError, require
 from cli.sensing.shapes import KINDS, Solid, rotation_from_vector
 
 __all__ = ["Fit", "SizeLimits", "SENSE_LIMITS", "MATCH_LIMITS", "fit_shapes", "score",
-           "tolerance", "reliability"]
+           "tolerance", "reliability", "relative"]
 
 _NORMAL_COS = math.cos(math.radians(25.0))
 _FIT_POINTS = 300
@@ -79,21 +80,38 @@ def tolerance(sigma: float) -> float:
 
 
 def reliability(points: int, sigma: float, fill: float = 1.0) -> float:
-    """A sensor's reliability (its Shafer discount, SPEC section 2) from its object point
-    count, its depth noise and the fraction ``fill`` of the object's image its holes and
-    dropouts left: ``(1 - exp(-points / 40)) / (1 + (sigma / 7 mm)**4) * min(1, fill / 0.6)**2``.
+    """A sensor's absolute reliability from its object point count, its depth noise and the
+    fraction ``fill`` of the object's image its holes and dropouts left:
+    ``(1 - exp(-points / 40)) / (1 + (sigma / 5 mm)**8) * min(1, fill / 0.6)**4``.
 
-    Near 1 for a well-sampled, low-noise, hole-free view; it falls steeply past 5 mm of noise
-    (where the study measured a stereo sensor's accuracy dropping to 70-80 %), for views of a
-    few dozen points, and for views riddled with holes.
+    Near 1 for a well-sampled, low-noise, hole-free view; it falls steeply past 4 mm of
+    noise (where the tolerance of the score, 2.5 sigma, nears the size of the smaller
+    objects), for views of a few dozen points, and for views riddled with holes. The
+    constants were chosen on a pilot study of seed 7 (docs/sensing.md); the discount fusion
+    uses is :func:`relative` of these.
 
-    >>> round(reliability(1000, 0.0025), 3), round(reliability(300, 0.0075), 3)
-    (0.984, 0.431)
-    >>> round(reliability(1000, 0.0017, fill=0.45), 3)
-    0.561
+    >>> round(reliability(1000, 0.0025), 3), round(reliability(300, 0.007), 3)
+    (0.996, 0.063)
+    >>> round(reliability(1000, 0.0017, fill=0.35), 3)
+    0.116
     """
-    return float((1.0 - math.exp(-points / 40.0)) / (1.0 + (sigma / 0.007) ** 4)
-                 * min(1.0, max(0.0, fill) / 0.6) ** 2)
+    return float((1.0 - math.exp(-points / 40.0)) / (1.0 + (sigma / 0.005) ** 8)
+                 * min(1.0, max(0.0, fill) / 0.6) ** 4)
+
+
+def relative(reliabilities: Sequence[float]) -> tuple[float, ...]:
+    """The Shafer discounts of sensors observing the same scene: each reliability over the
+    largest (relative reliabilities, Smarandache, Dezert and Tacnet 2010), so the better
+    sensor is not discounted and the worse one by how much worse it is. Discounting both by
+    their absolute reliabilities would put the weak sensors' doubt on total ignorance, which
+    the decision net's gate reads as "too uncertain" and holds on, even when the better
+    sensor alone is sure. All zero (no sensor saw anything) stays zero.
+
+    >>> relative([0.5, 0.25]), relative([0.0, 0.0])
+    ((1.0, 0.5), (0.0, 0.0))
+    """
+    top = max(reliabilities, default=0.0)
+    return tuple(float(a) / top if top > 0 else 0.0 for a in reliabilities)
 
 
 def score(solid: Solid, points: np.ndarray, normals: np.ndarray, tol: float,

@@ -37,6 +37,7 @@ class Observation:
     cloud: Cloud | None = None
     view: View | None = None
     why_missing: str | None = None
+    fill: float = 1.0
 
 
 def one_blas_thread():
@@ -104,6 +105,7 @@ def _fit(name: str, points: np.ndarray, sigma: float, table_z: float, limits: Si
         return Observation(name, None, 0, 0.0, sigma, time.process_time() - start,
                            why_missing=str(exc))
     fit = fit_shapes(cloud.points, cloud.normals, sigma, cloud.table_z, limits, seed)
-    alpha = reliability(len(cloud.points), sigma, view.fill_ratio(cloud.points))
+    fill = view.fill_ratio(cloud.points)
+    alpha = reliability(len(cloud.points), sigma, fill)
     return Observation(name, fit.scores, len(cloud.points), alpha, sigma,
-                       time.process_time() - start, fit, cloud)
+                       time.process_time() - start, fit, cloud, fill=fill)

@@ -1,7 +1,8 @@
 """Observations -> a decision with the JSON of SPEC section 11 (``sense`` and ``match``).
 
 The sensors' scores become truths in hypothesis order (:mod:`cli.study.hypotheses`), their
-reliabilities the Shafer discounts (unless the user gives ``--reliability``), a sensor that
+reliabilities relative to the best one's the Shafer discounts
+(:func:`cli.sensing.fitting.relative`; unless the user gives ``--reliability``), a sensor that
 saw nothing a missing observer (``None``); the pipeline decides, and each ``observers`` entry
 gets the sensor's ``truths`` (keyed by hypothesis id), ``points`` and ``masses`` (plus
 ``sensor`` and ``reliability`` for ``sense``).
@@ -24,8 +25,10 @@ def decide_observations(observations: Sequence[Any], args: Any, sensor_keys: boo
     from cli.pipeline import Pipeline
 
     rows = [truths(o.scores) for o in observations]
+    from cli.sensing.fitting import relative
+
     alpha = args.reliability if args.reliability is not None else tuple(
-        round(o.reliability, 6) for o in observations)
+        round(a, 6) for a in relative([o.reliability for o in observations]))
     pipeline = Pipeline(rule=args.rule, params=collect(args.param, args.params), net=args.net,
                         reliability=alpha)
     decision = pipeline.decide(list(rows))

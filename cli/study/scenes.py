@@ -11,7 +11,12 @@ Each record is plain data (it crosses process boundaries)::
 
     {"index": i, "seed": s, "shape": "box",
      "conditions": {"nominal": [{"sensor": "stereo", "scores": {...} | None, "points": n,
-                                 "reliability": a, "cpu_s": t}, {...kinect...}], ...}}
+                                 "reliability": a, "absolute_reliability": r, "sigma": s,
+                                 "fill": f, "cpu_s": t}, {...kinect...}], ...}}
+
+``reliability`` is the Shafer discount fusion uses: the sensor's absolute reliability ``r``
+(:func:`cli.sensing.fitting.reliability`) relative to the better sensor's
+(:func:`cli.sensing.fitting.relative`).
 """
 from __future__ import annotations
 
@@ -42,6 +47,7 @@ def observe_object(task: tuple[int, int, Sequence[str], tuple[int, int]]) -> dic
     """One object: its scene and each condition's two observations (a worker's job)."""
     import numpy as np
 
+    from cli.sensing.fitting import relative
     from cli.sensing.observe import observe_scene
     from cli.sensing.scene import make_scene
     from cli.sensing.sensors import sensors_for
@@ -53,13 +59,14 @@ def observe_object(task: tuple[int, int, Sequence[str], tuple[int, int]]) -> dic
                            "size": list(scene.solid.size), "conditions": {}}
     for c, condition in enumerate(conditions):
         rng = np.random.default_rng(np.random.SeedSequence([s, 7919, c]))
-        rows = []
-        for sensor in sensors_for(condition):
-            o = observe_scene(scene, sensor, width, height, rng)
-            rows.append({"sensor": o.sensor, "scores": o.scores, "points": o.points,
-                         "reliability": round(o.reliability, 6), "sigma": o.sigma,
-                         "cpu_s": o.cpu_s})
-        out["conditions"][condition] = rows
+        seen = [observe_scene(scene, sensor, width, height, rng)
+                for sensor in sensors_for(condition)]
+        discounts = relative([o.reliability for o in seen])
+        out["conditions"][condition] = [
+            {"sensor": o.sensor, "scores": o.scores, "points": o.points,
+             "reliability": round(a, 6), "absolute_reliability": round(o.reliability, 6),
+             "sigma": o.sigma, "fill": round(o.fill, 6), "cpu_s": o.cpu_s}
+            for o, a in zip(seen, discounts)]
     return out
 
 
