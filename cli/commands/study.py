@@ -31,6 +31,11 @@ EXAMPLE = ("  dsmt-grasp study --objects 60 --seed 1 --json\n"
            "  dsmt-grasp study --objects 300 --dask tcp://scheduler:8786 --out study")
 
 
+#: The +net methods' thresholds unless ``--params`` names others: learnt by ``calibrate`` on a
+#: study with seed 7 (docs/sensing.md section 5).
+NET_PARAMS = [str(Path(__file__).resolve().parent.parent / "study" / "net_params.yaml")]
+
+
 def add_dask_argument(parser: argparse.ArgumentParser) -> None:
     """``--dask [ADDRESS]``: a local Dask cluster, or the scheduler at ADDRESS."""
     parser.add_argument("--dask", nargs="?", const=True, default=None, metavar="ADDRESS",
@@ -55,8 +60,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="write report.md, study.json, frames.csv and the pictures to DIR")
     parser.add_argument("--param", metavar="NAME=VALUE", action="append", default=[],
                         help="a param of the net methods (hold, t_A, ...); repeatable")
-    parser.add_argument("--params", metavar="FILE", action="append", default=[],
-                        help="a YAML file of params, e.g. from calibrate (--param wins)")
+    parser.add_argument("--params", metavar="FILE", action="append", default=None,
+                        help="a YAML file of params, e.g. from calibrate (--param wins; default "
+                             "the thresholds calibrated on a seed-7 study, cli/study/net_params.yaml)")
     parser.add_argument("--net", metavar="NET", default="decision",
                         help="the decision net of the +net methods (default decision)")
 
@@ -70,7 +76,7 @@ def run(args: argparse.Namespace) -> int:
     from cli.study.methods import CONDITIONS, evaluate
     from cli.study.scenes import observe_objects
 
-    params = collect(args.param, args.params)
+    params = collect(args.param, NET_PARAMS if args.params is None else args.params)
     Pipeline(params=params, net=args.net)  # bad params or net: refused before the long part
     wall = time.perf_counter()
     done = [0]

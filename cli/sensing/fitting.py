@@ -96,7 +96,7 @@ def reliability(points: int, sigma: float, fill: float = 1.0) -> float:
     0.116
     """
     return float((1.0 - math.exp(-points / 40.0)) / (1.0 + (sigma / 0.005) ** 8)
-                 * min(1.0, max(0.0, fill) / 0.6) ** 4)
+                 * min(1.0, max(0.0, fill) / 0.8) ** 4)
 
 
 def relative(reliabilities: Sequence[float]) -> tuple[float, ...]:
