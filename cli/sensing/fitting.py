@@ -82,18 +82,19 @@ def tolerance(sigma: float) -> float:
 def reliability(points: int, sigma: float, fill: float = 1.0) -> float:
     """A sensor's absolute reliability from its object point count, its depth noise and the
     fraction ``fill`` of the object's image its holes and dropouts left:
-    ``(1 - exp(-points / 40)) / (1 + (sigma / 5 mm)**8) * min(1, fill / 0.6)**4``.
+    ``(1 - exp(-points / 40)) / (1 + (sigma / 5 mm)**8) * min(1, fill / 0.8)**4``.
 
     Near 1 for a well-sampled, low-noise, hole-free view; it falls steeply past 4 mm of
     noise (where the tolerance of the score, 2.5 sigma, nears the size of the smaller
-    objects), for views of a few dozen points, and for views riddled with holes. The
+    objects), for views of a few dozen points, and for views riddled with holes (a
+    Kinect whose holes leave half of a cylinder reads flat patches as a box). The
     constants were chosen on a pilot study of seed 7 (docs/sensing.md); the discount fusion
     uses is :func:`relative` of these.
 
     >>> round(reliability(1000, 0.0025), 3), round(reliability(300, 0.007), 3)
     (0.996, 0.063)
-    >>> round(reliability(1000, 0.0017, fill=0.35), 3)
-    0.116
+    >>> round(reliability(1000, 0.0017, fill=0.5), 3)
+    0.153
     """
     return float((1.0 - math.exp(-points / 40.0)) / (1.0 + (sigma / 0.005) ** 8)
                  * min(1.0, max(0.0, fill) / 0.8) ** 4)

@@ -178,3 +178,20 @@ def test_dask_gives_the_same_records_as_processes() -> None:
     drop = lambda rs: [[{k: v for k, v in o.items() if k != "cpu_s"} for o in r["conditions"]["nominal"]]
                        for r in rs]
     assert drop(local) == drop(on_dask)
+
+
+def test_study_net_thresholds_default_to_the_seed_7_calibration() -> None:
+    from cli.commands.study import NET_PARAMS
+    from cli.pipeline.params import collect
+
+    params = collect([], NET_PARAMS)
+    assert params["t_A"] == 0.05 and params["t_C"] == 0.35  # calibrate's choice on seed 7
+    assert collect(["t_A=0.3"], NET_PARAMS)["t_A"] == 0.3  # --param still wins
+    assert "seed 7" in open(NET_PARAMS[0], encoding="utf-8").read()
+
+
+def test_records_carry_relative_discounts_and_the_absolute_reliability() -> None:
+    (record,) = observe_objects(1, seed=3, conditions=["kinect_holes"], resolution=(160, 120))
+    obs = record["conditions"]["kinect_holes"]
+    assert max(o["reliability"] for o in obs) == 1.0
+    assert all(0 <= o["reliability"] <= 1 and 0 <= o["absolute_reliability"] <= 1 for o in obs)

@@ -7,7 +7,7 @@ import pytest
 
 from cli.sensing import SensingError
 from cli.sensing.clouds import estimate_normals
-from cli.sensing.fitting import fit_shapes, reliability, score, tolerance
+from cli.sensing.fitting import fit_shapes, relative, reliability, score, tolerance
 from cli.sensing.sensors import Camera
 from cli.sensing.shapes import Solid, rotation_from_vector
 
@@ -82,6 +82,18 @@ def test_tolerance_and_reliability_follow_the_noise() -> None:
     assert reliability(2000, 0.001) > 0.99
     assert reliability(2000, 0.0075) < reliability(2000, 0.004) < reliability(2000, 0.002)
     assert reliability(20, 0.001) < reliability(200, 0.001)
+
+
+def test_holes_lower_the_reliability_and_a_full_view_is_not_discounted() -> None:
+    assert reliability(2000, 0.002, fill=0.9) > 0.99
+    assert reliability(2000, 0.002, fill=0.3) < 0.05 < reliability(2000, 0.002, fill=0.6)
+
+
+def test_relative_discounts_leave_the_better_sensor_undiscounted() -> None:
+    # the weaker sensor keeps its ratio to the better one; none saw anything: all zero
+    assert relative([0.2, 0.8]) == pytest.approx((0.25, 1.0))
+    assert relative([0.0, 0.6]) == (0.0, 1.0)
+    assert relative([0.0, 0.0]) == (0.0, 0.0)
 
 
 def test_too_few_points_are_refused() -> None:
