@@ -40,7 +40,7 @@ def run(args: argparse.Namespace, stdin: io.BufferedIOBase | None = None,
     source = stdin if stdin is not None else sys.stdin.buffer
     writer = frames_io.JsonlWriter(stdout if stdout is not None else sys.stdout)
     bad = False
-    for record in frames_io.read_jsonl(source):
+    for record in frames_io.read_jsonl(source, hypotheses=pipeline.hypotheses):
         row = frames_io.answer(sequence, record, tolerance=args.tolerance)
         bad = bad or "error" in row
         writer.write(row)

@@ -3,11 +3,13 @@
 Input frames
     *JSON Lines*, one object per physical line: ``{"t": 0.5, "observers": [[sp, pa, cy],
     {"Sp": .., "Pa": .., "Cy": ..}, null]}``; ``{"t": .., "masses": {ELEMENT: mass}}`` gives
-    fused masses directly; ``{"reset": true}`` starts a new object. *CSV* with a header naming
-    ``t`` (optional) and ``obsK.Sp``, ``obsK.Pa``, ``obsK.Cy`` per observer K, as in
-    ``timeline.csv`` (other columns are ignored; a column read twice is refused); an observer
-    whose three cells are empty (or ``null``) is missing, an empty (or ``null``) ``t`` is no
-    time; ``nan``/``inf`` in any cell is a bad row.
+    fused masses directly; ``{"reset": true}`` starts a new object. *CSV* with a header naming ``t`` (optional) and
+    ``obsK.ID`` for each hypothesis ID of the frame per observer K (``obsK.Sp``, ``obsK.Pa``,
+    ``obsK.Cy``), as in ``timeline.csv`` (an ``object`` column is read too, other columns are
+    ignored; a column read twice is refused); an observer whose cells are all empty (or
+    ``null``) is missing, an empty (or ``null``) ``t`` is no time; ``nan``/``inf`` in any cell
+    is a bad row. Hostile values are that row's error: an integer too large for a float, a
+    mass key nested too deeply, a lone surrogate (shown escaped in the message).
 Line numbers
     are 1-based physical lines (a CSV header is line 1). A line that cannot be read (a blank
     one too) becomes a :class:`FrameRecord` with ``error`` set, never an exception: the run
@@ -16,17 +18,16 @@ Line numbers
     UTF-8 byte-order mark and CRLF endings are accepted, and a last line without a newline
     is still read.
 Results
-    :class:`JsonlWriter` writes one JSON object per line, flushed per line; :class:`CsvWriter`
-    writes one row per result with the columns of :func:`csv_columns`.
+    :class:`JsonlWriter` writes one JSON object per line, flushed per line (``stream``);
+    ``decide --input`` writes whole blocks with :mod:`cli.io.writers`.
 """
 from __future__ import annotations
 
 import csv
-import itertools
 import json
 import math
 import re
-from collections.abc import Iterable, Iterator, Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from typing import IO, Any, BinaryIO
 
@@ -37,7 +38,11 @@ __all__ = [
     "MAX_LINE_BYTES",
     "FrameRecord",
     "FramesFormatError",
+    "CsvLayout",
+    "csv_layout",
+    "csv_record",
     "physical_lines",
+    "long_line_error",
     "parse_json_frame",
     "read_jsonl",
     "read_csv",
@@ -46,11 +51,10 @@ __all__ = [
     "result_row",
     "error_row",
     "reset_row",
-    "csv_columns",
     "JsonlWriter",
-    "CsvWriter",
     "answer",
-    "answer_all",
+    "decide_record",
+    "decide_error",
 ]
 
 #: The longest physical line read (bytes); a longer one is skipped with an error answer and
@@ -60,10 +64,15 @@ MAX_LINE_BYTES = 1024 * 1024
 
 _BOM = b"\xef\xbb\xbf"
 _KEYS = ("t", "observers", "masses", "reset")
-_OBS_COLUMN = re.compile(r"^obs([1-9][0-9]*)\.([A-Za-z_][A-Za-z0-9_]*)$")
 _MISSING_CELLS = {"", "null"}
 _HYPOTHESES = ("Sp", "Pa", "Cy")
-_NOT_A_TRUTH = "a number in [0, 1]; leave all three cells empty for a missing observer"
+_COUNT_WORDS = ("no", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine")
+
+
+def _not_a_truth(hypotheses: Sequence[str]) -> str:
+    n = len(hypotheses)
+    return (f"a number in [0, 1]; leave all {_COUNT_WORDS[n] if n < 10 else n} cells empty "
+            "for a missing observer")
 
 
 class FramesFormatError(CliError, ValueError):
@@ -85,6 +94,7 @@ class FrameRecord:
     masses: Mapping[str, Any] | None = None
     reset: bool = False
     error: str | None = None
+    obj: Any = None
 
 
 # -- physical lines -------------------------------------------------------------------------
@@ -111,8 +121,7 @@ def physical_lines(stream: BinaryIO, limit: int | None = None) -> Iterator[tuple
                 more = stream.readline(1 << 20)
                 if not more or more.endswith(b"\n"):
                     break
-            yield number, None, (f"line {number} is longer than {limit} bytes, the limit on one "
-                                 "line (cli.io.frames.MAX_LINE_BYTES); skipped")
+            yield number, None, long_line_error(number, limit)
             continue
         if number == 1 and chunk.startswith(_BOM):
             chunk = chunk[len(_BOM):]
@@ -124,6 +133,12 @@ def physical_lines(stream: BinaryIO, limit: int | None = None) -> Iterator[tuple
             yield number, chunk.decode("utf-8"), None
         except UnicodeDecodeError:
             yield number, None, f"line {number} is not UTF-8 text"
+
+
+def long_line_error(number: int, limit: int) -> str:
+    """The error of a line longer than ``limit`` bytes (its end of line not counted)."""
+    return (f"line {number} is longer than {limit} bytes, the limit on one line "
+            "(cli.io.frames.MAX_LINE_BYTES); skipped")
 
 
 # -- JSON Lines -----------------------------------------------------------------------------
@@ -171,12 +186,12 @@ def _refuse_non_finite(value: Any, what: str, expected: str = "a finite number")
             _refuse_non_finite(item, f"{what}, {key}", expected)
 
 
-def _check_observers(observers: list[Any]) -> None:
-    """Name the observer and hypothesis of a ``NaN``/``Infinity`` truth."""
+def _check_observers(observers: list[Any], hypotheses: Sequence[str] = _HYPOTHESES) -> None:
+    """Name the observer and hypothesis of a ``NaN``/``Infinity`` (or huge) truth."""
     for k, item in enumerate(observers, 1):
         if isinstance(item, list):
             for index, value in enumerate(item):
-                name = _HYPOTHESES[index] if index < len(_HYPOTHESES) else f"value {index + 1}"
+                name = hypotheses[index] if index < len(hypotheses) else f"value {index + 1}"
                 _refuse_non_finite(value, f"observer {k}, {name}", "a finite number in [0, 1]")
         else:
             _refuse_non_finite(item, f"observer {k}", "a finite number in [0, 1]")
@@ -192,7 +207,7 @@ def _finite(value: Any, what: str) -> float:
     return number
 
 
-def parse_json_frame(text: str, line: int) -> FrameRecord:
+def parse_json_frame(text: str, line: int, hypotheses: Sequence[str] = _HYPOTHESES) -> FrameRecord:
     """Parse one JSON Lines frame (the ``stream`` line format); errors go into the record.
 
     >>> parse_json_frame('{"t": 1, "observers": [[0.9, 0.1, 0.2], null]}', 3).observers
@@ -201,7 +216,7 @@ def parse_json_frame(text: str, line: int) -> FrameRecord:
     'blank line; expected a JSON object such as {"t": 0.0, "observers": [[0.9, 0.1, 0.2]]}'
     """
     try:
-        return _parse_json_frame(text, line)
+        return _parse_json_frame(text, line, hypotheses)
     except (ValueError, TypeError) as exc:
         return FrameRecord(line, error=_one_line(str(exc)))
     except Exception as exc:  # noqa: BLE001 - a line never ends the stream
@@ -209,7 +224,7 @@ def parse_json_frame(text: str, line: int) -> FrameRecord:
                                                  f"{exc}); expected a JSON frame object"))
 
 
-def _parse_json_frame(text: str, line: int) -> FrameRecord:
+def _parse_json_frame(text: str, line: int, hypotheses: Sequence[str]) -> FrameRecord:
     if not text.strip():
         raise ValueError('blank line; expected a JSON object such as '
                          '{"t": 0.0, "observers": [[0.9, 0.1, 0.2]]}')
@@ -244,18 +259,98 @@ def _parse_json_frame(text: str, line: int) -> FrameRecord:
     observers = doc["observers"]
     if not isinstance(observers, list):
         raise ValueError('"observers" must be a list with one entry per observer')
-    _check_observers(observers)
+    _check_observers(observers, hypotheses)
     return FrameRecord(line, t=t, observers=tuple(observers))
 
 
-def read_jsonl(stream: BinaryIO, limit: int | None = None) -> Iterator[FrameRecord]:
+def read_jsonl(stream: BinaryIO, limit: int | None = None,
+               hypotheses: Sequence[str] = _HYPOTHESES) -> Iterator[FrameRecord]:
     """The frames of a JSON Lines stream, one record per physical line (at most ``limit``
     bytes a line, default :data:`MAX_LINE_BYTES`)."""
     for number, text, error in physical_lines(stream, limit):
-        yield FrameRecord(number, error=error) if error else parse_json_frame(text or "", number)
+        yield (FrameRecord(number, error=error) if error
+               else parse_json_frame(text or "", number, hypotheses))
 
 
 # -- CSV ------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class CsvLayout:
+    """Where a CSV's cells are: the header, each observer's cells (one per hypothesis, in
+    frame order), the ``t`` and ``object`` cells (or ``None``) and the blank-line message."""
+
+    header: tuple[str, ...]
+    observers: tuple[tuple[int, ...], ...]
+    t_index: int | None
+    obj_index: int | None
+    hypotheses: tuple[str, ...]
+    blank_error: str
+
+
+def csv_layout(header: Sequence[str], name: str, line: int = 1,
+               hypotheses: Sequence[str] = _HYPOTHESES) -> CsvLayout:
+    """The :class:`CsvLayout` of a header (cells already stripped); columns ``obsK.ID`` with
+    the frame's hypothesis ids. Raises :class:`FramesFormatError` for a header without a
+    complete observer, or naming a column it reads twice.
+
+    >>> csv_layout(["t", "obs1.Sp", "obs1.Pa", "obs1.Cy"], "f.csv").observers
+    ((1, 2, 3),)
+    """
+    header = list(header)
+    hypotheses = tuple(hypotheses)
+    pattern = re.compile(r"^obs([1-9][0-9]*)\.(" + "|".join(map(re.escape, hypotheses)) + r")$")
+    found: dict[int, dict[str, int]] = {}
+    for index, column in enumerate(header):
+        match = pattern.match(column)
+        if (match or column in ("t", "object")) and column in header[:index]:
+            raise FramesFormatError(f"{name}:{line}: the CSV header names column {column} twice "
+                                    f"(cells {header.index(column) + 1} and {index + 1}); "
+                                    "expected each column once")
+        if match:
+            found.setdefault(int(match.group(1)), {})[match.group(2)] = index
+    example = ",".join(f"obs1.{h}" for h in hypotheses)
+    if not found:
+        raise FramesFormatError(f"{name}:{line}: the CSV header names no observer; expected columns "
+                                f"t,{example},obs2.{hypotheses[0]},... (as in timeline.csv)")
+    expected = list(range(1, max(found) + 1))
+    for k in expected:
+        missing = [h for h in hypotheses if h not in found.get(k, {})]
+        if missing:
+            raise FramesFormatError(f"{name}:{line}: the CSV header has no column "
+                                    f"obs{k}.{missing[0]}; each observer needs "
+                                    + ", ".join(f"obsK.{h}" for h in hypotheses))
+    blank_error = (f"blank line; expected a row of {len(header)} cells under the header "
+                   f"{','.join(header[:4])}{',...' if len(header) > 4 else ''}")
+    return CsvLayout(tuple(header), tuple(tuple(found[k][h] for h in hypotheses) for k in expected),
+                     header.index("t") if "t" in header else None,
+                     header.index("object") if "object" in header else None,
+                     hypotheses, blank_error)
+
+
+def csv_header(lines: Iterator[tuple[int, str | None, str | None]], name: str,
+               hypotheses: Sequence[str] = _HYPOTHESES) -> tuple[CsvLayout, list[int]]:
+    """Read physical lines up to the header (the first non-blank line): its layout and the
+    numbers of the blank lines before it. A lone CR (old Mac line ends) is named as such."""
+    blank: list[int] = []
+    for number, text, error in lines:
+        if error:
+            raise FramesFormatError(f"{name}:{number}: {error}")
+        if text is not None and text.strip():
+            if "\r" in text:
+                raise FramesFormatError(
+                    f"{name}:{number}: the lines end with a lone CR (carriage return, the old "
+                    "Mac convention), so the whole file reads as one line; expected LF or "
+                    "CRLF line ends")
+            try:
+                cells = next(csv.reader([text]))
+            except csv.Error as exc:
+                raise FramesFormatError(f"{name}:{number}: the CSV header cannot be read: "
+                                        f"{exc}") from None
+            return csv_layout([cell.strip() for cell in cells], name, number, hypotheses), blank
+        blank.append(number)
+    raise FramesFormatError(f"{name}: empty CSV; expected a header t,"
+                            + ",".join(f"obs1.{h}" for h in hypotheses) + ",...")
+
+
 def read_csv(stream: BinaryIO, name: str = "<input>",
              hypotheses: Sequence[str] = _HYPOTHESES) -> Iterator[FrameRecord]:
     """The frames of a CSV stream: the header is the first non-blank line; every other line,
@@ -265,63 +360,23 @@ def read_csv(stream: BinaryIO, name: str = "<input>",
     a column it reads twice.
     """
     lines = physical_lines(stream)
-    header: list[str] | None = None
-    header_line = 1
-    blank: list[int] = []
-    for number, text, error in lines:
-        if error:
-            raise FramesFormatError(f"{name}:{number}: {error}")
-        if text is not None and text.strip():
-            header = [cell.strip() for cell in next(csv.reader([text]))]
-            header_line = number
-            break
-        blank.append(number)
-    if header is None:
-        raise FramesFormatError(f"{name}: empty CSV; expected a header t,obs1.Sp,obs1.Pa,obs1.Cy,...")
-    columns = _observer_columns(header, name, header_line, tuple(hypotheses))
-    t_index = header.index("t") if "t" in header else None
-    blank_error = (f"blank line; expected a row of {len(header)} cells under the header "
-                   f"{','.join(header[:4])}{',...' if len(header) > 4 else ''}")
+    layout, blank = csv_header(lines, name, hypotheses)
     for number in blank:  # blank lines before the header
-        yield FrameRecord(number, error=blank_error)
+        yield FrameRecord(number, error=layout.blank_error)
     for number, text, error in lines:
-        if error:
-            yield FrameRecord(number, error=error)
-            continue
-        if text is None or not text.strip():
-            yield FrameRecord(number, error=blank_error)
-            continue
-        try:
-            yield _csv_frame(next(csv.reader([text])), header, columns, t_index, number)
-        except (ValueError, csv.Error) as exc:
-            yield FrameRecord(number, error=_one_line(str(exc)))
+        yield csv_record(layout, number, text, error)
 
 
-def _observer_columns(header: list[str], name: str, line: int = 1,
-                      hypotheses: tuple[str, ...] = _HYPOTHESES) -> list[tuple[int, ...]]:
-    found: dict[int, dict[str, int]] = {}
-    cols = ",".join(f"obs1.{h}" for h in hypotheses)
-    for index, column in enumerate(header):
-        match = _OBS_COLUMN.match(column)
-        if match and match.group(2) not in hypotheses:
-            match = None
-        if (match or column == "t") and column in header[:index]:
-            raise FramesFormatError(f"{name}:{line}: the CSV header names column {column} twice "
-                                    f"(cells {header.index(column) + 1} and {index + 1}); "
-                                    "expected each column once")
-        if match:
-            found.setdefault(int(match.group(1)), {})[match.group(2)] = index
-    if not found:
-        raise FramesFormatError(f"{name}:{line}: the CSV header names no observer; expected columns "
-                                f"t,{cols},obs2.{hypotheses[0]},... (as in timeline.csv)")
-    expected = list(range(1, max(found) + 1))
-    for k in expected:
-        missing = [h for h in hypotheses if h not in found.get(k, {})]
-        if missing:
-            raise FramesFormatError(f"{name}:{line}: the CSV header has no column "
-                                    f"obs{k}.{missing[0]}; each observer needs "
-                                    f"{', '.join(f'obsK.{h}' for h in hypotheses)}")
-    return [tuple(found[k][h] for h in hypotheses) for k in expected]
+def csv_record(layout: CsvLayout, number: int, text: str | None, error: str | None = None) -> FrameRecord:
+    """The record of one physical CSV line under ``layout`` (an error record when it is bad)."""
+    if error:
+        return FrameRecord(number, error=error)
+    if text is None or not text.strip():
+        return FrameRecord(number, error=layout.blank_error)
+    try:
+        return _csv_frame(next(csv.reader([text])), layout, number)
+    except (ValueError, csv.Error) as exc:
+        return FrameRecord(number, error=_one_line(str(exc)))
 
 
 def _cell_number(cell: str, column: str, expected: str) -> float:
@@ -335,25 +390,29 @@ def _cell_number(cell: str, column: str, expected: str) -> float:
     return number
 
 
-def _csv_frame(cells: list[str], header: list[str], columns: list[tuple[int, int, int]],
-               t_index: int | None, number: int) -> FrameRecord:
+def _csv_frame(cells: list[str], layout: CsvLayout, number: int) -> FrameRecord:
+    header = layout.header
     if len(cells) != len(header):
         raise ValueError(f"row has {len(cells)} cells; the header has {len(header)}")
     t = None
+    t_index = layout.t_index
     if t_index is not None and cells[t_index].strip().lower() not in _MISSING_CELLS:
         t = _cell_number(cells[t_index].strip(), "t", "a finite number; leave the cell empty for no time")
     observers: list[Any] = []
-    for k, indices in enumerate(columns, 1):
+    for k, indices in enumerate(layout.observers, 1):
         raw = [cells[i].strip() for i in indices]
         empty = [c.lower() in _MISSING_CELLS for c in raw]
         if all(empty):
             observers.append(None)
         elif any(empty):
             raise ValueError(f"observer {k} is partly empty; give all of "
-                             f"{', '.join(header[i] for i in indices)} or none (a missing observer)")
+                             + ", ".join(f"obs{k}.{h}" for h in layout.hypotheses)
+                             + " or none (a missing observer)")
         else:
-            observers.append([_cell_number(c, header[i], _NOT_A_TRUTH) for c, i in zip(raw, indices)])
-    return FrameRecord(number, t=t, observers=tuple(observers))
+            expected = _not_a_truth(layout.hypotheses)
+            observers.append([_cell_number(c, header[i], expected) for c, i in zip(raw, indices)])
+    obj = cells[layout.obj_index] if layout.obj_index is not None else None
+    return FrameRecord(number, t=t, observers=tuple(observers), obj=obj)
 
 
 # -- format ---------------------------------------------------------------------------------
@@ -370,13 +429,12 @@ def detect_format(name: str, head: bytes = b"") -> str:
 
 def read_frames(stream: BinaryIO, name: str = "<input>", fmt: str | None = None,
                 hypotheses: Sequence[str] = _HYPOTHESES) -> Iterator[FrameRecord]:
-    """The frames of ``stream`` in format ``fmt`` (default: detected from name and content);
-    CSV columns ``obsK.ID`` for the ids of ``hypotheses`` (the frame's, SPEC section 10)."""
+    """The frames of ``stream`` in format ``fmt`` (default: detected from name and content)."""
     if fmt is None:
         peek = getattr(stream, "peek", None)
         head = peek(64) if peek is not None else b""
         fmt = detect_format(name, head)
-    return read_csv(stream, name, hypotheses) if fmt == "csv" else read_jsonl(stream)
+    return read_csv(stream, name, hypotheses) if fmt == "csv" else read_jsonl(stream, hypotheses=hypotheses)
 
 
 # -- results --------------------------------------------------------------------------------
@@ -409,88 +467,21 @@ class JsonlWriter:
         self.stream.flush()
 
 
-def csv_columns(observers: int, observer_elements: Sequence[str], fused_elements: Sequence[str]) -> list[str]:
-    """The result columns: ``line, t, outcome, decision, shape, grasp, family, step, fired``,
-    ``mK.<element>`` per observer, ``m.<element>`` fused, then ``reset`` and ``error``."""
-    head = ["line", "t", "outcome", "decision", "shape", "grasp", "family", "step", "fired"]
-    obs = [f"m{k}.{e}" for k in range(1, observers + 1) for e in observer_elements]
-    return head + obs + [f"m.{e}" for e in fused_elements] + ["reset", "error"]
-
-
-class CsvWriter:
-    """Writes result objects (from :func:`result_row`, :func:`error_row`, :func:`reset_row`)
-    as CSV rows; missing values are empty cells, ``fired`` paths are joined by spaces."""
-
-    def __init__(self, stream: IO[str], observers: int, observer_elements: Sequence[str],
-                 fused_elements: Sequence[str]) -> None:
-        self.columns = csv_columns(observers, observer_elements, fused_elements)
-        self._writer = csv.writer(stream, lineterminator="\n")
-        self._writer.writerow(self.columns)
-        self.stream = stream
-
-    def write(self, row: Mapping[str, Any]) -> None:
-        flat: dict[str, Any] = {"line": row.get("line"), "t": row.get("t"),
-                                "error": row.get("error"), "reset": 1 if row.get("reset") else None}
-        if "outcome" in row:
-            grasp = row.get("grasp") or {}
-            flat.update(outcome=row["outcome"], decision=row["decision"], shape=row["shape"],
-                        grasp=grasp.get("type"), family=grasp.get("family"), step=row["step"],
-                        fired=" ".join(row["fired"]))
-            for k, masses in enumerate(row.get("observers") or (), 1):
-                for element, value in (masses or {}).items():
-                    flat[f"m{k}.{element}"] = value
-            for element, value in (row.get("fused") or {}).items():
-                flat[f"m.{element}"] = value
-        self._writer.writerow(["" if flat.get(c) is None else _cell(flat[c]) for c in self.columns])
-        self.stream.flush()
-
-
-def _cell(value: Any) -> str:
-    return repr(value) if isinstance(value, float) else str(value)
-
-
 #: The longest message of an error row (characters); inputs are quoted as short excerpts.
 MAX_MESSAGE_CHARS = 500
 
 
 def _one_line(text: str) -> str:
-    # a lone surrogate (from a JSON "\ud800") cannot be written as UTF-8: escape it
-    line = " ".join(str(text).encode("utf-8", "backslashreplace").decode("utf-8").split()) or "error"
+    """One line of printable text: whitespace runs to one space, lone surrogates escaped,
+    at most :data:`MAX_MESSAGE_CHARS` characters."""
+    text = str(text).encode("utf-8", "backslashreplace").decode("utf-8")
+    line = " ".join(text.split()) or "error"
     return line if len(line) <= MAX_MESSAGE_CHARS else line[:MAX_MESSAGE_CHARS] + "..."
-
-
-def answer_all(sequence: Any, records: Iterable[FrameRecord], tolerance: float = 1e-6,
-               block: int = 4096) -> Iterator[dict[str, Any]]:
-    """:func:`answer` for every record, in order, deciding the observer frames of each block
-    of ``block`` records at once (``Pipeline.decide_frames``, the batch path) and then
-    applying the sequence semantics frame by frame. A block with a frame the batch refuses
-    is answered record by record, so each error lands on its own row."""
-    from petri import RunError
-
-    iterator = iter(records)
-    while True:
-        chunk = list(itertools.islice(iterator, block))
-        if not chunk:
-            return
-        frames = [r for r in chunk if r.observers is not None and r.error is None and not r.reset]
-        try:
-            decided = sequence.pipeline.decide_frames([r.observers for r in frames])
-        except Exception:  # noqa: BLE001 - each record is answered alone, errors on their rows
-            decided = [None] * len(frames)
-        ready = {id(r): d for r, d in zip(frames, decided)}
-        for record in chunk:
-            decision = ready.get(id(record))
-            if decision is None:
-                yield answer(sequence, record, tolerance)
-            else:
-                yield result_row(record.line, record.t, sequence.push_decision(decision, record.t))
 
 
 def answer(sequence: Any, record: FrameRecord, tolerance: float = 1e-6) -> dict[str, Any]:
     """The output object for one input record, pushed through ``sequence`` (a
     :class:`cli.sequence.Sequence`): a result, an error (state unchanged) or a reset."""
-    from petri import RunError
-
     if record.error is not None:
         return error_row(record.line, record.error)
     if record.reset:
@@ -501,12 +492,30 @@ def answer(sequence: Any, record: FrameRecord, tolerance: float = 1e-6) -> dict[
             decision = sequence.push_masses(record.masses, t=record.t, tolerance=tolerance)
         else:
             decision = sequence.push(record.observers, t=record.t)
-    except (ValueError, RunError) as exc:
-        return error_row(record.line, str(exc))
-    except RecursionError:
-        return error_row(record.line, "the frame is nested too deeply to decide; expected "
-                         "observers as [sp, pa, cy] and masses as {ELEMENT: mass}")
-    except Exception as exc:  # a bug of ours: this line is answered, the stream goes on
-        return error_row(record.line, f"internal error deciding this line ({type(exc).__name__}: "
-                         f"{exc}); please report it with the line")
+    except Exception as exc:  # noqa: BLE001 - a line never ends the stream
+        return error_row(record.line, decide_error(exc))
     return result_row(record.line, record.t, decision)
+
+
+def decide_record(pipeline: Any, record: FrameRecord, tolerance: float = 1e-6) -> Any:
+    """The memoryless decision of one observer or masses record on the single-frame path
+    (what :func:`answer` pushes); any problem is a ``ValueError`` (:func:`decide_error`)."""
+    try:
+        if record.masses is not None:
+            return pipeline.decide_masses(record.masses, tolerance=tolerance)
+        return pipeline.decide(record.observers)
+    except Exception as exc:  # noqa: BLE001 - a row never ends the run
+        raise ValueError(decide_error(exc)) from None
+
+
+def decide_error(exc: BaseException) -> str:
+    """The error row's message for a frame that could not be decided."""
+    from petri import RunError
+
+    if isinstance(exc, (ValueError, RunError)):
+        return str(exc)
+    if isinstance(exc, RecursionError):
+        return ("the frame is nested too deeply to decide; expected observers as [sp, pa, cy] "
+                "and masses as {ELEMENT: mass}")
+    return (f"internal error deciding this line ({type(exc).__name__}: {exc}); please report "
+            "it with the line")
