@@ -14,7 +14,7 @@ from numbers import Real
 
 import numpy as np
 
-from dsmt.errors import ParameterError
+from dsmt.errors import ParameterError, require
 from dsmt.frame import Element, Frame
 from dsmt.mass import Mass
 
@@ -46,6 +46,7 @@ def obs_elements(frame: Frame) -> tuple[Element, ...]:
     >>> [str(e) for e in obs_elements(Frame(("Sp", "Pa", "Cy")))]
     ['Sp', 'Pa', 'Cy', 'Sp|Pa', 'Sp|Cy', 'Pa|Cy', 'Sp|Pa|Cy']
     """
+    require(frame, Frame, "frame")
     atoms = frame.atoms
     listed = list(atoms) + [atoms[i] | atoms[j] for i, j in _pairs(frame.n)] + [frame.theta]
     out: list[Element] = []
@@ -86,6 +87,7 @@ def is_truth(value: object) -> bool:
 def check_truths(frame: Frame, truths: object, where: str = "observer") -> tuple[float, ...]:
     """One observer's truths in frame order as floats, or :class:`ParameterError` naming
     ``where`` and the hypothesis (SPEC section 2)."""
+    require(frame, Frame, "frame")
     if isinstance(truths, (str, bytes)):
         values = None
     else:
@@ -198,6 +200,7 @@ def neutrosophy(frame: Frame, truths: Sequence[float] | None, c_total: float = C
     {'Sp': 0.0001, 'Pa': 0.0, 'Cy': 0.0, 'Sp|Pa': 0.0085, 'Sp|Cy': 0.0085, 'Pa|Cy': 0.0085,
      'Sp|Pa|Cy': 0.9744}
     """
+    require(frame, Frame, "frame")
     if truths is None:
         return vacuous(frame)
     c_total, c_pair = check_params(c_total, c_pair)
@@ -211,9 +214,11 @@ def observer_masses(frame: Frame, truths: Sequence[float] | None, c_total: float
     >>> observer_masses(Frame(("A", "B")), None)
     {'A': 0.0, 'B': 0.0, 'A|B': 1.0}
     """
+    require(frame, Frame, "frame")
     return neutrosophy(frame, truths, c_total, c_pair).to_dict(obs_elements(frame))
 
 
 def vacuous(frame: Frame) -> Mass:
     """The vacuous mass (all on Θ): what a missing observer contributes (SPEC section 2)."""
+    require(frame, Frame, "frame")
     return Mass.vacuous(frame)

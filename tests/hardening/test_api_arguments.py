@@ -18,10 +18,9 @@ from dsmt import DsmtError, Frame, Mass
 FRAME = Frame(("Sp", "Pa", "Cy"))
 MASS = Mass(FRAME, {"Sp": 0.6, "Sp|Pa": 0.4})
 BAD = [None, 5, "abc", (), 10 ** 400, float("nan"), object()]
-# dsmt.neutro, dsmt.batch and dsmt.kernels belong to another slice of this round (issue 14
-# lists them with the pipeline API); their functions are checked there.
-ELSEWHERE = {"neutrosophy", "observer_masses", "obs_elements", "vacuous", "neutrosophy_batch",
-             "combine_batch", "batch_elements", "batch_obs_elements"}
+# The array kernels of dsmt.batch take numpy arrays and check shapes, not every wrong type
+# (a known gap, noted on issue 14); every other public function is checked here.
+ELSEWHERE = {"neutrosophy_batch", "combine_batch"}
 FUNCTIONS = sorted(name for name in dsmt.__all__
                    if callable(getattr(dsmt, name)) and not inspect.isclass(getattr(dsmt, name))
                    and name not in ELSEWHERE)
