@@ -14,7 +14,7 @@ from numbers import Real
 
 import numpy as np
 
-from dsmt.errors import ParameterError, require
+from dsmt.errors import ParameterError, excerpt, require
 from dsmt.frame import Element, Frame
 from dsmt.mass import Mass
 
@@ -64,10 +64,14 @@ def check_params(c_total: float, c_pair: float) -> tuple[float, float]:
     """Validate the neutrosophication parameters: finite numbers > 0."""
     out = []
     for name, value in (("c_total", c_total), ("c_pair", c_pair)):
-        if isinstance(value, bool) or not isinstance(value, Real) or not (
-                math.isfinite(value) and value > 0):
-            raise ParameterError(f"parameter {name} must be a finite number > 0; got {value!r}")
-        out.append(float(value))
+        try:
+            number = float(value) if isinstance(value, Real) and not isinstance(value, bool) else None
+        except OverflowError:  # an integer too large for a float
+            number = None
+        if number is None or not (math.isfinite(number) and number > 0):
+            raise ParameterError(f"parameter {name} must be a finite number > 0; "
+                                 f"got {excerpt(value)}")
+        out.append(number)
     return out[0], out[1]
 
 
