@@ -34,7 +34,8 @@ from dsmt.neutro import C_PAIR, C_TOTAL, obs_elements
 from dsmt.rules import product_table, target_elements
 
 __all__ = ["neutro3", "neutro_for", "neutro_source", "neutro_columns", "Kernels", "kernels",
-           "KERNEL_RULES", "FRAME3", "numba_source", "NUMBA_DECORATOR", "exact_reciprocal"]
+           "KERNEL_RULES", "FRAME3", "numba_source", "NUMBA_DECORATOR", "NUMBA_STRAIGHT_MAX_N",
+           "exact_reciprocal"]
 
 #: The frame of the paper (the default of :func:`kernels`).
 FRAME3 = Frame(("Sp", "Pa", "Cy"))
@@ -111,6 +112,27 @@ class Kernels:
     source: str
 
 
+def _slot_groups(table: Sequence[Sequence[int]], n_left: int, n_right: int, n_out: int
+                 ) -> tuple[list[tuple[int, ...]], list[list[tuple[int, int, int]]]]:
+    """The sums of products of ``out[e] = Σ_i a_i · Σ_{j: table[i][j] = e} b_j``, once for both
+    generated forms (straight-line and table-driven): the shared inner sums (tuples of ``j``
+    of more than one slot, first-seen order) and per output ``e`` its terms ``(i, kind, k)``
+    in ``i`` order: ``kind`` 0 is ``a_i · b_k``, 1 is ``a_i · sums[k]``."""
+    sums: dict[tuple[int, ...], int] = {}
+    terms: list[list[tuple[int, int, int]]] = [[] for _ in range(n_out)]
+    for i in range(n_left):
+        groups: dict[int, list[int]] = {}
+        for j in range(n_right):
+            groups.setdefault(int(table[i][j]), []).append(j)
+        for e, js in groups.items():
+            key = tuple(js)
+            if len(js) == 1:
+                terms[e].append((i, 0, js[0]))
+            else:
+                terms[e].append((i, 1, sums.setdefault(key, len(sums))))
+    return list(sums), terms
+
+
 def _sum_of_products(name: str, table: Sequence[Sequence[int]], n_left: int, n_right: int,
                      n_out: int) -> str:
     """Straight-line source of ``name(a, b)``: out[e] = Σ_i a_i · Σ_{j: table[i][j] = e} b_j.
@@ -121,30 +143,78 @@ def _sum_of_products(name: str, table: Sequence[Sequence[int]], n_left: int, n_r
     lines = [f"def {name}(a, b):",
              f"    {', '.join(f'a{i}' for i in range(n_left))}, = a",
              f"    {', '.join(f'b{j}' for j in range(n_right))}, = b"]
-    sums: dict[tuple[int, ...], str] = {}
-    terms: list[list[str]] = [[] for _ in range(n_out)]
-    for i in range(n_left):
-        groups: dict[int, list[int]] = {}
-        for j in range(n_right):
-            groups.setdefault(int(table[i][j]), []).append(j)
-        for e, js in groups.items():
-            key = tuple(js)
-            if len(js) == 1:
-                s = f"b{js[0]}"
-            else:
-                s = sums.get(key)
-                if s is None:
-                    s = sums[key] = f"s{len(sums)}"
-                    lines.append(f"    {s} = {' + '.join(f'b{j}' for j in js)}")
-            terms[int(e)].append(f"a{i} * {s}")
+    sums, terms = _slot_groups(table, n_left, n_right, n_out)
+    lines += [f"    s{g} = {' + '.join(f'b{j}' for j in js)}" for g, js in enumerate(sums)]
     for e, t in enumerate(terms):
         if not t:
             lines.append(f"    o{e} = 0.0 * a0")
             continue
-        lines.append(f"    o{e} = {t[0]}")
-        lines += [f"    o{e} += {x}" for x in t[1:]]
+        x = [f"a{i} * {'bs'[kind]}{k}" for i, kind, k in t]
+        lines.append(f"    o{e} = {x[0]}")
+        lines += [f"    o{e} += {y}" for y in x[1:]]
     lines.append("    return (" + ", ".join(f"o{e}" for e in range(n_out)) + ",)")
     return "\n".join(lines) + "\n"
+
+
+def _int_array(values: Sequence[int]) -> str:
+    return f"np.array([{', '.join(str(int(v)) for v in values)}], dtype=np.int64)"
+
+
+def _table_source(name: str, table: Sequence[Sequence[int]], n_left: int, n_right: int,
+                  n_out: int) -> str:
+    """Table-driven numba source of the same ``name(a, b)`` as :func:`_sum_of_products` for
+    large frames (its straight-line form for n = 4 takes numba minutes to compile): the
+    product table as index arrays, a loop over the left masses that are not zero and, for
+    each, over its ``(e, slot)`` pairs: ``out[e] += a_i * v[slot]`` where ``v`` is ``b``
+    followed by the shared inner sums. Each ``out[e]`` gets the same terms in the same order
+    as the straight-line form; a skipped ``a_i = 0`` term is ``+0.0``, so for finite
+    non-negative masses (every valid truth's) the results are the same to the last bit.
+    Returns a new array of ``n_out``."""
+    sums, terms = _slot_groups(table, n_left, n_right, n_out)
+    rows: list[list[tuple[int, int]]] = [[] for _ in range(n_left)]
+    for e, t in enumerate(terms):
+        for i, kind, k in t:
+            rows[i].append((e, k if kind == 0 else n_right + k))
+    sum_ptr = [0]
+    for js in sums:
+        sum_ptr.append(sum_ptr[-1] + len(js))
+    row_ptr = [0]
+    for r in rows:
+        row_ptr.append(row_ptr[-1] + len(r))
+    p = f"_{name.upper()}_"
+    return (f"{p}SUM_PTR = {_int_array(sum_ptr)}\n"
+            f"{p}SUM_J = {_int_array([j for js in sums for j in js])}\n"
+            f"{p}ROW_PTR = {_int_array(row_ptr)}\n"
+            f"{p}OUT = {_int_array([e for r in rows for e, _ in r])}\n"
+            f"{p}SLOT = {_int_array([v for r in rows for _, v in r])}\n"
+            f"def {name}(a, b):\n"
+            f"    v = np.empty({n_right + len(sums)})\n"
+            f"    for j in range({n_right}):\n"
+            f"        v[j] = b[j]\n"
+            f"    for g in range({len(sums)}):\n"
+            f"        lo = {p}SUM_PTR[g]\n"
+            f"        x = b[{p}SUM_J[lo]]\n"
+            f"        for q in range(lo + 1, {p}SUM_PTR[g + 1]):\n"
+            f"            x += b[{p}SUM_J[q]]\n"
+            f"        v[{n_right} + g] = x\n"
+            f"    out = np.zeros({n_out})\n"
+            f"    for i in range({n_left}):\n"
+            f"        ai = a[i]\n"
+            f"        if ai != 0.0:\n"
+            f"            for q in range({p}ROW_PTR[i], {p}ROW_PTR[i + 1]):\n"
+            f"                out[{p}OUT[q]] += ai * v[{p}SLOT[q]]\n"
+            f"    return out\n")
+
+
+def _lift_table_source(index: Sequence[int], n_left: int, n_out: int) -> str:
+    """Table-driven numba source of :func:`_lift_source` (a new array; the same sums, in the
+    same order, from +0.0)."""
+    return (f"_LIFT_OUT = {_int_array(index)}\n"
+            f"def lift(a):\n"
+            f"    out = np.zeros({n_out})\n"
+            f"    for i in range({n_left}):\n"
+            f"        out[_LIFT_OUT[i]] += a[i]\n"
+            f"    return out\n")
 
 
 def _lift_source(index: Sequence[int], n_left: int, n_out: int) -> str:
@@ -184,20 +254,30 @@ def kernels(rule: str = "paper", frame: Frame | Sequence[str] | None = None) -> 
 
 
 @lru_cache(maxsize=16)
-def _kernels(rule: str, names: tuple[str, ...]) -> Kernels:
+def _tables(rule: str, names: tuple[str, ...]) -> tuple[tuple[str, ...], tuple[str, ...], Any,
+                                                         Any, list[int]]:
+    """The observer and output elements, the product tables of ``fuse`` and ``fold`` and the
+    output index of each observer element alone (``lift``): what every kernel form reads."""
     frame = Frame(names)
     obs = obs_elements(frame)
     out = target_elements(frame, rule)
     first = product_table(frame, obs, rule, right=obs, out=out)
     later = product_table(frame, out, rule, right=obs, out=out)
-    alone = [row[-1] for row in product_table(frame, obs, rule, right=[frame.theta], out=out)]
+    alone = [int(row[-1]) for row in product_table(frame, obs, rule, right=[frame.theta], out=out)]
+    return tuple(map(str, obs)), tuple(map(str, out)), first, later, alone
+
+
+@lru_cache(maxsize=16)
+def _kernels(rule: str, names: tuple[str, ...]) -> Kernels:
+    obs, out, first, later, alone = _tables(rule, names)
     source = (_sum_of_products("fuse", first, len(obs), len(obs), len(out))
               + _sum_of_products("fold", later, len(out), len(obs), len(out))
               + _lift_source(alone, len(obs), len(out)))
     namespace: dict[str, Any] = {"__builtins__": {}}
-    exec(compile(source, f"<dsmt generated {rule} kernels n={frame.n}>", "exec"), namespace)  # noqa: S102
-    return Kernels(rule, frame.n, tuple(map(str, obs)), tuple(map(str, out)), namespace["fuse"],
-                   namespace["fold"], namespace["lift"], source)
+    exec(compile(source, f"<dsmt generated {rule} kernels n={len(names)}>", "exec"),  # noqa: S102
+         namespace)
+    return Kernels(rule, len(names), obs, out, namespace["fuse"], namespace["fold"],
+                   namespace["lift"], source)
 
 
 #: The decorator :func:`numba_source` puts on each function.
@@ -273,14 +353,32 @@ def neutro_for(n: int) -> Callable[..., tuple[float, ...]]:
 neutro3 = neutro_for(3)
 
 
+#: The largest n whose numba fusion is straight-line code (:func:`_sum_of_products`, the
+#: fastest form); larger frames get the table-driven loops (:func:`_table_source`), which
+#: numba compiles in seconds where the straight-line n = 4 form takes minutes.
+NUMBA_STRAIGHT_MAX_N = 3
+
+
 def numba_source(rule: str = "paper", frame: Frame | Sequence[str] | None = None,
                  decorator: str = NUMBA_DECORATOR) -> str:
     """numba-compilable source of ``neutro(t0, ..., c_total, c_pair)``, ``neutror(t0, ...,
     1 / c_total, 1 / c_pair)`` (only for powers of two, see :func:`exact_reciprocal`) and the
     ``fuse(a, b)``, ``fold(s, b)``, ``lift(a)`` of :func:`kernels` for the frame (default the
-    paper's), each under ``decorator``. The caller provides ``njit``."""
+    paper's), each under ``decorator``. The caller provides ``njit`` and ``np``. Up to
+    :data:`NUMBA_STRAIGHT_MAX_N` the fusion returns tuples (the straight-line source of
+    :attr:`Kernels.source`), above it new arrays (:func:`_table_source`), with equal values.
+
+    >>> "np.array" in numba_source("classic", ("A", "B", "C", "D"))
+    True
+    """
     k = kernels(rule, frame)
-    text = (neutro_source(k.n, "neutro", "/") + neutro_source(k.n, "neutror", "*") + k.source)
+    fusion = k.source
+    if k.n > NUMBA_STRAIGHT_MAX_N:
+        obs, out, first, later, alone = _tables(rule, _frame_of(frame).names)
+        fusion = (_table_source("fuse", first, len(obs), len(obs), len(out))
+                  + _table_source("fold", later, len(out), len(obs), len(out))
+                  + _lift_table_source(alone, len(obs), len(out)))
+    text = (neutro_source(k.n, "neutro", "/") + neutro_source(k.n, "neutror", "*") + fusion)
     return "".join(f"{decorator}\n{line}" if line.startswith("def ") else line
                    for line in text.splitlines(keepends=True))
 

@@ -187,6 +187,29 @@ def _run_numpy(decider: FrameDecider, batch: BatchMachine, truths: np.ndarray,
         net_cols = [cols[i] if i is not None else zeros for i in reads]
         outcome[a:b], path[a:b] = batch.run_columns(net_cols, offset=a)
 
+    _each_chunk(one, frames, chunk, threads)
+    return BatchOutput(outcome, path, observers.transpose(2, 0, 1), fused.T, "numpy")
+
+
+def _net_columns(decider: FrameDecider, batch: BatchMachine, fused: np.ndarray,
+                 outcome: np.ndarray, path: np.ndarray, chunk: int,
+                 threads: int | None = None) -> None:
+    """The numpy net over the fused masses ``(F, E)`` in chunks, into ``outcome`` and ``path``."""
+    frames = len(fused)
+    reads = decider.read_index
+
+    def one(a: int) -> None:
+        b = min(frames, a + chunk)
+        block = fused[a:b].T
+        zeros = np.zeros(b - a)
+        cols = [np.ascontiguousarray(block[i]) if i is not None else zeros for i in reads]
+        outcome[a:b], path[a:b] = batch.run_columns(cols, offset=a)
+
+    _each_chunk(one, frames, chunk, threads)
+
+
+def _each_chunk(one: Any, frames: int, chunk: int, threads: int | None) -> None:
+    """``one(start)`` for each chunk, on a thread pool over both cores when there are several."""
     starts = range(0, frames, chunk)
     workers = threads or max(1, min(2, os.cpu_count() or 1))
     if workers > 1 and len(starts) > 1:
@@ -195,7 +218,6 @@ def _run_numpy(decider: FrameDecider, batch: BatchMachine, truths: np.ndarray,
     else:
         for a in starts:
             one(a)
-    return BatchOutput(outcome, path, observers.transpose(2, 0, 1), fused.T, "numpy")
 
 
 def discount_source(k: int, name: str = "discount") -> str:
@@ -260,15 +282,21 @@ def run(truths, rel, c_total, c_pair, p, observers, fused, outcome, path, bad, c
                     bad[c] = err
                     break
 @STORE@
+@NET@"""
+
+#: The net step of the loop (left out where the numpy net serves, see :class:`NumbaProgram`).
+_NET = """\
             oc, pc = net((@READS@), p)
             outcome[i] = oc
             path[i] = pc
 """
 
 
-def _loop_source(n: int, k: int, n_out: int, read_index: Sequence[int | None]) -> str:
+def _loop_source(n: int, k: int, n_out: int, read_index: Sequence[int | None],
+                 with_net: bool = True) -> str:
     ts = [f"t{h}" for h in range(n)]
     values = {
+        "@NET@": _NET if with_net else "",
         "@LOADS@": "\n".join(f"    t{h} = truths[i, o, {h}]" for h in range(n)),
         # the numba spelling of dsmt.neutro.is_truth: NaN fails both comparisons
         "@INSIDE@": " and ".join(f"{t} >= 0.0 and {t} <= 1.0" for t in ts),
@@ -288,23 +316,34 @@ def _loop_source(n: int, k: int, n_out: int, read_index: Sequence[int | None]) -
 
 
 class NumbaProgram:
-    """The generated numba module of one pipeline's batch path (see :func:`run_batch`)."""
+    """The generated numba module of one pipeline's batch path (see :func:`run_batch`).
+
+    Up to :data:`dsmt.kernels.NUMBA_STRAIGHT_MAX_N` hypotheses the loop also runs the net
+    (:func:`petri.jit.net_source`); for larger frames (:attr:`with_net` False) it stops at the
+    fused masses and :meth:`petri.batch.BatchMachine.run_columns` decides them: the generated
+    cascade of n = 4 has guards of thousands of nested ``max`` calls, which take numba minutes.
+    """
 
     def __init__(self, decider: FrameDecider, batch: BatchMachine) -> None:
-        from dsmt.kernels import NUMBA_DECORATOR, numba_source
+        from dsmt.kernels import NUMBA_DECORATOR, NUMBA_STRAIGHT_MAX_N, numba_source
         from petri import jit
 
         k = decider.kernels
-        src = jit.net_source(batch.machine)
-        if src is None:
-            raise LookupError("the net is not an acyclic state machine")
-        if src.outcomes != batch.outcomes or tuple(src.paths) != batch.fired_sequences[:len(src.paths)]:
-            raise LookupError("the generated path table differs from the numpy one")  # pragma: no cover
+        self.with_net = k.n <= NUMBA_STRAIGHT_MAX_N
+        net = ""
+        if self.with_net:
+            src = jit.net_source(batch.machine)
+            if src is None:
+                raise LookupError("the net is not an acyclic state machine")
+            if src.outcomes != batch.outcomes or tuple(src.paths) != batch.fired_sequences[:len(src.paths)]:
+                raise LookupError("the generated path table differs from the numpy one")  # pragma: no cover
+            net = src.source
         n_out = len(k.out_elements)
         n_obs = len(k.obs_elements)
         self.source = (jit.HEADER + numba_source(k.rule, decider.frame)
                        + NUMBA_DECORATOR + "\n" + discount_source(n_obs) + "\n"
-                       + src.source + _loop_source(k.n, n_obs, n_out, decider.read_index))
+                       + net + _loop_source(k.n, n_obs, n_out, decider.read_index,
+                                            self.with_net))
         self.module = jit.load_module(self.source)
         self.n_out = n_out
         self.n_obs = n_obs
@@ -361,6 +400,9 @@ class NumbaProgram:
         if len(hit):
             i, o = divmod(int(bad[hit[0]]), count)
             raise ValueError(bad_truths_message(i, o, truths[i, o]))
+        if not self.with_net:
+            _net_columns(decider, batch, fused, outcome, path, chunk)
+            return BatchOutput(outcome, path, observers, fused, "numba")
         redo = np.flatnonzero(outcome < 0)
         if len(redo):  # unusual rows (a conflict, a division by zero): the numpy machine
             zeros = np.zeros(frames)

@@ -59,7 +59,7 @@ __all__ = ["Pipeline", "Decision", "FrameResults", "PipelineError", "Sequence", 
 #: compiled, else (a rule without kernels) the interpreter.
 BACKENDS = ("auto", "interpreter", "compiled", "numba")
 #: The largest frame ``auto`` sends to numba (its compile time grows fast with n).
-NUMBA_AUTO_MAX_N = 3
+NUMBA_AUTO_MAX_N = 4
 
 #: The outcome label of the gate's hold (the previous decision stays, SPEC section 5).
 HOLD = "hold"
