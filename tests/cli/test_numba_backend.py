@@ -131,3 +131,38 @@ def test_a_conflict_row_raises_the_interpreters_run_error(tmp_path):
             p.run_frames(t)
         errors.append(str(exc.value))
     assert errors[0] == errors[1] and errors[0].startswith("row 6: conflict")
+
+
+@pytest.fixture(scope="module")
+def four_shapes():
+    """The bench's four-hypothesis cascade (classic) on both batch backends."""
+    from cli.bench import four_shape_pipeline
+
+    return four_shape_pipeline("numba"), four_shape_pipeline("compiled")
+
+
+@pytest.mark.parametrize("count", [1, 2, 3])
+def test_for_n4_numba_equals_numpy_to_the_last_bit(four_shapes, count):
+    # the table-driven fusion of n = 4 (dsmt.kernels._table_source) adds the same terms in the
+    # same order as the numpy path's straight-line kernels: exact equality, not a tolerance
+    num, ref = four_shapes
+    rng = np.random.default_rng(40 + count)
+    t = rng.random((2000, count, 4))
+    t[:400] = rng.choice(EDGES, size=(400, count, 4))
+    t[400:600, :, 2] = t[400:600, :, 0]  # equal truths
+    t[-30:, 0] = np.nan  # a missing observer
+    a, b = num.run_frames(t), ref.run_frames(t)
+    assert num.last_backend == "numba" and ref.last_backend == "numpy"
+    _same(a, b)
+    assert np.array_equal(a.observers, b.observers, equal_nan=True)
+    assert np.array_equal(a.fused, b.fused)
+    assert len(set(a.outcome)) > 1  # the frames reach more than one outcome
+
+
+def test_auto_takes_numba_for_n4(four_shapes):
+    from cli.bench import four_shape_pipeline
+    from cli.pipeline.scenario import scenario_observers
+
+    p = four_shape_pipeline()
+    p.run_frames(scenario_observers(np.linspace(0.0, 10.0, 50), 4))
+    assert p.last_backend == "numba"

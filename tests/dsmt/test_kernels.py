@@ -86,3 +86,30 @@ def test_paper_kernels_serve_any_three_ids_and_refuse_other_n():
     assert k.out_elements[:3] == ("X", "Y", "Z")
     with pytest.raises(ParameterError, match="rule paper is defined for frames of 3 hypotheses"):
         kernels("paper", FRAMES[4])
+
+
+def test_numba_fusion_for_n4_is_table_driven_and_the_n3_one_straight_line():
+    from dsmt.kernels import numba_source
+
+    four = numba_source("classic", ("A", "B", "C", "D"))
+    assert "_FOLD_ROW_PTR = np.array(" in four and "def fold(a, b):\n    v = np.empty(" in four
+    three = numba_source("classic")
+    assert "np.array" not in three and kernels("classic").source in three.replace(
+        "@njit(cache=True, error_model='numpy', nogil=True)\n", "")
+
+
+def test_table_driven_n4_fusion_equals_the_straight_line_kernels_bitwise():
+    pytest.importorskip("numba")
+    from dsmt.kernels import numba_source
+    from petri import jit
+
+    names = ("A", "B", "C", "D")
+    module = jit.load_module(jit.HEADER + numba_source("classic", names))
+    k = kernels("classic", names)
+    rng = np.random.default_rng(4)
+    for _ in range(50):
+        a, b, c = (tuple(map(float, neutro_for(4)(*rng.random(4)))) for _ in range(3))
+        a = a[:3] + (0.0,) + a[4:]  # a zero mass: its terms are skipped, the sums unchanged
+        assert tuple(module.lift(a)) == k.lift(a)
+        assert tuple(module.fuse(a, b)) == k.fuse(a, b)
+        assert tuple(module.fold(module.fuse(a, b), c)) == k.fold(k.fuse(a, b), c)
