@@ -60,7 +60,7 @@ __all__ = ["Pipeline", "Decision", "FrameResults", "PipelineError", "Sequence", 
 #: compiled, else (a rule without kernels) the interpreter.
 BACKENDS = ("auto", "interpreter", "compiled", "numba")
 #: The largest frame ``auto`` sends to numba (its compile time grows fast with n).
-NUMBA_AUTO_MAX_N = 3
+NUMBA_AUTO_MAX_N = 4
 #: ``auto`` calls of :meth:`Pipeline.decide` before it takes the compiled single-frame kernel
 #: (importing numba and loading its cache cost more than a short run of decisions saves).
 SINGLE_WARMUP = 100
@@ -410,7 +410,7 @@ class Pipeline:
             if self._batch is None:
                 self._batch = petri_batch.BatchMachine(self.machine, self._net_params)
             program = NumbaProgram.of(fast, self._batch)
-            if not isinstance(program, str) and getattr(program, "with_net", True):
+            if not isinstance(program, str) and program.with_net:
                 try:
                     kernel = FrameKernel(program, fast, self._batch, count)
                 except Exception:  # numba could not compile it: the Python path serves
