@@ -33,7 +33,10 @@ def excerpt(value: object, limit: int = EXCERPT_CHARS) -> str:
     if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > 64:
         digits = len(str(abs(value))) if value.bit_length() < 13000 else int(value.bit_length() * 0.30103) + 1
         return f"an integer of {digits} digits"
-    text = value if isinstance(value, str) else repr(value)
+    try:
+        text = value if isinstance(value, str) else repr(value)
+    except Exception:  # a hostile __repr__: name the type instead
+        return f"<{type(value).__name__}>"
     if len(text) <= limit:
         return repr(text) if isinstance(value, str) else text
     cut = repr(text[:limit])[:-1] + "..." + repr(text[:limit])[-1] if isinstance(value, str) else text[:limit] + "..."

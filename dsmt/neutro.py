@@ -101,23 +101,16 @@ def check_truths(frame: Frame, truths: object, where: str = "observer") -> tuple
             values = None
     if values is None:
         raise ParameterError(f"{where}: expected {frame.n} truths ({', '.join(frame.names)}) "
-                             f"or null; got {_excerpt(truths)}")
+                             f"or null; got {excerpt(truths)}")
     if len(values) != frame.n:
         raise ParameterError(f"{where}: gives {len(values)} truths; expected {frame.n} "
                              f"({', '.join(frame.names)})")
     for name, v in zip(frame.names, values):
         if not is_truth(v):
-            raise ParameterError(f"{where}: truth of {name} is {_excerpt(v)}; "
+            raise ParameterError(f"{where}: truth of {name} is {excerpt(v)}; "
                                  "expected a number in [0, 1]")
     return tuple(float(v) for v in values)  # type: ignore[arg-type]
 
-
-def _excerpt(value: object) -> str:
-    try:
-        text = repr(value)
-    except Exception:  # pragma: no cover - a hostile __repr__
-        text = f"<{type(value).__name__}>"
-    return text if len(text) <= 60 else text[:57] + "..."
 
 
 def truth_rows(truths: np.ndarray, first: int = 0) -> np.ndarray:

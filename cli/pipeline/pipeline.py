@@ -45,7 +45,7 @@ from cli.pipeline.fastpath import (FAST_RULES, BatchOutput, FrameDecider, FrameK
                                     MassView, NumbaProgram, run_batch)
 from cli.pipeline.params import NEUTRO_PARAMS, check_ranges, validate
 from cli.sequence import LabelColumn, Sequence, check_dwell, forward_fill
-from dsmt.errors import DsmtError
+from dsmt.errors import DsmtError, excerpt as _excerpt
 from dsmt.mass import USER_TOLERANCE, Mass, discount
 from dsmt.neutro import check_params, check_truths, is_truth, neutrosophy, obs_elements
 from dsmt.rules import RULES, coarsen, combine, models_for, target_elements
@@ -740,10 +740,3 @@ class Pipeline:
                 f"reliability={self.reliability!r}, frame={self._frame_name()!r}, "
                 f"backend={self.backend!r})")
 
-
-def _excerpt(value: Any) -> str:
-    try:
-        text = repr(value)
-    except Exception:  # pragma: no cover - a hostile __repr__
-        text = f"<{type(value).__name__}>"
-    return text if len(text) <= 60 else text[:57] + "..."
