@@ -13,7 +13,8 @@ from typing import Any
 import nets
 from cli.errors import CliError
 
-__all__ = ["STDIN", "STDIN_NAME", "resolve", "load_net", "is_pnml", "read_stdin_net", "add_net_argument"]
+__all__ = ["STDIN", "STDIN_NAME", "resolve", "load_net", "is_pnml", "read_stdin_net", "add_net_argument",
+           "add_net_run_arguments"]
 
 STDIN = "-"
 """The NET that means: read the YAML from stdin."""
@@ -105,3 +106,15 @@ def add_net_argument(parser: Any) -> None:
     """The positional NET of ``check``, ``render`` and ``export``."""
     parser.add_argument("net", metavar="NET",
                         help="a shipped net's name (decision, sub_p1, ...), a YAML file, a .pnml file, or '-' (stdin)")
+
+
+def add_net_run_arguments(parser: Any, value_help: str) -> None:
+    """NET plus the inputs of one run of any net (``run``, ``statespace``): ``--value`` for
+    data places, ``--param`` and ``--params`` for the net's params."""
+    add_net_argument(parser)
+    parser.add_argument("--value", metavar="NAME=VALUE", action="append", default=[],
+                        help=value_help)
+    parser.add_argument("--param", metavar="NAME=VALUE", action="append", default=[],
+                        help="override a param of the net; repeatable")
+    parser.add_argument("--params", metavar="FILE", action="append", default=[],
+                        help="a YAML file NAME: VALUE with several params (--param wins)")

@@ -17,7 +17,7 @@ from typing import Any
 
 from cli.argtypes import number_flag
 from cli.errors import EXIT_OK, EXIT_PARTIAL, UsageError
-from cli.netref import add_net_argument
+from cli.netref import add_net_run_arguments
 
 __all__ = ["NAME", "HELP", "EXAMPLE", "add_arguments", "run"]
 
@@ -31,14 +31,8 @@ _count = number_flag(integer=True, low=0)
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    add_net_argument(parser)
-    parser.add_argument("--value", metavar="NAME=VALUE", action="append", default=[],
-                        help="the value of a data place (its name or its keyed read, e.g. "
-                             "'m(Sp)=0.4'); repeatable")
-    parser.add_argument("--param", metavar="NAME=VALUE", action="append", default=[],
-                        help="override a param of the net; repeatable")
-    parser.add_argument("--params", metavar="FILE", action="append", default=[],
-                        help="a YAML file NAME: VALUE with several params (--param wins)")
+    add_net_run_arguments(parser, "the value of a data place (its name or its keyed read, e.g. "
+                                  "'m(Sp)=0.4'); repeatable")
     parser.add_argument("--choice", choices=("error", "first", "random"),
                         help="what several enabled transitions of the lowest priority do "
                              "(default: the net's choice:)")

@@ -15,7 +15,7 @@ import json
 
 from cli.argtypes import number_flag
 from cli.errors import EXIT_OK, CliError, UsageError
-from cli.netref import add_net_argument
+from cli.netref import add_net_run_arguments
 
 __all__ = ["NAME", "HELP", "EXAMPLE", "add_arguments", "run"]
 
@@ -29,13 +29,7 @@ _count = number_flag(integer=True, low=1, high=2**31 - 1)
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    add_net_argument(parser)
-    parser.add_argument("--value", metavar="NAME=VALUE", action="append", default=[],
-                        help="the value of a data place (input key); repeatable; absent ones count 0")
-    parser.add_argument("--param", metavar="NAME=VALUE", action="append", default=[],
-                        help="override a param of the net; repeatable")
-    parser.add_argument("--params", metavar="FILE", action="append", default=[],
-                        help="a YAML file NAME: VALUE with several params (--param wins)")
+    add_net_run_arguments(parser, "the value of a data place (input key); repeatable; absent ones count 0")
     parser.add_argument("--max-states", metavar="N", type=_count, default=10_000_000,
                         help="stop after N states (default 10000000); the counts are then lower bounds")
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
