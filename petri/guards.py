@@ -65,6 +65,8 @@ __all__ = [
     "MAX_GUARD_DEPTH",
     "MAX_GUARD_CHARS",
     "MAX_CALL_ARGS",
+    "argmax_floor",
+    "argmax_chain",
 ]
 
 Locate = Callable[[int], Location]
@@ -257,18 +259,29 @@ def _argmax(eps: float, *xs: float) -> float:
 
 
 def _argmax_text(printer: "Printer", texts: list[str]) -> str:
-    """:func:`_argmax` for every backend, from the table's ``max``, ``-`` and ``<``, with
-    ``f = max(x...) - eps``: generated Python and numba stop at the first ``x`` not below
-    ``f`` (``0.0 if not x0 < f else 1.0 if not x1 < f else ... n``; Python keeps ``f`` in a
-    temporary, numba's compiler computes it once); numpy, over whole columns, counts
-    ``(x0 < f) * (1 + (x1 < f) * (1 + ...))``, the same number."""
+    """:func:`_argmax` for the python and numpy backends, from the table's ``max``, ``-``
+    and ``<``, with ``f = max(x...) - eps`` (generated Python keeps ``f`` in a temporary);
+    see :func:`argmax_chain`. numba calls a helper instead (:func:`_argmax_call`)."""
     eps, xs = texts[0], texts[1:]
-    floor = printer.apply(OPERATORS["-"], [printer.apply(FUNCTIONS["max"], list(xs), atomic=True),
-                                           eps])
+    floor = argmax_floor(printer, eps, xs)
     first = floor
     if printer.backend == "python":
         t = printer.temp()
         first, floor = f"({t} := {floor})", t
+    return argmax_chain(printer, xs, first, floor)
+
+
+def argmax_floor(printer: "Printer", eps: str, xs: Sequence[str]) -> str:
+    """``max(x...) - eps`` in ``printer``'s backend: the floor :func:`_argmax` compares with."""
+    return printer.apply(OPERATORS["-"], [printer.apply(FUNCTIONS["max"], list(xs), atomic=True),
+                                          eps])
+
+
+def argmax_chain(printer: "Printer", xs: Sequence[str], first: str, floor: str) -> str:
+    """:func:`_argmax` given its floor (``first`` is the text of the first use, ``floor``
+    of the others): python and numba stop at the first ``x`` not below the floor
+    (``0.0 if not x0 < f else 1.0 if not x1 < f else ... n``); numpy, over whole columns,
+    counts ``(x0 < f) * (1 + (x1 < f) * (1 + ...))``, the same number."""
     below = [printer.apply(OPERATORS["<"], [x, first if i == 0 else floor])
              for i, x in enumerate(xs)]
     if printer.backend != "numpy":
@@ -280,6 +293,14 @@ def _argmax_text(printer: "Printer", texts: list[str]) -> str:
     for b in reversed(below[:-1]):
         acc = printer.apply(OPERATORS["*"], [b, printer.apply(OPERATORS["+"], ["1.0", acc])])
     return acc
+
+
+def _argmax_call(printer: "Printer", texts: list[str]) -> str:
+    """numba: a call of the helper ``{p}_argmax<k>(eps, x0, ..., x<k-1>)`` that
+    :mod:`petri.jit` emits once per arity from :func:`argmax_floor` and :func:`argmax_chain`
+    (spelled inline, the floor's ``max`` chain would be repeated once per argument: the
+    nested guards of an n = 4 cascade then take numba minutes to compile)."""
+    return f"{printer.prefix}_argmax{len(texts) - 1}({', '.join(texts)})"
 
 
 def _fold(cmp: str) -> dict[str, str]:
@@ -314,7 +335,8 @@ FUNCTIONS: dict[str, Op] = {
                                       "numba": "{p}_mx({0}, {1})"}, leaves=_fold(">")),
     "abs": Op("abs", (1, 1), abs, {"python": "abs({0})", "numpy": "_np.abs({0})",
                                    "numba": "abs({0})"}),
-    "argmax": Op("argmax", (2, None), _argmax, {b: _argmax_text for b in BACKENDS}),
+    "argmax": Op("argmax", (2, None), _argmax, {"python": _argmax_text, "numpy": _argmax_text,
+                                                 "numba": _argmax_call}),
 }
 """The guard functions by name. Adding one is one entry here (docs/internals.md)."""
 _KEYWORDS = frozenset({"and", "or", "not", "true", "false"})

@@ -46,7 +46,7 @@ from petri.codegen import (
 )
 from petri.engine import Machine, compile as compile_net
 from petri.errors import BackendError, RunError
-from petri.guards import Binary, Name, Node, Printer, walk
+from petri.guards import Binary, Call, Name, Node, Printer, argmax_chain, argmax_floor, walk
 from petri.model import FlatNet, Net
 
 __all__ = ["JitSource", "JitNet", "net_source", "load_module", "cache_dir", "available",
@@ -153,6 +153,16 @@ class NumbaPrinter(Printer):
     def __init__(self, prefix: str) -> None:
         super().__init__(self._leaf, prefix)
         self.table: Mapping[str, tuple[str, int]] = {}
+        self.shared: dict[str, str] | None = None
+
+    def wrap(self, text: str) -> str:
+        """While :attr:`shared` is a dict (the guards of one place), each distinct call of an
+        ``argmax`` helper becomes a local computed once before them (``argmax`` is pure;
+        calls with a division stay in place, so the division-by-zero check keeps its guard)."""
+        if (self.shared is None or not text.startswith(f"{self.prefix}_argmax")
+                or f"{self.prefix}_div(" in text):
+            return text
+        return self.shared.setdefault(text, f"a{len(self.shared)}")
 
     def number(self, value: float) -> str:
         value = float(value)
@@ -165,6 +175,22 @@ class NumbaPrinter(Printer):
     def _leaf(self, node: Node) -> str:
         kind, i = self.table[node.id if isinstance(node, Name) else node.text]  # type: ignore[union-attr]
         return f"{'v' if kind == 'v' else 'p'}{int(i)}"
+
+
+def _argmax_arities(trees: Sequence[Node | None]) -> list[int]:
+    """The numbers of values (after ``eps``) of the ``argmax`` calls in ``trees``."""
+    return sorted({len(n.args) - 1 for t in trees if t is not None for n in walk(t)
+                   if isinstance(n, Call) and n.func == "argmax"})
+
+
+def _argmax_helper(em: NumbaPrinter, k: int) -> str:
+    """``<prefix>_argmax<k>(e, x0, ..., x<k-1>)`` (``e`` the tolerance), the target of the numba spelling of
+    ``argmax`` (:mod:`petri.guards`), from the same :func:`~petri.guards.argmax_floor` and
+    :func:`~petri.guards.argmax_chain` the other backends spell inline; the floor once."""
+    xs = [f"x{i}" for i in range(k)]
+    return (f"{DECORATOR}\ndef {em.prefix}_argmax{k}(e, {', '.join(xs)}):\n"
+            f"    f = {argmax_floor(em, 'e', xs)}\n"
+            f"    return {argmax_chain(em, xs, 'f', 'f')}\n")
 
 
 def _has_division(tree: Node | None) -> bool:
@@ -222,6 +248,7 @@ def net_source(machine: Machine, name: str = "net") -> JitSource | None:
     for p in order:
         body.append(f"    if place == {p}:")
         body.append("        k = -1")
+        em.shared, start = {}, len(body)
         levels: dict[int, list[TransitionTable]] = {}
         for t in by_place[p]:
             levels.setdefault(t.priority, []).append(t)
@@ -246,6 +273,8 @@ def net_source(machine: Machine, name: str = "net") -> JitSource | None:
                     body.append(f"{ind}    if k >= 0:")
                     body.append(f"{ind}        {bad}")
                 body.append(f"{ind}    k = {int(t.k)}")
+        body[start:start] = [f"        {local} = {call}" for call, local in em.shared.items()]
+        em.shared = None
         unique = len(at_place[p]) == 1
         for pos, t in enumerate(by_place[p]):
             to = t.outputs[0][0] if t.outputs else len(tables.initial)
@@ -271,6 +300,7 @@ def net_source(machine: Machine, name: str = "net") -> JitSource | None:
         f"{INLINE}\ndef {name}_div(a, b, bad):\n    if b == 0.0:\n        bad[0] = 1\n"
         "        return 0.0\n    return a / b\n",
     ]
+    helpers += [_argmax_helper(em, k) for k in _argmax_arities([t.guard for t in tables.transitions])]
     if not all(len(at_place[p]) == 1 for p in order):
         table = [0] * (len(nodes) * k1)
         for (node, k), to in nxt.items():

@@ -43,6 +43,10 @@ __all__ = ["FAST_RULES", "FrameDecider", "BatchOutput", "run_batch", "CHUNK", "B
 FAST_RULES = KERNEL_RULES
 #: Frames per chunk of the batch path.
 CHUNK = 8192
+#: The largest frame whose numba program also runs the net (:func:`petri.jit.net_source`;
+#: n = 4 compiles in about 15 s of CPU, cached after); larger frames stop at the fused
+#: masses and the numpy net decides them (the n = 5 program takes numba minutes).
+NUMBA_NET_MAX_N = 4
 #: The batch backends (``auto`` takes numba when it can).
 BATCH_BACKENDS = ("auto", "numba", "numpy")
 
@@ -340,18 +344,18 @@ def _loop_source(n: int, k: int, n_out: int, read_index: Sequence[int | None],
 class NumbaProgram:
     """The generated numba module of one pipeline's batch path (see :func:`run_batch`).
 
-    Up to :data:`dsmt.kernels.NUMBA_STRAIGHT_MAX_N` hypotheses the loop also runs the net
-    (:func:`petri.jit.net_source`); for larger frames (:attr:`with_net` False) it stops at the
-    fused masses and :meth:`petri.batch.BatchMachine.run_columns` decides them: the generated
-    cascade of n = 4 has guards of thousands of nested ``max`` calls, which take numba minutes.
+    Up to :data:`NUMBA_NET_MAX_N` hypotheses the loop also runs the net
+    (:func:`petri.jit.net_source`, whose ``argmax`` guards call one helper per arity); for
+    larger frames (:attr:`with_net` False) it stops at the fused masses and
+    :meth:`petri.batch.BatchMachine.run_columns` decides them.
     """
 
     def __init__(self, decider: FrameDecider, batch: BatchMachine) -> None:
-        from dsmt.kernels import NUMBA_DECORATOR, NUMBA_STRAIGHT_MAX_N, numba_source
+        from dsmt.kernels import NUMBA_DECORATOR, numba_source
         from petri import jit
 
         k = decider.kernels
-        self.with_net = k.n <= NUMBA_STRAIGHT_MAX_N
+        self.with_net = k.n <= NUMBA_NET_MAX_N
         net = ""
         if self.with_net:
             src = jit.net_source(batch.machine)

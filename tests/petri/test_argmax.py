@@ -84,3 +84,33 @@ def test_argmax_is_reserved_and_checked():
     with pytest.raises(petri.GuardError, match="argmax"):
         guards.compile_guard("argmax(x) > 1", names={"x"})
     assert np.isclose(guards.FUNCTIONS["argmax"].python(0.0, 1.0, 2.0), 1.0)
+
+
+def test_numba_calls_one_helper_per_arity_computed_once_per_place():
+    """numba spells argmax as a call of a generated helper (its body from the table's max,
+    - and <, written once per arity), and a place's guards share one call: the inline
+    spelling repeated the max chain per argument (minutes of numba compile for n = 4)."""
+    from petri import jit
+
+    src = jit.net_source(MACHINE).source
+    assert src.count("def net_argmax3(e, x0, x1, x2):") == 1
+    assert "f = (net_mx(net_mx(x0, x1), x2) - e)" in src
+    body = src[src.index("def net(v, p):"):]
+    assert body.count("net_argmax3(") == 1 and body.count("net_mx(") == 0
+
+
+def test_argmax_with_a_division_stays_in_its_guard(tmp_path):
+    """A call whose arguments divide is not shared: the division-by-zero check of its guard
+    stays where it was, and every backend still answers alike (a zero divisor included)."""
+    from petri import jit
+
+    path = tmp_path / "am.yaml"
+    path.write_text(NET.replace("argmax(eps, a, b, c)", "argmax(eps, a / c, b, c)"))
+    m = petri.compile(petri.load(path))
+    body = jit.net_source(m).source.split("def net(v, p):")[1]
+    assert body.count("net_argmax3(") == 4 and "a0 =" not in body
+    rows = [r for r in ROWS if r[2] == r[2]] + [(0.3, 0.2, 0.0)]
+    want = reference(m, rows)
+    assert numpy_rows(m, rows) == want
+    if HAVE_NUMBA:
+        assert numba_rows(m, rows) == want
