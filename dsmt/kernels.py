@@ -134,15 +134,21 @@ def _slot_groups(table: Sequence[Sequence[int]], n_left: int, n_right: int, n_ou
 
 
 def _sum_of_products(name: str, table: Sequence[Sequence[int]], n_left: int, n_right: int,
-                     n_out: int) -> str:
+                     n_out: int, array: bool = False) -> str:
     """Straight-line source of ``name(a, b)``: out[e] = Σ_i a_i · Σ_{j: table[i][j] = e} b_j.
 
     Each output is accumulated in statements (``oE = a0 * s0``, ``oE += a2 * b1``), left to
     right in ``i``: the same additions in the same order as one long sum, without the deep
-    expression trees that a large frame's long sums would make (numba recurses on them)."""
-    lines = [f"def {name}(a, b):",
-             f"    {', '.join(f'a{i}' for i in range(n_left))}, = a",
-             f"    {', '.join(f'b{j}' for j in range(n_right))}, = b"]
+    expression trees that a large frame's long sums would make (numba recurses on them).
+    ``array``: read ``a`` and ``b`` by index and return a new numpy array (numba, for frames
+    whose masses travel as arrays, :func:`numba_source`) instead of a tuple."""
+    lines = [f"def {name}(a, b):"]
+    if array:
+        lines += [f"    a{i} = a[{i}]" for i in range(n_left)]
+        lines += [f"    b{j} = b[{j}]" for j in range(n_right)]
+    else:
+        lines += [f"    {', '.join(f'a{i}' for i in range(n_left))}, = a",
+                  f"    {', '.join(f'b{j}' for j in range(n_right))}, = b"]
     sums, terms = _slot_groups(table, n_left, n_right, n_out)
     lines += [f"    s{g} = {' + '.join(f'b{j}' for j in js)}" for g, js in enumerate(sums)]
     for e, t in enumerate(terms):
@@ -152,7 +158,12 @@ def _sum_of_products(name: str, table: Sequence[Sequence[int]], n_left: int, n_r
         x = [f"a{i} * {'bs'[kind]}{k}" for i, kind, k in t]
         lines.append(f"    o{e} = {x[0]}")
         lines += [f"    o{e} += {y}" for y in x[1:]]
-    lines.append("    return (" + ", ".join(f"o{e}" for e in range(n_out)) + ",)")
+    if array:
+        lines.append(f"    out = np.empty({n_out})")
+        lines += [f"    out[{e}] = o{e}" for e in range(n_out)]
+        lines.append("    return out")
+    else:
+        lines.append("    return (" + ", ".join(f"o{e}" for e in range(n_out)) + ",)")
     return "\n".join(lines) + "\n"
 
 
@@ -375,7 +386,7 @@ def numba_source(rule: str = "paper", frame: Frame | Sequence[str] | None = None
     fusion = k.source
     if k.n > NUMBA_STRAIGHT_MAX_N:
         obs, out, first, later, alone = _tables(rule, _frame_of(frame).names)
-        fusion = (_table_source("fuse", first, len(obs), len(obs), len(out))
+        fusion = (_sum_of_products("fuse", first, len(obs), len(obs), len(out), array=True)
                   + _table_source("fold", later, len(out), len(obs), len(out))
                   + _lift_table_source(alone, len(obs), len(out)))
     text = (neutro_source(k.n, "neutro", "/") + neutro_source(k.n, "neutror", "*") + fusion)

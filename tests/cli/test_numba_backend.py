@@ -143,8 +143,8 @@ def four_shapes():
 
 @pytest.mark.parametrize("count", [1, 2, 3])
 def test_for_n4_numba_equals_numpy_to_the_last_bit(four_shapes, count):
-    # the table-driven fusion of n = 4 (dsmt.kernels._table_source) adds the same terms in the
-    # same order as the numpy path's straight-line kernels: exact equality, not a tolerance
+    # the numba fusion of n = 4 (straight-line fuse, table-driven fold) adds the same terms in
+    # the same order as the numpy path's straight-line kernels: exact equality, not a tolerance
     num, ref = four_shapes
     rng = np.random.default_rng(40 + count)
     t = rng.random((2000, count, 4))
@@ -164,5 +164,11 @@ def test_auto_takes_numba_for_n4(four_shapes):
     from cli.pipeline.scenario import scenario_observers
 
     p = four_shape_pipeline()
-    p.run_frames(scenario_observers(np.linspace(0.0, 10.0, 50), 4))
+    truths = scenario_observers(np.linspace(0.0, 10.0, 300), 4)  # past SINGLE_WARMUP
+    batch = p.run_frames(truths)
     assert p.last_backend == "numba"
+    assert p._fast.numba.with_net  # the net runs inside the numba loop (argmax helpers)
+    single = [p.decide([tuple(map(float, o)) for o in row]) for row in truths]
+    assert p._frame_kernels.get(2) is not None  # the single path compiled its kernel too
+    assert [d.outcome for d in single] == list(batch.outcome)
+    assert [d.fired for d in single] == list(batch.fired)
