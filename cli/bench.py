@@ -11,6 +11,11 @@
   (``batch_frames_per_s_n4``) and the single-frame median, on a generated four-shape cascade;
 - ``scale``: ``classic`` fusion of 10 sources on n = 4 and n = 5 (5 focal elements per
   source, drawn seeded from the unions of hypotheses) and the hyper-power set n = 5.
+
+``frame`` (``bench --frame``, default the shipped one) is the frame of the pipeline whose
+single-frame latency, batch throughput and memory are measured, on SPEC section 10's scenario
+for its n (the paper's for n = 3); the baseline is the hand-written shipped cascade whatever
+the frame, and the n = 4 figures always use the generated four-shape cascade.
 """
 from __future__ import annotations
 
@@ -27,7 +32,7 @@ import numpy as np
 
 from cli.bench_baseline import decide_baseline
 from cli.pipeline import Pipeline
-from cli.pipeline.scenario import paper_observers
+from cli.pipeline.scenario import paper_observers, scenario_observers
 
 __all__ = ["single_latency", "baseline_latency", "batch_throughput", "peak_memory",
            "scale", "run_all", "scenario_truths", "four_shape_pipeline", "n4_figures"]
@@ -38,8 +43,8 @@ import numpy as np
 from cli.pipeline import Pipeline
 from cli.bench import scenario_truths
 frames = int(sys.argv[1])
-truths = scenario_truths(frames)
-p = Pipeline()
+p = Pipeline(frame=sys.argv[2] if len(sys.argv) > 2 else None)
+truths = scenario_truths(frames, p.spec.n)
 start = time.perf_counter()
 p.run_frames(truths)
 seconds = time.perf_counter() - start
@@ -48,10 +53,11 @@ print(json.dumps({"seconds": seconds, "peak_mib": peak}))
 """
 
 
-def scenario_truths(frames: int) -> np.ndarray:
-    """``frames`` frames of the paper's scenario (two observers), repeated over 10 s."""
+def scenario_truths(frames: int, n: int = 3) -> np.ndarray:
+    """``frames`` frames of the scenario of ``n`` hypotheses (two observers; the paper's for
+    n = 3, SPEC section 10's otherwise), repeated over 10 s."""
     t = (np.arange(frames, dtype=np.float64) % 1001) * 0.01
-    return paper_observers(t)
+    return paper_observers(t) if n == 3 else scenario_observers(t, n)
 
 
 def _timed(fn: Callable[[Any], Any], items: list[Any]) -> list[float]:
@@ -69,15 +75,15 @@ def _stats(us: list[float]) -> tuple[float, float]:
     return statistics.median(us), us[min(len(us) - 1, int(0.99 * len(us)))]
 
 
-def _frames(calls: int) -> list[list[tuple[float, float, float]]]:
-    truths = scenario_truths(calls)
+def _frames(calls: int, n: int = 3) -> list[list[tuple[float, ...]]]:
+    truths = scenario_truths(calls, n)
     return [[tuple(map(float, row)) for row in frame] for frame in truths]
 
 
-def single_latency(calls: int = 20_000) -> tuple[float, float]:
+def single_latency(calls: int = 20_000, frame: Any = None) -> tuple[float, float]:
     """Median and p99 (µs) of one ``Pipeline.decide`` call on the scenario's frames."""
-    p = Pipeline()
-    items = _frames(calls)
+    p = Pipeline(frame=frame)
+    items = _frames(calls, p.spec.n)
     _timed(p.decide, items[:200])  # warm up
     return _stats(_timed(p.decide, items))
 
@@ -89,13 +95,14 @@ def baseline_latency(calls: int = 20_000) -> tuple[float, float]:
     return _stats(_timed(decide_baseline, items))
 
 
-def batch_throughput(frames: int = 1_000_000, repeats: int = 3) -> tuple[float, str]:
+def batch_throughput(frames: int = 1_000_000, repeats: int = 3,
+                     frame: Any = None) -> tuple[float, str]:
     """Frames per second of ``Pipeline.run_frames`` over ``frames`` scenario frames (the
     best of ``repeats`` runs, the least disturbed by other load, as ``timeit`` advises) and
     the batch backend that ran them (``numba`` or ``numpy``, see :mod:`cli.pipeline.fastpath`)."""
-    p = Pipeline()
-    p.run_frames(scenario_truths(1000))  # compile (or load the numba cache) once
-    truths = scenario_truths(frames)
+    p = Pipeline(frame=frame)
+    p.run_frames(scenario_truths(1000, p.spec.n))  # compile (or load the numba cache) once
+    truths = scenario_truths(frames, p.spec.n)
     best = float("inf")
     for _ in range(repeats):
         start = time.perf_counter()
@@ -126,8 +133,6 @@ def n4_figures(frames: int = 200_000, calls: int = 5_000, repeats: int = 3) -> d
     """SPEC section 10's speed for n = 4 beside n = 3, both ``classic``: batch frames per
     second (scenario of SPEC section 10) and the single-frame median (µs); n = 3 also on the
     ``compiled`` backend, the one ``auto`` takes for n = 4."""
-    from cli.pipeline.scenario import scenario_observers
-
     out: dict[str, Any] = {}
     t = (np.arange(frames, dtype=np.float64) % 1001) * 0.01
     runs = ((3, "n3_classic", Pipeline(rule="classic")), (4, "n4", four_shape_pipeline()),
@@ -154,10 +159,11 @@ def n4_figures(frames: int = 200_000, calls: int = 5_000, repeats: int = 3) -> d
     return out
 
 
-def peak_memory(frames: int = 1_000_000) -> dict[str, float]:
+def peak_memory(frames: int = 1_000_000, frame: Any = None) -> dict[str, float]:
     """``{"seconds", "peak_mib"}`` of a fresh process doing only the batch run."""
-    out = subprocess.run([sys.executable, "-c", _CHILD, str(frames)], capture_output=True,
-                         text=True, check=True)
+    extra = [] if frame is None else [str(frame)]
+    out = subprocess.run([sys.executable, "-c", _CHILD, str(frames), *extra],
+                         capture_output=True, text=True, check=True)
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
@@ -187,16 +193,20 @@ def scale(seed: int = 0) -> dict[str, Any]:
     return {"scale": rows, "hyperpower_n5_seconds": time.perf_counter() - start}
 
 
-def run_all(frames: int = 1_000_000, calls: int = 20_000) -> dict[str, float]:
-    """Every figure of ``dsmt-grasp bench`` in one run, with the ratios."""
-    single_median, single_p99 = single_latency(calls)
+def run_all(frames: int = 1_000_000, calls: int = 20_000, frame: Any = None) -> dict[str, Any]:
+    """Every figure of ``dsmt-grasp bench`` in one run, with the ratios (``frame``: see the
+    module docstring)."""
+    single_median, single_p99 = single_latency(calls, frame)
     base_median, base_p99 = baseline_latency(calls)
-    per_s, backend = batch_throughput(frames)
-    child = peak_memory(frames)
+    per_s, backend = batch_throughput(frames, frame=frame)
+    child = peak_memory(frames, frame)
     base_per_s = 1e6 / base_median
     n4 = n4_figures(min(frames, 200_000), min(calls, 5_000))
+    spec = Pipeline(frame=frame).spec
     return {
         **n4,
+        "frame": spec.label,
+        "frame_ids": list(spec.ids),
         "single_us_median": single_median,
         "single_us_p99": single_p99,
         "baseline_us_median": base_median,

@@ -1,5 +1,7 @@
 """``dsmt-grasp bench``: single-frame latency, batch throughput and memory, and the baseline.
 
+``--frame FRAME.yaml`` benchmarks the pipeline of that frame (default the shipped one).
+
 A thin layer over :mod:`cli.bench` (issue 5; SPEC section 8); ``--scale`` measures the belief
 library instead (``classic`` fusion of 10 sources on n = 4, 5 and the hyper-power set n = 5).
 """
@@ -9,6 +11,7 @@ import argparse
 import json
 
 from cli.errors import EXIT_OK, UsageError
+from cli.pipeline.params import add_frame_argument
 
 __all__ = ["NAME", "HELP", "EXAMPLE", "add_arguments", "run", "format_table"]
 
@@ -17,6 +20,7 @@ HELP = "measure decision latency, batch throughput and memory against a hand-wri
 EXAMPLE = ("  dsmt-grasp bench\n"
            "  dsmt-grasp bench --json --frames 200000 --calls 20000\n"
            "  dsmt-grasp bench --scale --json\n"
+           "  dsmt-grasp bench --frame docs/examples/four-shapes/frame.yaml --frames 200000\n"
            "  dsmt-grasp bench --statespace --json")
 
 
@@ -55,6 +59,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--seed", type=int, default=0, help="seed of --scale's random sources")
     parser.add_argument("--statespace", action="store_true",
                         help="measure the state-space explorer on Ciardo's Kanban net (N = 4)")
+    add_frame_argument(parser)
 
 
 _ROWS = (
@@ -83,7 +88,9 @@ def format_table(figures: dict) -> str:
         lines.append(f"{label:36} {text:>14}  {unit}")
     backend = figures.get("batch_backend")
     lines.append(f"(batch over {figures['batch_frames']:,} frames"
-                 + (f", {backend} backend)" if backend else ")"))
+                 + (f", {backend} backend" if backend else "")
+                 + (f"; frame {figures['frame']}: {', '.join(figures['frame_ids'])})"
+                    if "frame" in figures else ")"))
     if figures["batch_frames"] < TARGET_FRAMES:
         lines.append(f"note: the targets are for {TARGET_FRAMES:,} frames; over "
                      f"{figures['batch_frames']:,} the batch path's fixed costs (start-up, "
@@ -94,7 +101,10 @@ def format_table(figures: dict) -> str:
 
 def run(args: argparse.Namespace) -> int:
     from cli import bench
+    from cli.pipeline import Pipeline
 
+    if args.frame is not None:
+        Pipeline(frame=args.frame)  # a bad frame (or one without its nets): refused at once
     if args.statespace:
         from cli import bench_statespace
 
@@ -113,7 +123,7 @@ def run(args: argparse.Namespace) -> int:
         return EXIT_OK
     if args.frames < 1 or args.calls < 1:  # pragma: no cover - argparse checks
         raise UsageError("--frames and --calls must be >= 1")
-    figures = bench.run_all(frames=args.frames, calls=args.calls)
+    figures = bench.run_all(frames=args.frames, calls=args.calls, frame=args.frame)
     from cli import bench_logs  # logs of --frames rows: read, decide, write (issue 12)
 
     figures.update(bench_logs.figures(args.frames))

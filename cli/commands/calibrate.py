@@ -28,7 +28,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     from cli.study.calibrate import OBJECTIVES
 
     parser.add_argument("--input", metavar="LABELLED.csv", required=True,
-                        help="frames with obsK.Sp,obsK.Pa,obsK.Cy columns and a label column ('-' = stdin)")
+                        help="frames with obsK.ID columns (the frame's ids: obsK.Sp,obsK.Pa,obsK.Cy "
+                             "for the shipped frame) and a label column ('-' = stdin)")
     parser.add_argument("--out", metavar="PARAMS.yaml", required=True,
                         help="where the learnt params go (a file --params takes)")
     parser.add_argument("--objective", choices=OBJECTIVES, default="accuracy",
@@ -42,14 +43,18 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from cli.atomic import atomic_write_text
+    from cli.pipeline import Pipeline
     from cli.pipeline.params import collect
     from cli.study.calibrate import calibrate, params_yaml, read_labelled_file
+    from cli.study.hypotheses import of_frame
 
     if args.out == "-":
         raise UsageError("calibrate: --out needs a file name (stdout carries the report)")
-    data = read_labelled_file(args.input)
     pipeline_args = {"rule": args.rule, "params": collect(args.param, args.params),
-                     "net": args.net, "reliability": args.reliability}
+                     "net": args.net, "reliability": args.reliability, "frame": args.frame}
+    # a bad option or frame is refused before the file is read; its ids name the columns
+    spec = Pipeline(**pipeline_args).spec
+    data = read_labelled_file(args.input, of_frame(spec, sensing=False))
     if args.reliability is not None and len(args.reliability) != data.truths.shape[1]:
         raise UsageError(f"calibrate: {data.truths.shape[1]} observers but "
                          f"{len(args.reliability)} reliabilities; give one per observer")

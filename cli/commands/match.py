@@ -43,11 +43,12 @@ def run(args: argparse.Namespace) -> int:
     require("scipy", what="match")
     from cli.sensing.clouds import read_cloud
     from cli.sensing.observe import observe_points
-    from cli.study.observers import decide_observations
+    from cli.study.observers import decide_observations, run_pipeline
 
     if args.reliability is not None and len(args.reliability) != len(args.cloud):
         raise UsageError(f"match: {len(args.cloud)} clouds but {len(args.reliability)} "
                          "reliabilities; give one per cloud")
+    run_pipeline(args)  # a bad option or a frame the front end cannot sense: refused first
     observations = [observe_points(path, read_cloud(path), args.table_z, args.sigma,
                                    seed=args.seed) for path in args.cloud]
     result = decide_observations(observations, args, sensor_keys=False)

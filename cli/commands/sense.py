@@ -40,7 +40,8 @@ def parse_resolution(text: str) -> tuple[int, int]:
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--shape", choices=SHAPES, default="random",
-                        help="the object dropped (default random, drawn from the seed)")
+                        help="the object dropped (default random: drawn from the seed among "
+                             "the frame's shapes)")
     parser.add_argument("--seed", type=number_flag(integer=True, low=0), default=0,
                         help="the scene's seed: shape, size, pose and sensor noise (default 0)")
     parser.add_argument("--condition", choices=CONDITION_NAMES, default="nominal",
@@ -62,17 +63,22 @@ def run(args: argparse.Namespace) -> int:
     from cli.sensing.observe import observe_scene
     from cli.sensing.scene import make_scene
     from cli.sensing.sensors import sensors_for
-    from cli.study.hypotheses import HYPOTHESIS_OF
-    from cli.study.observers import decide_observations
+    from cli.sensing.shapes import KINDS
+    from cli.study.observers import decide_observations, run_pipeline
 
     if args.reliability is not None and len(args.reliability) != 2:
         raise UsageError("sense: --reliability takes two numbers (stereo, kinect), e.g. 0.9,1")
-    scene = make_scene(args.shape, args.seed)
+    _, hypotheses = run_pipeline(args)  # a bad option or frame: refused before the scene
+    if args.shape != "random" and args.shape not in hypotheses.kinds:
+        raise UsageError(f"sense: --shape {args.shape}: the frame {hypotheses.where} has no "
+                         f"hypothesis for it (its shapes: {', '.join(hypotheses.names)})")
+    kinds = tuple(k for k in KINDS if k in hypotheses.kinds)  # the shipped frame: all three
+    scene = make_scene(args.shape, args.seed, kinds)
     rng = np.random.default_rng(np.random.SeedSequence([int(args.seed), 29]))
     width, height = args.resolution
     observations = [observe_scene(scene, sensor, width, height, rng, keep=True)
                     for sensor in sensors_for(args.condition)]
-    result = decide_observations(observations, args, true_shape=HYPOTHESIS_OF[scene.shape])
+    result = decide_observations(observations, args, true_kind=scene.shape)
     if args.out:
         _write(Path(args.out), scene, observations, result)
     if args.json:

@@ -21,6 +21,7 @@ from pathlib import Path
 from cli.argtypes import flag_type, number_flag
 from cli.commands.sense import parse_resolution
 from cli.errors import EXIT_OK
+from cli.pipeline.params import add_frame_argument
 
 __all__ = ["NAME", "HELP", "EXAMPLE", "add_arguments", "run", "frames_csv", "add_dask_argument"]
 
@@ -63,8 +64,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--params", metavar="FILE", action="append", default=None,
                         help="a YAML file of params, e.g. from calibrate (--param wins; default "
                              "the thresholds calibrated on a seed-7 study, cli/study/net_params.yaml)")
-    parser.add_argument("--net", metavar="NET", default="decision",
-                        help="the decision net of the +net methods (default decision)")
+    parser.add_argument("--net", metavar="NET", default=None,
+                        help="the decision net of the +net methods (default: the decision.yaml "
+                             "beside --frame, else the shipped decision)")
+    add_frame_argument(parser)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -73,11 +76,14 @@ def run(args: argparse.Namespace) -> int:
     require("pybullet", "scipy", what="study")
     from cli.pipeline.params import collect
     from cli.pipeline import Pipeline
+    from cli.sensing.shapes import KINDS
+    from cli.study.hypotheses import of_frame
     from cli.study.methods import CONDITIONS, evaluate
     from cli.study.scenes import observe_objects
 
     params = collect(args.param, NET_PARAMS if args.params is None else args.params)
-    Pipeline(params=params, net=args.net)  # bad params or net: refused before the long part
+    # bad params, net or frame: refused before the long part
+    hypotheses = of_frame(Pipeline(params=params, net=args.net, frame=args.frame).spec)
     wall = time.perf_counter()
     done = [0]
 
@@ -86,18 +92,21 @@ def run(args: argparse.Namespace) -> int:
         if sys.stderr.isatty():
             print(f"\rstudy: {done[0]}/{args.objects} objects", end="", file=sys.stderr)
 
+    kinds = [k for k in KINDS if k in hypotheses.kinds]  # the shipped frame: all three
     records = observe_objects(args.objects, args.seed, CONDITIONS, args.resolution,
-                              workers=args.workers, dask=args.dask, progress=progress)
+                              workers=args.workers, dask=args.dask, progress=progress,
+                              kinds=None if len(kinds) == len(KINDS) else kinds)
     if sys.stderr.isatty():
         print(file=sys.stderr)
-    methods = evaluate(records, CONDITIONS, pipeline_args={"params": params, "net": args.net})
+    methods = evaluate(records, CONDITIONS, hypotheses=hypotheses,
+                       pipeline_args={"params": params, "net": args.net, "frame": args.frame})
     cpu = sum(o["cpu_s"] for r in records for obs in r["conditions"].values() for o in obs)
     summary = {"objects": args.objects, "seed": args.seed, "resolution": list(args.resolution),
                "workers": args.workers if args.dask is None else "dask",
                "wall_s": round(time.perf_counter() - wall, 3), "cpu_s": round(cpu, 3),
                "methods": methods}
     if args.out:
-        _write(Path(args.out), summary, records)
+        _write(Path(args.out), summary, records, hypotheses)
     if args.json:
         print(json.dumps(summary, indent=2))
     else:
@@ -118,35 +127,38 @@ def _human(summary: dict) -> str:
     return "\n".join(lines)
 
 
-def frames_csv(records) -> str:
+def frames_csv(records, hypotheses=None) -> str:
     """The labelled frames of a study: one row per object and condition, the columns of
-    ``decide --input`` (``obs1.*`` stereo, ``obs2.*`` Kinect; empty cells for a sensor that
-    saw nothing) plus ``object``, ``condition``, the reliabilities and ``label``."""
-    from cli.study.hypotheses import HYPOTHESES, label, truths
+    ``decide --input`` (``obs1.*`` stereo, ``obs2.*`` Kinect, by the frame's ids; empty
+    cells for a sensor that saw nothing) plus ``object``, ``condition``, the reliabilities
+    and ``label`` (default the shipped frame's :class:`~cli.study.hypotheses.Hypotheses`)."""
+    from cli.study.hypotheses import SHIPPED
 
+    hyp = SHIPPED if hypotheses is None else hypotheses
     out = io.StringIO()
     writer = csv.writer(out, lineterminator="\n")
-    writer.writerow(["object", "condition", *(f"obs{k}.{h}" for k in (1, 2) for h in HYPOTHESES),
+    writer.writerow(["object", "condition", *(f"obs{k}.{h}" for k in (1, 2) for h in hyp.ids),
                      "rel1", "rel2", "label"])
     for r in records:
         for condition, obs in r["conditions"].items():
             cells = []
             for o in obs:
-                row = truths(o["scores"])
-                cells += [""] * 3 if row is None else [f"{v:.6f}" for v in row]
+                row = hyp.truths(o["scores"])
+                cells += [""] * len(hyp.ids) if row is None else [f"{v:.6f}" for v in row]
             writer.writerow([r["index"], condition, *cells,
-                             *(f"{o['reliability']:.6f}" for o in obs), label(r["shape"])])
+                             *(f"{o['reliability']:.6f}" for o in obs), hyp.label(r["shape"])])
     return out.getvalue()
 
 
-def _write(folder: Path, summary: dict, records) -> None:
+def _write(folder: Path, summary: dict, records, hypotheses=None) -> None:
     from cli.atomic import atomic_write_text
     from cli.study import report
 
     folder.mkdir(parents=True, exist_ok=True)
     atomic_write_text(folder / "study.json", json.dumps(summary, indent=2) + "\n")
-    atomic_write_text(folder / "frames.csv", frames_csv(records))
+    atomic_write_text(folder / "frames.csv", frames_csv(records, hypotheses))
     report.plot_accuracy(summary["methods"], folder / "accuracy.png")
-    for method in ("paper+net", "weighted"):
+    methods = next(iter(summary["methods"].values()))
+    for method in (m for m in ("paper+net", "weighted") if m in methods):
         report.plot_confusion(summary["methods"], method, folder / f"confusion_{method}.png")
     report.write_study_report(summary, folder)

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import contextlib
 import os
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -128,8 +129,9 @@ def drop(kind: str, size: tuple[float, ...], rng: np.random.Generator) -> Solid:
     return Solid(kind, center - [0.0, 0.0, solid.lowest_z()], R, tuple(size))
 
 
-def make_scene(shape: str = "random", seed: int = 0) -> Scene:
-    """The scene of ``seed``: its shape (drawn when ``random``), size and resting pose.
+def make_scene(shape: str = "random", seed: int = 0, kinds: Sequence[str] = KINDS) -> Scene:
+    """The scene of ``seed``: its shape (drawn from ``kinds`` when ``random``), size and
+    resting pose.
 
     >>> s = make_scene("sphere", seed=3)
     >>> s.shape, round(s.solid.lowest_z(), 6)
@@ -138,6 +140,6 @@ def make_scene(shape: str = "random", seed: int = 0) -> Scene:
     if shape not in SHAPE_CHOICES:
         raise SensingError(f"unknown shape {shape!r}; expected one of {', '.join(SHAPE_CHOICES)}")
     rng = np.random.default_rng(np.random.SeedSequence([int(seed), 11]))
-    kind = KINDS[int(rng.integers(3))] if shape == "random" else shape
+    kind = kinds[int(rng.integers(len(kinds)))] if shape == "random" else shape
     solid = drop(kind, random_size(kind, rng), rng)
     return Scene(solid, int(seed))

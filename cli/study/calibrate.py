@@ -1,9 +1,9 @@
 """Learn the decision net's thresholds (hold, t_A, t_B, t_C) from labelled frames.
 
-Input: a CSV with the columns of ``decide --input`` (``obsK.Sp``, ``obsK.Pa``, ``obsK.Cy``
-per observer K; three empty cells for a missing observer) and ``label`` (the true shape:
-``Sp``/``Pa``/``Cy``, or ``sphere``/``parallelepiped``/``cylinder``/``box``); other columns
-are ignored. ``study --out`` writes such a file (``frames.csv``).
+Input: a CSV with the columns of ``decide --input`` (``obsK.ID`` for each hypothesis id of
+the frame, ``obsK.Sp``, ``obsK.Pa``, ``obsK.Cy`` for the shipped one, per observer K; empty
+cells for a missing observer) and ``label`` (the true shape: an id or a shape name of the
+frame, e.g. ``Sp`` or ``sphere``, or ``box`` for the parallelepiped); other columns are ignored. ``study --out`` writes such a file (``frames.csv``).
 
 Search: coordinate descent over a grid (0.05 to 0.95 in steps of 0.05) for each threshold in
 turn, two sweeps; each candidate is scored on the batch path
@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 
 from cli.errors import CliError
-from cli.study.hypotheses import HYPOTHESES, label
+from cli.study.hypotheses import SHIPPED, Hypotheses
 
 __all__ = ["THRESHOLDS", "GRID", "OBJECTIVES", "Labelled", "Score", "read_labelled",
            "score_params", "calibrate"]
@@ -37,7 +37,7 @@ THRESHOLDS = ("hold", "t_A", "t_B", "t_C")
 #: The values tried for each.
 GRID = tuple(round(0.05 * i, 2) for i in range(1, 20))
 OBJECTIVES = ("accuracy", "precision")
-_OBS = re.compile(r"^obs([1-9][0-9]*)\.(Sp|Pa|Cy)$")
+_OBS = re.compile(r"^obs([1-9][0-9]*)\.([A-Za-z_][A-Za-z0-9_]*)$")
 
 
 class CalibrateError(CliError, ValueError):
@@ -63,30 +63,34 @@ class Score:
                 "precision": round(self.precision, 6)}
 
 
-def read_labelled(text: str, where: str) -> Labelled:
-    """Parse a labelled CSV (see the module docstring); :class:`CalibrateError` with the
-    line for a bad cell.
+def read_labelled(text: str, where: str, hypotheses: Hypotheses = SHIPPED) -> Labelled:
+    """Parse a labelled CSV (see the module docstring) with the columns ``obsK.ID`` of the
+    frame's ids (``hypotheses``, default the shipped frame's); :class:`CalibrateError` with
+    the line for a bad cell.
 
     >>> data = read_labelled("obs1.Sp,obs1.Pa,obs1.Cy,label\\n0.9,0.1,0.2,Sp\\n,,,Pa\\n", "x.csv")
     >>> data.truths.shape, data.labels.tolist()
     ((2, 1, 3), ['Sp', 'Pa'])
     """
     reader = csv.reader(io.StringIO(text))
+    ids = hypotheses.ids
+    n = len(ids)
+    want = ", ".join(f"obsK.{h}" for h in ids)
     header = next(reader, None)
     if header is None:
-        raise CalibrateError(f"{where}: empty file; expected a CSV header with obs1.Sp,...,label")
+        raise CalibrateError(f"{where}: empty file; expected a CSV header with {want}, label")
     header = [h.strip().lstrip("\ufeff") for h in header]
     columns: dict[tuple[int, str], int] = {}
     for i, name in enumerate(header):
         m = _OBS.match(name)
-        if m:
+        if m and m.group(2) in ids:
             columns[(int(m.group(1)), m.group(2))] = i
     observers = sorted({k for k, _ in columns})
     if not observers or "label" not in header:
-        raise CalibrateError(f"{where}:1: expected columns obsK.Sp, obsK.Pa, obsK.Cy (K = 1, 2, "
+        raise CalibrateError(f"{where}:1: expected columns {want} (K = 1, 2, "
                              "...) and label; got " + ", ".join(header[:12]))
     for k in observers:
-        for h in HYPOTHESES:
+        for h in ids:
             if (k, h) not in columns:
                 raise CalibrateError(f"{where}:1: observer {k} has no column obs{k}.{h}")
     at = header.index("label")
@@ -97,20 +101,20 @@ def read_labelled(text: str, where: str) -> Labelled:
         if len(cells) < len(header):
             raise CalibrateError(f"{where}:{line}: {len(cells)} cells; expected {len(header)}")
         try:
-            labels.append(label(cells[at]))
+            labels.append(hypotheses.label(cells[at]))
         except ValueError as exc:
             raise CalibrateError(f"{where}:{line}: label: {exc}") from None
         frame = []
         for k in observers:
-            texts = [cells[columns[(k, h)]].strip() for h in HYPOTHESES]
+            texts = [cells[columns[(k, h)]].strip() for h in ids]
             if all(t in ("", "null") for t in texts):
-                frame.append([np.nan] * 3)
+                frame.append([np.nan] * n)
                 continue
             try:
                 values = [float(t) for t in texts]
             except ValueError:
                 raise CalibrateError(f"{where}:{line}: observer {k}: expected numbers in "
-                                     f"[0, 1] or three empty cells, got {texts}") from None
+                                     f"[0, 1] or {n} empty cells, got {texts}") from None
             if not all(0.0 <= v <= 1.0 for v in values):
                 raise CalibrateError(f"{where}:{line}: observer {k}: truths {values} are not "
                                      "all in [0, 1]")
@@ -130,11 +134,12 @@ def score_params(data: Labelled, params: Mapping[str, float], pipeline_args: Map
     try:
         pipeline = Pipeline(rule=pipeline_args.get("rule", "paper"), params={**base, **params},
                             net=pipeline_args.get("net", "decision"),
-                            reliability=pipeline_args.get("reliability"))
+                            reliability=pipeline_args.get("reliability"),
+                            frame=pipeline_args.get("frame"))
     except PipelineError:
         return None
     outcome = np.array(list(pipeline.run_frames(data.truths).outcome), dtype=object)
-    decided = np.isin(outcome, HYPOTHESES)
+    decided = np.isin(outcome, pipeline.spec.ids)
     correct = outcome == data.labels
     n = len(outcome)
     return Score(float(correct.sum()) / n, 1.0 - float(decided.sum()) / n,
@@ -164,7 +169,8 @@ def calibrate(data: Labelled, pipeline_args: Mapping[str, Any], objective: str =
         raise CalibrateError(f"unknown objective {objective!r}; expected one of {', '.join(OBJECTIVES)}")
     args = dict(pipeline_args)
     start_pipeline = Pipeline(rule=args.get("rule", "paper"), params=args.get("params") or {},
-                              net=args.get("net", "decision"), reliability=args.get("reliability"))
+                              net=args.get("net", "decision"), reliability=args.get("reliability"),
+                              frame=args.get("frame"))
     current = {k: float(start_pipeline.params[k]) for k in THRESHOLDS if k in start_pipeline.params}
     missing = [k for k in THRESHOLDS if k not in current]
     if missing:
@@ -208,7 +214,7 @@ def params_yaml(result: Mapping[str, Any], source: str, rule: str) -> str:
     return "\n".join(lines) + "\n"
 
 
-def read_labelled_file(path: str) -> Labelled:
+def read_labelled_file(path: str, hypotheses: Hypotheses = SHIPPED) -> Labelled:
     """:func:`read_labelled` of a file (``-`` = stdin)."""
     import sys
 
@@ -218,4 +224,4 @@ def read_labelled_file(path: str) -> Labelled:
         raise CalibrateError(f"--input {path}: cannot read: {exc.strerror or exc}") from None
     except UnicodeDecodeError:
         raise CalibrateError(f"--input {path}: not UTF-8 text") from None
-    return read_labelled(text, path)
+    return read_labelled(text, path, hypotheses)

@@ -6,7 +6,11 @@
 - ``dempster``, ``pcr5``: the rule's fusion of the (discounted) observer masses on Shafer's
   model, the shape of the highest pignistic probability;
 - ``classic+net``, ``paper+net``: the rule's fusion and the decision net (SPEC section 5);
-  a ``hold`` is no decision.
+  a ``hold`` is no decision (``paper+net`` only for frames of three hypotheses, SPEC
+  section 10).
+
+The hypotheses are those of the frame (:class:`cli.study.hypotheses.Hypotheses`, default the
+shipped Sp, Pa, Cy): truths, labels and the confusion matrices use its ids.
 
 Fusion discounts each observer by its reliability (Shafer discounting, SPEC section 2). A
 pipeline carries one reliability per observer, so frames are grouped by their reliabilities
@@ -24,7 +28,7 @@ from typing import Any
 
 import numpy as np
 
-from cli.study.hypotheses import HYPOTHESES, label, truths
+from cli.study.hypotheses import SHIPPED, Hypotheses
 
 __all__ = ["METHODS", "CONDITIONS", "RELIABILITY_STEP", "NO_DECISION", "evaluate",
            "condition_arrays", "pignistic_choice", "score_choices"]
@@ -41,18 +45,19 @@ NO_DECISION = "hold"
 _FUSION = {"dempster": "dempster", "pcr5": "pcr5", "classic+net": "classic", "paper+net": "paper"}
 
 
-def condition_arrays(records: Sequence[dict[str, Any]], condition: str):
-    """Truths (N, 2, 3; NaN for a missing observer), reliabilities (N, 2), labels (N,) and
+def condition_arrays(records: Sequence[dict[str, Any]], condition: str,
+                     hypotheses: Hypotheses = SHIPPED):
+    """Truths (N, 2, n; NaN for a missing observer), reliabilities (N, 2), labels (N,) and
     the sensing CPU seconds (N, 2) of ``condition``."""
     n = len(records)
-    t = np.full((n, 2, len(HYPOTHESES)), np.nan)
+    t = np.full((n, 2, len(hypotheses.ids)), np.nan)
     a = np.zeros((n, 2))
     cpu = np.zeros((n, 2))
     labels = []
     for i, r in enumerate(records):
-        labels.append(label(r["shape"]))
+        labels.append(hypotheses.label(r["shape"]))
         for j, o in enumerate(r["conditions"][condition]):
-            row = truths(o["scores"])
+            row = hypotheses.truths(o["scores"])
             if row is not None:
                 t[i, j] = row
             a[i, j] = o["reliability"]
@@ -60,31 +65,32 @@ def condition_arrays(records: Sequence[dict[str, Any]], condition: str):
     return t, a, np.array(labels, dtype=object), cpu
 
 
-def _argmax(values: np.ndarray) -> np.ndarray:
+def _argmax(values: np.ndarray, ids: Sequence[str]) -> np.ndarray:
     """The hypothesis of each row's highest value (first on ties); NO_DECISION for NaN rows."""
     out = np.full(len(values), NO_DECISION, dtype=object)
     ok = ~np.isnan(values).all(axis=1)
-    out[ok] = np.array(HYPOTHESES, dtype=object)[np.nanargmax(values[ok], axis=1)]
+    out[ok] = np.array(ids, dtype=object)[np.nanargmax(values[ok], axis=1)]
     return out
 
 
-def pignistic_choice(fused: dict[str, float]) -> str:
+def pignistic_choice(fused: dict[str, float], ids: Sequence[str] = SHIPPED.ids) -> str:
     """The hypothesis of the highest pignistic probability of masses on Shafer's model
     (keys are unions such as ``Sp|Pa``).
 
     >>> pignistic_choice({"Sp": 0.2, "Pa|Cy": 0.5, "Sp|Pa|Cy": 0.3})
     'Pa'
     """
-    bet = dict.fromkeys(HYPOTHESES, 0.0)
+    bet = dict.fromkeys(ids, 0.0)
     for key, m in fused.items():
         atoms = key.split("|")
         for h in atoms:
             bet[h] += m / len(atoms)
-    return max(HYPOTHESES, key=lambda h: bet[h])
+    return max(ids, key=lambda h: bet[h])
 
 
 def _fused_choices(rule: str, frames: np.ndarray, alpha: np.ndarray, use_net: bool,
-                   pipeline_args: dict[str, Any], cache: dict) -> tuple[np.ndarray, float]:
+                   pipeline_args: dict[str, Any], cache: dict,
+                   ids: Sequence[str] = SHIPPED.ids) -> tuple[np.ndarray, float]:
     """Each frame's choice under ``rule`` (net outcome, or pignistic argmax) and the CPU
     seconds spent deciding (pipelines built once per reliability group, not counted)."""
     from cli.pipeline import Pipeline, PipelineError
@@ -115,17 +121,18 @@ def _fused_choices(rule: str, frames: np.ndarray, alpha: np.ndarray, use_net: bo
             if d is None:
                 continue
             if use_net:
-                out[i] = d.outcome if d.outcome in HYPOTHESES else NO_DECISION
+                out[i] = d.outcome if d.outcome in ids else NO_DECISION
             elif any(v > 0 for v in d.fused.values()):
-                out[i] = pignistic_choice(d.fused)
+                out[i] = pignistic_choice(d.fused, ids)
         spent += time.process_time() - start
     return out, spent
 
 
-def score_choices(choices: np.ndarray, labels: np.ndarray) -> dict[str, Any]:
+def score_choices(choices: np.ndarray, labels: np.ndarray,
+                  ids: Sequence[str] = SHIPPED.ids) -> dict[str, Any]:
     """Accuracy, hold rate and the confusion matrix (true id -> chosen id or hold -> count)."""
     n = max(1, len(labels))
-    confusion = {h: {c: 0 for c in (*HYPOTHESES, NO_DECISION)} for h in HYPOTHESES}
+    confusion = {h: {c: 0 for c in (*ids, NO_DECISION)} for h in ids}
     for truth, choice in zip(labels, choices):
         confusion[truth][choice] += 1
     return {"accuracy": round(float(np.mean(choices == labels)) if len(labels) else 0.0, 6),
@@ -135,40 +142,45 @@ def score_choices(choices: np.ndarray, labels: np.ndarray) -> dict[str, Any]:
 
 def evaluate(records: Sequence[dict[str, Any]], conditions: Sequence[str] = CONDITIONS,
              methods: Sequence[str] = METHODS,
-             pipeline_args: dict[str, Any] | None = None) -> dict[str, dict[str, dict[str, Any]]]:
+             pipeline_args: dict[str, Any] | None = None,
+             hypotheses: Hypotheses = SHIPPED) -> dict[str, dict[str, dict[str, Any]]]:
     """``methods[condition][method]`` -> ``accuracy``, ``hold_rate``, ``confusion``,
-    ``ms_per_object`` (see the module docstring)."""
+    ``ms_per_object`` (see the module docstring; ``pipeline_args`` go to each
+    :class:`cli.pipeline.Pipeline`, its ``frame`` that of ``hypotheses``)."""
     pipeline_args = dict(pipeline_args or {})
+    ids = hypotheses.ids
+    if len(ids) != 3:  # rule paper is defined for three hypotheses only
+        methods = [m for m in methods if m != "paper+net"]
     result: dict[str, dict[str, dict[str, Any]]] = {}
     n = max(1, len(records))
     cache: dict = {}  # (rule, reliabilities) -> Pipeline, shared by the conditions
     for condition in conditions:
-        t, alpha, labels, cpu = condition_arrays(records, condition)
+        t, alpha, labels, cpu = condition_arrays(records, condition, hypotheses)
         both = float(cpu.sum()) / n
         result[condition] = {}
         for method in methods:
             start = time.process_time()
             if method in ("stereo", "kinect"):
                 j = 0 if method == "stereo" else 1
-                choices, sensing = _argmax(t[:, j]), float(cpu[:, j].sum()) / n
+                choices, sensing = _argmax(t[:, j], ids), float(cpu[:, j].sum()) / n
             elif method == "average":
                 with warnings.catch_warnings():  # a frame no sensor saw: NaN, no decision
                     warnings.simplefilter("ignore", RuntimeWarning)
-                    choices = _argmax(np.nanmean(t, axis=1))
+                    choices = _argmax(np.nanmean(t, axis=1), ids)
                 sensing = both
             elif method == "weighted":
                 w = np.where(np.isnan(t[:, :, 0]), 0.0, alpha)
                 with np.errstate(all="ignore"):
                     mean = np.nansum(t * w[:, :, None], axis=1) / w.sum(axis=1)[:, None]
-                choices, sensing = _argmax(mean), both
+                choices, sensing = _argmax(mean, ids), both
             else:
                 choices, spent = _fused_choices(_FUSION[method], t, alpha, method.endswith("+net"),
-                                                pipeline_args, cache)
+                                                pipeline_args, cache, ids)
                 result[condition][method] = {
-                    **score_choices(choices, labels),
+                    **score_choices(choices, labels, ids),
                     "ms_per_object": round(1000.0 * (both + spent / n), 3)}
                 continue
             spent = time.process_time() - start
-            result[condition][method] = {**score_choices(choices, labels),
+            result[condition][method] = {**score_choices(choices, labels, ids),
                                          "ms_per_object": round(1000.0 * (sensing + spent / n), 3)}
     return result

@@ -21,7 +21,6 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from cli.atomic import atomic_path, atomic_write_text  # noqa: E402
-from cli.study.hypotheses import HYPOTHESES  # noqa: E402
 
 __all__ = ["plot_depth", "plot_fits", "plot_confusion", "plot_accuracy", "write_study_report",
            "write_sense_report", "surface_of"]
@@ -110,13 +109,14 @@ def plot_confusion(methods: Mapping[str, Mapping[str, Any]], method: str, path: 
     fig, axes = plt.subplots(1, len(conditions), figsize=(3.4 * len(conditions), 3.3), squeeze=False)
     for ax, condition in zip(axes[0], conditions):
         conf = methods[condition][method]["confusion"]
-        cols = [*HYPOTHESES, "hold"]
-        grid = np.array([[conf[h][c] for c in cols] for h in HYPOTHESES], dtype=float)
+        ids = list(conf)  # the frame's hypothesis ids, in order
+        cols = [*ids, "hold"]
+        grid = np.array([[conf[h][c] for c in cols] for h in ids], dtype=float)
         ax.imshow(grid, cmap="Blues")
         for (r, c), value in np.ndenumerate(grid):
             ax.text(c, r, f"{int(value)}", ha="center", va="center", fontsize=9)
         ax.set_xticks(range(len(cols)), cols)
-        ax.set_yticks(range(len(HYPOTHESES)), HYPOTHESES)
+        ax.set_yticks(range(len(ids)), ids)
         ax.set_xlabel("decided")
         ax.set_ylabel("true")
         ax.set_title(f"{condition}\naccuracy {methods[condition][method]['accuracy']:.3f}", fontsize=9)
@@ -175,12 +175,13 @@ def write_study_report(summary: Mapping[str, Any], folder: Path) -> Path:
 
 
 def write_sense_report(result: Mapping[str, Any], folder: Path) -> Path:
-    """``report.md`` of one sensed scene."""
+    """``report.md`` of one sensed scene (truths named by the frame's ids)."""
+    ids = next((list(o["truths"]) for o in result["observers"] if o["truths"]), [])
     lines = ["# One scene", "", f"True shape: {result['true_shape']}; decision: "
              f"{result['decision']} (outcome {result['outcome']}, step {result['step']}).", "",
-             "| sensor | points | reliability | truths (Sp, Pa, Cy) |", "|---|---|---|---|"]
+             f"| sensor | points | reliability | truths ({', '.join(ids)}) |", "|---|---|---|---|"]
     for o in result["observers"]:
-        truths = ", ".join(f"{o['truths'][h]:.3f}" for h in HYPOTHESES) if o["truths"] else "none"
+        truths = ", ".join(f"{o['truths'][h]:.3f}" for h in ids) if o["truths"] else "none"
         lines.append(f"| {o['sensor']} | {o['points']} | {o['reliability']:.3f} | {truths} |")
     lines += ["", "Pictures: `depth.png` (depth images), `fit.png` (points and fitted shapes).", ""]
     path = folder / "report.md"

@@ -1,7 +1,7 @@
 """Many seeded scenes, each observed by both sensors under every study condition.
 
 Object ``i`` of a study with seed ``S`` is scene seed ``S * 100003 + i``; its shape cycles
-sphere, box, cylinder so every shape is equally represented. The scene (the physics drop) is
+sphere, box, cylinder (those of the frame) so every shape is equally represented. The scene (the physics drop) is
 shared by the conditions, so they are compared on the same objects; each (object,
 condition) pair has its own seeded noise. The work runs on ``workers`` processes (the
 sensing code holds the GIL) or, with ``dask``, on a Dask cluster (:mod:`cli.cluster`);
@@ -36,15 +36,17 @@ def scene_seed(seed: int, index: int) -> int:
     return int(seed) * 100003 + int(index)
 
 
-def shape_of(index: int) -> str:
-    """Object ``index``'s shape kind (cycling through the three)."""
+def shape_of(index: int, kinds: Sequence[str] | None = None) -> str:
+    """Object ``index``'s shape kind (cycling through ``kinds``, default the three)."""
     from cli.sensing.shapes import KINDS
 
-    return KINDS[index % len(KINDS)]
+    kinds = KINDS if kinds is None else kinds
+    return kinds[index % len(kinds)]
 
 
-def observe_object(task: tuple[int, int, Sequence[str], tuple[int, int]]) -> dict[str, Any]:
-    """One object: its scene and each condition's two observations (a worker's job)."""
+def observe_object(task: tuple[Any, ...]) -> dict[str, Any]:
+    """One object: its scene and each condition's two observations (a worker's job);
+    ``task`` is ``(index, seed, conditions, (width, height)[, kinds])``."""
     import numpy as np
 
     from cli.sensing.fitting import relative
@@ -52,9 +54,9 @@ def observe_object(task: tuple[int, int, Sequence[str], tuple[int, int]]) -> dic
     from cli.sensing.scene import make_scene
     from cli.sensing.sensors import sensors_for
 
-    index, seed, conditions, (width, height) = task
+    index, seed, conditions, (width, height) = task[:4]
     s = scene_seed(seed, index)
-    scene = make_scene(shape_of(index), s)
+    scene = make_scene(shape_of(index, task[4] if len(task) > 4 else None), s)
     out: dict[str, Any] = {"index": index, "seed": s, "shape": scene.shape,
                            "size": list(scene.solid.size), "conditions": {}}
     for c, condition in enumerate(conditions):
@@ -72,12 +74,15 @@ def observe_object(task: tuple[int, int, Sequence[str], tuple[int, int]]) -> dic
 
 def observe_objects(objects: int, seed: int, conditions: Sequence[str],
                     resolution: tuple[int, int] = DEFAULT_RESOLUTION, workers: int = 1,
-                    dask: str | bool | None = None, progress=None) -> list[dict[str, Any]]:
-    """Observe ``objects`` scenes under ``conditions`` (see the module docstring).
+                    dask: str | bool | None = None, progress=None,
+                    kinds: Sequence[str] | None = None) -> list[dict[str, Any]]:
+    """Observe ``objects`` scenes under ``conditions`` (see the module docstring); ``kinds``
+    the shape models the objects cycle through (default all three, in their order).
 
     ``dask``: ``None``/``False`` for processes on this machine, ``True`` for a local Dask
     cluster, or a scheduler address."""
-    tasks = [(i, seed, tuple(conditions), tuple(resolution)) for i in range(objects)]
+    extra = () if kinds is None else (tuple(kinds),)
+    tasks = [(i, seed, tuple(conditions), tuple(resolution), *extra) for i in range(objects)]
     if dask not in (None, False):
         from cli import cluster
 

@@ -48,7 +48,8 @@ def test_a_sensor_that_sees_nothing_is_a_missing_observer() -> None:
     seeing = observe_scene(scene, Stereo(), 320, 240, rng)
     assert blind.scores is None and blind.points == 0
     args = SimpleNamespace(rule="paper", param=[], params=[], net="decision", reliability=None)
-    result = decide_observations([seeing, blind], args, true_shape="Sp")
+    result = decide_observations([seeing, blind], args, true_kind="sphere")
+    assert result["true_shape"] == "Sp"
     assert result["observers"][1]["truths"] is None and result["observers"][1]["masses"] is None
     assert result["decision"] == "Sp"
 
