@@ -56,6 +56,15 @@ def _slots(n: int) -> tuple[list[int], list[int], int]:
     return atoms, unions, order[frame.full_mask]
 
 
+def _float_array(value: object, name: str) -> np.ndarray:
+    """``value`` as a float array, or a :class:`ParameterError` naming ``name``."""
+    try:
+        return np.asarray(value, dtype=float)
+    except (TypeError, ValueError, OverflowError) as exc:
+        raise ParameterError(f"{name} must be an array of numbers; got {type(value).__name__} "
+                             f"({exc})") from None
+
+
 def neutrosophy_batch(truths: np.ndarray, c_total: float = C_TOTAL,
                       c_pair: float = C_PAIR) -> np.ndarray:
     """SPEC section 3 over an array of truths ``(F, O, n)`` -> masses ``(F, O, K)``.
@@ -70,7 +79,7 @@ def neutrosophy_batch(truths: np.ndarray, c_total: float = C_TOTAL,
     ((1, 2, 7), [0.0001, 0.0, 0.0, 0.0085, 0.0085, 0.0085, 0.9744], [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0])
     """
     c_total, c_pair = check_params(c_total, c_pair)
-    t = np.asarray(truths, dtype=float)
+    t = _float_array(truths, "truths")
     if t.ndim != 3 or t.shape[2] < 1:
         raise ParameterError(
             f"truths must be an array of shape (frames, observers, hypotheses); got {t.shape}")
@@ -129,7 +138,7 @@ def combine_batch(masses: np.ndarray, rule: str = "paper",
     if rule not in ("paper", "classic"):
         raise ParameterError(f"combine_batch supports rules 'paper' and 'classic'; got {rule!r}")
     obs = obs_elements(frame)
-    m = np.asarray(masses, dtype=float)
+    m = _float_array(masses, "masses")
     if m.ndim != 3 or m.shape[2] != len(obs) or m.shape[1] < 1:
         raise ParameterError(
             f"masses must have shape (frames, observers >= 1, {len(obs)}) over "

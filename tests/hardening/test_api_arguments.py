@@ -18,15 +18,13 @@ from dsmt import DsmtError, Frame, Mass
 FRAME = Frame(("Sp", "Pa", "Cy"))
 MASS = Mass(FRAME, {"Sp": 0.6, "Sp|Pa": 0.4})
 BAD = [None, 5, "abc", (), 10 ** 400, float("nan"), object()]
-# The array kernels of dsmt.batch take numpy arrays and check shapes, not every wrong type
-# (a known gap, noted on issue 14); every other public function is checked here.
-ELSEWHERE = {"neutrosophy_batch", "combine_batch"}
 FUNCTIONS = sorted(name for name in dsmt.__all__
-                   if callable(getattr(dsmt, name)) and not inspect.isclass(getattr(dsmt, name))
-                   and name not in ELSEWHERE)
+                   if callable(getattr(dsmt, name)) and not inspect.isclass(getattr(dsmt, name)))
 GOOD = {"frame": FRAME, "mass": MASS, "masses": [MASS, MASS], "element": "Sp", "rule": "classic",
         "model": None, "empty": (), "alpha": 0.5, "epsilon": 0.001, "in_elements": ["Sp", "Pa"],
-        "elements": None}
+        "elements": None, "truths": [[[0.9, 0.1, 0.2], [0.8, 0.2, 0.1]]]}
+#: Where a function takes another kind of value under a common name (the array kernels).
+GOOD_FOR = {"combine_batch": {"masses": dsmt.neutrosophy_batch(GOOD["truths"])}}
 
 
 def _arguments(function):
@@ -46,7 +44,7 @@ def test_a_public_function_given_a_wrong_value_raises_the_packages_error(name, b
             if other is param:
                 args.append(bad)
             elif other.name in GOOD:
-                args.append(GOOD[other.name])
+                args.append(GOOD_FOR.get(name, {}).get(other.name, GOOD[other.name]))
             elif other.default is not inspect.Parameter.empty:
                 args.append(other.default)
             else:
