@@ -107,7 +107,7 @@ def test_the_baselines_written_out_equations_equal_the_paper_rule(t1, t2):
 
 
 def test_bench_runs_and_prints_the_json_keys(capsys, monkeypatch):
-    monkeypatch.setattr(bench, "peak_memory", lambda frames: {"seconds": 0.0, "peak_mib": 1.0})
+    monkeypatch.setattr(bench, "peak_memory", lambda frames, frame=None: {"seconds": 0.0, "peak_mib": 1.0})
     assert main(["bench", "--json", "--frames", "300", "--calls", "50"]) == 0
     out = json.loads(capsys.readouterr().out)
     for key in ("single_us_median", "single_us_p99", "batch_frames_per_s", "batch_peak_mib",
