@@ -1,10 +1,12 @@
 """The exception tree of :mod:`petri`.
 
-Every error the engine raises derives from :class:`PetriError` and also from the builtin
-that fits, so callers may catch either. Load errors carry where they happened
-(``file:line:col``); run errors name the transitions or places involved.
+Every error derives from :class:`PetriError` and from the builtin that fits, so callers may
+catch either. Load errors carry ``file:line:col``; run errors name the transitions involved.
 """
 from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
 
 from petri.model import Location
 
@@ -18,11 +20,45 @@ __all__ = [
     "BackendError",
     "ConflictError",
     "StepBoundError",
+    "describe",
 ]
 
 
+def describe(value: Any) -> str:
+    """A short excerpt of a value for a message, never a whole document (issue 14 item 5).
+
+    >>> describe("x" * 50)
+    "'xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx...' (50 characters)"
+    >>> describe(10 ** 100), describe(None), describe(True), describe({"a": 1})
+    ('an integer of about 101 digits', 'nothing (null)', 'true', 'a mapping')
+    """
+    if value is None:
+        return "nothing (null)"
+    if isinstance(value, bool):
+        return str(value).lower()
+    if isinstance(value, int) and value.bit_length() > 64:
+        return f"an integer of about {int(value.bit_length() * 0.30103) + 1} digits"
+    if isinstance(value, (Mapping, list)):
+        return "a mapping" if isinstance(value, Mapping) else "a list"
+    if isinstance(value, str) and len(value) > 40:
+        return f"{repr(str(value)[:40])[:-1]}...' ({len(value)} characters)"
+    return repr(str(value) if isinstance(value, str) else value)
+
+
 class PetriError(Exception):
-    """Base class of every error raised by :mod:`petri`."""
+    """Base class of every error raised by :mod:`petri`.
+
+    Keyword fields given to ``__init__`` survive pickling (``_fields``).
+    """
+
+    _fields: dict[str, Any] = {}
+
+    def __reduce__(self):
+        return (_rebuild, (type(self), self.args[0] if self.args else "", self._fields))
+
+
+def _rebuild(cls, message, fields):
+    return cls(message, **fields)
 
 
 class LoadError(PetriError, ValueError):
@@ -39,19 +75,20 @@ class LoadError(PetriError, ValueError):
     Location(file='a.yaml', line=3, column=7)
     """
 
-    def __init__(
-        self,
-        message: str,
-        *,
-        file: str | None = None,
-        line: int | None = None,
-        column: int | None = None,
-    ) -> None:
+    def __init__(self, message: str, *, file: str | None = None, line: int | None = None,
+                 column: int | None = None) -> None:
         self.message = message
         self.file = file
         self.line = line
         self.column = column
-        super().__init__(self._render())
+        self._fields = {"file": file, "line": line, "column": column}
+        where = file or ""
+        if line is not None:
+            where += f":{line}" + ("" if column is None else f":{column}")
+        super().__init__(f"{where}: {message}" if where else message)
+
+    def __reduce__(self):
+        return (_rebuild, (type(self), self.message, self._fields))
 
     @classmethod
     def at(cls, message: str, loc: Location | None) -> "LoadError":
@@ -66,21 +103,6 @@ class LoadError(PetriError, ValueError):
         if self.file is None or self.line is None:
             return None
         return Location(self.file, self.line, self.column or 1)
-
-    def _render(self) -> str:
-        where = self.file or ""
-        if self.line is not None:
-            where += f":{self.line}"
-            if self.column is not None:
-                where += f":{self.column}"
-        return f"{where}: {self.message}" if where else self.message
-
-    def __reduce__(self):  # keep keyword arguments through pickling
-        return (_rebuild, (type(self), self.message, self.file, self.line, self.column))
-
-
-def _rebuild(cls, message, file, line, column):
-    return cls(message, file=file, line=line, column=column)
 
 
 class GuardError(LoadError):
@@ -106,34 +128,22 @@ class BackendError(PetriError, LookupError):
 
 
 class ConflictError(RunError):
-    """Several transitions enabled at the lowest priority of a net with ``choice: error``.
-
-    ``transitions`` holds their paths (at least two), ``marking`` the marking they were
-    enabled at (a :class:`~petri.model.Marking`).
-    """
+    """Several transitions enabled at the lowest priority of a net with ``choice: error``:
+    ``transitions`` their paths (at least two), ``marking`` the :class:`~petri.model.Marking`."""
 
     def __init__(self, message: str, *, transitions: tuple[str, ...] = (), marking=None) -> None:
         super().__init__(message)
         self.transitions = tuple(transitions)
         self.marking = marking
-
-    def __reduce__(self):
-        return (_rebuild_fields, (type(self), str(self), {"transitions": self.transitions,
-                                                          "marking": self.marking}))
+        self._fields = {"transitions": self.transitions, "marking": marking}
 
 
 class StepBoundError(RunError):
-    """A run of a net with outcome places that was still going after ``steps`` firings;
-    ``cycle`` holds the transition paths it repeats."""
+    """A run of a net with outcome places still going after ``steps`` firings; ``cycle``
+    holds the transition paths it repeats."""
 
     def __init__(self, message: str, *, steps: int = 0, cycle: tuple[str, ...] = ()) -> None:
         super().__init__(message)
         self.steps = steps
         self.cycle = tuple(cycle)
-
-    def __reduce__(self):
-        return (_rebuild_fields, (type(self), str(self), {"steps": self.steps, "cycle": self.cycle}))
-
-
-def _rebuild_fields(cls, message, fields):
-    return cls(message, **fields)
+        self._fields = {"steps": steps, "cycle": self.cycle}

@@ -1,15 +1,14 @@
 """Safe YAML loading that remembers where every key, value and item was written.
 
-Built on :class:`yaml.SafeLoader` (``yaml.safe_load``-level safety: no Python tags), it
-composes the node tree and converts it itself, so that mappings, lists and strings come back
-as :class:`YMap`, :class:`YList` and :class:`YStr` carrying their :class:`~petri.model.Location`.
-Mapping keys are kept as the text written (``yes:`` stays ``"yes"``), duplicate keys are an
-error, and the input size, nesting depth and node count (aliases expanded) are bounded by a
-:class:`Limits` (no "billion laughs", no 100 MB file read into memory).
+On :class:`yaml.SafeLoader` (no Python tags); mappings, lists and strings come back as
+:class:`YMap`, :class:`YList` and :class:`YStr` carrying their :class:`~petri.model.Location`.
+Keys stay the text written (``yes:`` stays ``"yes"``), duplicate keys are an error, and size,
+depth and node count (aliases expanded) are bounded by :class:`Limits` (docs/trust-model.md).
 """
 from __future__ import annotations
 
 import os
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -21,16 +20,13 @@ from petri.errors import LoadError
 from petri.model import Location
 
 __all__ = ["YMap", "YList", "YStr", "Limits", "DEFAULT_LIMITS", "load_yaml", "read_yaml_file",
-           "loc_of", "locate_in", "MAX_CHARS", "MAX_NODES", "MAX_DEPTH"]
+           "loc_of", "locate_in", "has_top_key"]
 
 
 @dataclass(frozen=True)
 class Limits:
-    """Bounds on one YAML document, checked while it is read (see docs/trust-model.md).
-
-    ``max_bytes``: the largest file (or text, UTF-8 encoded) accepted, refused before parsing;
-    ``max_depth``: the deepest nesting of lists and mappings; ``max_nodes``: the most nodes,
-    counted with aliases expanded (an alias bomb stops here).
+    """Bounds on one YAML document: the largest file or text (UTF-8 bytes, refused before
+    parsing), the deepest nesting, the most nodes counted with aliases expanded.
 
     >>> Limits()
     Limits(max_bytes=2097152, max_depth=64, max_nodes=100000)
@@ -51,12 +47,6 @@ class Limits:
 
 DEFAULT_LIMITS = Limits()
 """The limits used when none are given."""
-MAX_CHARS = DEFAULT_LIMITS.max_bytes
-"""Largest YAML input accepted by default (bytes; kept for compatibility)."""
-MAX_NODES = DEFAULT_LIMITS.max_nodes
-"""Most nodes built by default, aliases expanded (bounds alias bombs)."""
-MAX_DEPTH = DEFAULT_LIMITS.max_depth
-"""Deepest nesting accepted by default."""
 _PLAIN_TAGS = frozenset({"tag:yaml.org,2002:seq", "tag:yaml.org,2002:map"})
 
 
@@ -89,32 +79,45 @@ def _loc(file: str, mark: Any) -> Location:
     return Location(file, mark.line + 1, mark.column + 1)
 
 
-def _too_large(size: str, limits: Limits) -> str:
-    return (f"file too large: {size}, expected at most {limits.max_bytes} bytes "
-            "(raise petri.Limits.max_bytes to accept it)")
+def _too_large(file: str, limits: Limits) -> LoadError:
+    return LoadError(f"file too large: more than {limits.max_bytes} bytes, expected at most "
+                     f"{limits.max_bytes} bytes (raise petri.Limits.max_bytes to accept it)",
+                     file=file, line=1, column=1)
+
+
+def _at(file: str, text: str | bytes, index: int) -> dict[str, Any]:
+    """``file``, ``line`` and ``column`` of character (or byte) ``index`` of ``text``."""
+    nl = "\n" if isinstance(text, str) else b"\n"
+    return {"file": file, "line": text.count(nl, 0, index) + 1,
+            "column": index - (text.rfind(nl, 0, index) + 1) + 1}
 
 
 def read_yaml_file(path: str | os.PathLike[str], limits: Limits = DEFAULT_LIMITS,
                    display: str | None = None) -> str:
-    """The text of a YAML file, refused before reading it all when it exceeds ``max_bytes``.
-
-    At most ``max_bytes + 1`` bytes are read (so a huge file or a device costs no memory); a
-    UTF-8 byte-order mark is dropped. Raises :class:`~petri.errors.LoadError` at ``1:1`` for a
-    file too large or not UTF-8, and ``OSError`` when the file cannot be read.
-    """
+    """The text of a YAML file, its byte-order mark dropped; a :class:`~petri.errors.LoadError`
+    when it is not UTF-8 or exceeds ``max_bytes`` (at most that much + 1 is read, so a huge
+    file or a device costs no memory), ``OSError`` when it cannot be read."""
     name = display if display is not None else os.path.normpath(str(path))
     with open(Path(path), "rb") as handle:
         raw = handle.read(limits.max_bytes + 1)
     if len(raw) > limits.max_bytes:
-        raise LoadError(_too_large(f"more than {limits.max_bytes} bytes", limits),
-                        file=name, line=1, column=1)
+        raise _too_large(name, limits)
     try:
         return raw.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
-        line = raw.count(b"\n", 0, exc.start) + 1
-        column = exc.start - (raw.rfind(b"\n", 0, exc.start) + 1) + 1
         raise LoadError(f"not UTF-8 text (byte {exc.start}): expected a UTF-8 YAML file",
-                        file=name, line=line, column=column) from None
+                        **_at(name, raw, exc.start)) from None
+
+
+def has_top_key(path: str | os.PathLike[str], key: str) -> bool:
+    """Whether the file at ``path`` has a top-level ``key:`` in its first 64 KiB (a cheap
+    sniff: which YAML files are nets, which are net tests)."""
+    try:
+        with open(path, encoding="utf-8", errors="replace") as f:
+            head = f.read(1 << 16)
+    except OSError:
+        return False
+    return re.search(rf"^{re.escape(key)}\s*:", head, re.MULTILINE) is not None
 
 
 class _BoundedLoader(yaml.SafeLoader):
@@ -161,16 +164,12 @@ def load_yaml(text: str, file: str = "<string>", limits: Limits = DEFAULT_LIMITS
     petri.errors.LoadError: <string>:1:3: YAML nested too deeply: expected at most 2 levels of lists and mappings
     """
     if len(text) > limits.max_bytes or len(text.encode("utf-8", "surrogatepass")) > limits.max_bytes:
-        raise LoadError(_too_large(f"more than {limits.max_bytes} bytes", limits),
-                        file=file, line=1, column=1)
+        raise _too_large(file, limits)
     try:
         loader = _BoundedLoader(text, limits)
     except yaml.reader.ReaderError as exc:  # a control character such as NUL
-        pos = exc.position
-        line = text.count("\n", 0, pos) + 1
-        column = pos - (text.rfind("\n", 0, pos) + 1) + 1
         raise LoadError(f"character #x{exc.character:04x} is not allowed in YAML: expected "
-                        "printable text", file=file, line=line, column=column) from None
+                        "printable text", **_at(file, text, exc.position)) from None
     try:
         node = loader.get_single_node()
         if node is None:
@@ -277,17 +276,13 @@ class _Builder:
         self.limits = limits
         self.file = file
         self.text = text
-        self.count = 0
         self.active: set[int] = set()
 
     def error(self, message: str, node: Node) -> LoadError:
         return LoadError.at(message, _loc(self.file, node.start_mark))
 
     def build(self, node: Node, depth: int) -> Any:
-        self.count += 1
-        if self.count > self.limits.max_nodes:
-            raise self.error("too many YAML nodes (aliases expanded; an alias bomb?): expected at "
-                             f"most {self.limits.max_nodes}", node)
+        """The value of ``node`` (its expanded size was checked before: no count here)."""
         if depth > self.limits.max_depth:
             raise self.error(f"YAML nested too deeply: expected at most {self.limits.max_depth} "
                              "levels of lists and mappings", node)
@@ -389,7 +384,4 @@ def locate_in(s: str, offset: int) -> Location | None:
             break
     else:
         pos = i if target >= len(s) else pos
-    index = s._start + pos
-    line = s._text.count("\n", 0, index) + 1
-    column = index - (s._text.rfind("\n", 0, index) + 1) + 1
-    return Location(s.loc.file, line, column)
+    return Location(**_at(s.loc.file, s._text, s._start + pos))
