@@ -85,6 +85,8 @@ def _where(doc: Any, path: list[Any], root: str) -> str:
         except (KeyError, IndexError, TypeError):
             break
         outer = path[i - 1] if i else None
+        if step in _SINGULAR and i + 1 < len(path):
+            continue  # named by the item below: "place 'p'", "case 1: input 'x'"
         if outer in _ITEMS and isinstance(step, int):
             noun, key = _ITEMS[outer]
             name = node.get(key) if isinstance(node, Mapping) else None
@@ -135,6 +137,8 @@ def _schema_error(err: jsonschema.ValidationError, doc: Any, root: str) -> LoadE
     if validator == "enum":
         return LoadError.at(f"{what} must be one of: {', '.join(err.validator_value)}, got {got}",
                             loc)
+    if validator == "minLength":
+        return LoadError.at(f"{what} must not be empty", loc)
     if validator == "pattern":
         return LoadError.at(f"invalid name {got} in {what}: expected a letter or '_' then "
                             "letters, digits, '_', '.', '-'", loc)

@@ -1,6 +1,7 @@
 """Net unit tests written in YAML: load a test file, run its cases, report and cover.
 
-A test file names a net and lists cases (format: ``docs/net-format.md``)::
+A test file names a net and lists cases (``docs/net-format.md``; checked against
+``petri/schema/netest.schema.json`` by the loader's schema pass)::
 
     net: ../sub_p2.yaml          # relative to the test file, or a net name
     binder: dsmt                 # optional: entry point in group petri.binders
@@ -11,14 +12,9 @@ A test file names a net and lists cases (format: ``docs/net-format.md``)::
         outcome: Sp
         fired: [sub_p2/SpPa_to_Sp]   # optional: the exact ordered fired paths
 
-Inputs are given by data-place name or by keyed read; a keyed read is resolved through the
-binder, so any spelling the binder accepts matches (``m(Cy|Pa)`` for a net reading
-``m(Pa|Cy)``). Absent inputs count 0; inputs are finite numbers; an input the net does not
-read is an error at its key; a binder may check the inputs as a whole (``check_inputs``:
-masses summing above 1). A broken case is that case's ``ERROR``, the other cases and files
-still run. ``net:`` is confined like sub-net paths (beside the test or in the folder above;
-no absolute paths), else a net registered under the ``petri.nets`` entry points.
-:func:`run_paths` ends with ``N passed, M failed`` and ``K/T transitions fired``.
+Inputs are given by data-place name or by keyed read, resolved through the binder (``m(Cy|Pa)``
+matches a net reading ``m(Pa|Cy)``); absent inputs count 0. A broken case is that case's
+``ERROR``: the other cases and files still run. ``net:`` is confined like sub-net paths.
 """
 from __future__ import annotations
 
@@ -30,7 +26,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from petri.errors import LoadError, PetriError
+from petri.errors import LoadError, PetriError, describe
 from petri.model import Location
 
 __all__ = [
@@ -54,11 +50,12 @@ NetResolver = Callable[[str], "Path | None"]
 
 _TOP_KEYS = {"net", "binder", "params", "cases", "doc"}
 _CASE_KEYS = {"name", "inputs", "params", "outcome", "fired", "doc", "end", "steps"}
+"""The keys the runner reads (a test checks them against the schema)."""
 
 
 @dataclass(frozen=True)
 class Case:
-    """One case of a net test file."""
+    """One case of a net test file; ``error`` set when the case itself is broken."""
 
     name: str
     inputs: Mapping[str, float]
@@ -66,7 +63,7 @@ class Case:
     outcome: str | None
     fired: tuple[str, ...] | None = None
     loc: Location | None = field(default=None, compare=False)
-    error: str | None = None   # the case itself is broken (a bad input value, key, ...)
+    error: str | None = None
     input_locs: Mapping[str, Location] = field(default_factory=dict, compare=False)
     end: str | None = None
     """For a net without outcome places: the expected end (``dead`` or ``steps``)."""
@@ -139,28 +136,14 @@ class Coverage:
 
     def add(self, net_id: str, transitions: Sequence[str], fired: Iterable[str]) -> None:
         """Record the transitions of ``net_id`` and those a case fired."""
-        entry = self.nets.setdefault(net_id, (tuple(transitions), set()))
-        entry[1].update(fired)
-
-    @property
-    def total(self) -> int:
-        return sum(len(ts) for ts, _ in self.nets.values())
-
-    @property
-    def covered(self) -> int:
-        return sum(len(set(ts) & done) for ts, done in self.nets.values())
-
-    def unfired(self) -> list[str]:
-        """The transitions no case fired, net by net, in net order."""
-        return [t for ts, done in self.nets.values() for t in ts if t not in done]
+        self.nets.setdefault(net_id, (tuple(transitions), set()))[1].update(fired)
 
     def lines(self) -> list[str]:
         """``K/T transitions fired``, then the transitions not fired (when any)."""
-        out = [f"{self.covered}/{self.total} transitions fired"]
-        missing = self.unfired()
-        if missing:
-            out.append("not fired: " + ", ".join(missing))
-        return out
+        total = sum(len(ts) for ts, _ in self.nets.values())
+        missing = [t for ts, done in self.nets.values() for t in ts if t not in done]
+        out = [f"{total - len(missing)}/{total} transitions fired"]
+        return out + (["not fired: " + ", ".join(missing)] if missing else [])
 
 
 @dataclass
@@ -184,7 +167,7 @@ class Summary:
         return 1 if self.failed else 0
 
     def lines(self) -> list[str]:
-        """A report: one line per case (``PASS``/``FAIL``), details, summary, coverage."""
+        """A report: one line per case (``PASS``/``FAIL``/``ERROR``), details, summary, coverage."""
         out: list[str] = []
         for f in self.files:
             if f.error is not None:
@@ -195,8 +178,7 @@ class Summary:
                 if not c.passed:
                     out += ["    " + line for line in c.message.splitlines()]
         out.append(f"{self.passed} passed, {self.failed} failed")
-        out += self.coverage.lines()
-        return out
+        return out + self.coverage.lines()
 
     def format(self) -> str:
         return "\n".join(self.lines())
@@ -205,19 +187,14 @@ class Summary:
 # --------------------------------------------------------------------------- loading
 
 
-def _error(message: str, loc: Location | None, path: Path) -> LoadError:
-    return LoadError.at(message, loc) if loc is not None else LoadError(message, file=str(path))
-
-
 class _NetNotAllowed(Exception):
     """A ``net:`` that names a file a net test may not read (outside, absolute, not YAML)."""
 
 
 def registered_nets(ref: str) -> Path | None:
     """The net named ``ref`` by a package registered under the entry-point group
-    ``petri.nets`` (a callable name -> path; the application registers its shipped nets),
-    or ``None``. The default resolver of :func:`load_test_file`, so ``dsmt-grasp test`` and
-    pytest's plugin find the same nets."""
+    ``petri.nets`` (a callable name -> path), or ``None``: the default resolver, so
+    ``dsmt-grasp test`` and pytest's plugin find the same nets."""
     from importlib.metadata import entry_points
 
     for point in entry_points(group="petri.nets"):
@@ -230,20 +207,11 @@ def registered_nets(ref: str) -> Path | None:
     return None
 
 
-def _inside(path: Path, root: Path) -> bool:
-    try:
-        path.relative_to(root)
-    except ValueError:
-        return False
-    return True
-
-
 def _resolve_net(ref: str, test_path: Path, resolver: NetResolver | None,
                  allow_outside: bool = False) -> Path:
     """The net file a test's ``net:`` names: a YAML file beside the test or in the folder
-    above (where its links lead too), else a name the resolver knows. Like sub-net paths,
-    an absolute path, a path leaving that folder and a file that is not ``.yaml``/``.yml``
-    are refused (``allow_outside=True`` lifts the first two)."""
+    above (where its links lead too), else a name the resolver knows. An absolute path and a
+    path leaving that folder are refused unless ``allow_outside``."""
     here = test_path.parent
     root = here.resolve().parent
     if os.path.isabs(ref) and not allow_outside:
@@ -252,11 +220,9 @@ def _resolve_net(ref: str, test_path: Path, resolver: NetResolver | None,
     candidates = [here / ref]
     if not ref.endswith((".yaml", ".yml")) and "/" not in ref:
         candidates += [here / f"{ref}.yaml", here.parent / f"{ref}.yaml"]
-    for c in candidates:
-        if not c.exists():
-            continue
+    for c in (c for c in candidates if c.exists()):
         real = c.resolve()
-        if not allow_outside and not _inside(real, root):
+        if not allow_outside and not real.is_relative_to(root):
             raise _NetNotAllowed(f"leads to {'a file' if c.is_symlink() else 'a path'} "
                                  f"outside {root}; a net test's net stays in the folder of "
                                  "the test or the one above it")
@@ -266,119 +232,62 @@ def _resolve_net(ref: str, test_path: Path, resolver: NetResolver | None,
             raise _NetNotAllowed("is not a .yaml or .yml file; expected a YAML net")
         return real
     found = (resolver or registered_nets)(ref)
-    if found is not None:
-        return Path(found).resolve()
-    raise FileNotFoundError(ref)
+    if found is None:
+        raise FileNotFoundError(ref)
+    return Path(found).resolve()
 
 
-def _number(value: Any, what: str, loc: Location | None, path: Path) -> float:
-    """A finite number, or a LoadError at ``loc`` naming ``what`` (a short excerpt only)."""
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        shown = _describe(value)
-        raise _error(f"{what} must be a number, got {shown}", loc, path)
+def _finite(value: Any, what: str, loc: Location | None) -> float:
+    """A number (the schema checked the type) as a finite float, else a LoadError at ``loc``."""
     try:
         number = float(value)
     except OverflowError:
-        raise _error(f"{what} is {_describe(value)}, too large for a float; expected a finite "
-                     "number", loc, path) from None
+        raise LoadError.at(f"{what} is {describe(value)}, too large for a float; expected a "
+                           "finite number", loc) from None
     if not math.isfinite(number):
-        raise _error(f"{what} is {value}; expected a finite number (NaN and infinity are not "
-                     "inputs)", loc, path)
+        raise LoadError.at(f"{what} is {value}; expected a finite number (NaN and infinity are "
+                           "not inputs)", loc)
     return number
 
 
-def _describe(value: Any) -> str:
-    """A short excerpt of a value for a message (never a whole document)."""
-    if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > 64:
-        return f"an integer of about {int(value.bit_length() * 0.30103) + 1} digits"
-    if isinstance(value, Mapping):
-        return "a mapping"
-    if isinstance(value, list):
-        return "a list"
-    text = repr(value)
-    return text if len(text) <= 40 else f"{text[:40]}... ({len(text)} characters)"
-
-
-def _numbers(doc: Any, key: str, what: str, path: Path) -> dict[str, float]:
+def _numbers(doc: Mapping, key: str, what: str) -> dict[str, float]:
     from petri.yamlio import loc_of
 
-    value = doc.get(key)
-    if value is None:
-        return {}
-    if not isinstance(value, Mapping):
-        raise _error(f"{what} must be a mapping of name: number", loc_of(doc, key), path)
-    return {str(k): _number(v, f"{what} {_describe(str(k))}", loc_of(value, k), path)
+    value = doc.get(key) or {}
+    return {str(k): _finite(v, f"{what} {describe(str(k))}", loc_of(value, k))
             for k, v in value.items()}
 
 
-def _key_locs(doc: Any, key: str) -> dict[str, Location]:
+def _case(doc: Any, index: int, loc: Location | None, error: str | None,
+          defaults: Mapping[str, float]) -> Case:
+    """Case ``index``; a broken one (``error``: the schema's first word on it, or a number
+    that is not finite) keeps its name and ``error``, so it alone is an ERROR."""
     from petri.yamlio import loc_of
 
-    value = doc.get(key) if isinstance(doc, Mapping) else None
-    if not isinstance(value, Mapping):
-        return {}
-    return {str(k): loc for k in value if (loc := loc_of(value, k, of_key=True)) is not None}
-
-
-def _check_keys(doc: Mapping, allowed: set[str], what: str, path: Path) -> None:
-    from petri.yamlio import loc_of
-
-    for key in doc:
-        if key not in allowed:
-            raise _error(f"unknown key {_describe(key)} in {what}: expected one of {', '.join(sorted(allowed))}",
-                         loc_of(doc, key, of_key=True), path)
-
-
-def _parse_case(doc: Any, index: int, items_loc: Location | None, path: Path) -> Case:
-    """One case; a case that is itself broken (a bad value, an unknown key) becomes a Case
-    with ``error`` set, so it is that case's ERROR and the other cases still run."""
-    where = getattr(doc, "loc", items_loc)
+    loc = getattr(doc, "loc", loc)
     name = doc.get("name") if isinstance(doc, Mapping) else None
     name = name if isinstance(name, str) and name else f"case {index + 1}"
-    try:
-        return _parse_case_strict(doc, index, items_loc, path)
-    except LoadError as exc:
-        return Case(name=name, inputs={}, params={}, outcome="", loc=where, error=str(exc))
-
-
-def _parse_case_strict(doc: Any, index: int, items_loc: Location | None, path: Path) -> Case:
-    from petri.yamlio import loc_of
-
-    if not isinstance(doc, Mapping):
-        raise _error(f"case {index + 1} must be a mapping with name, inputs, outcome", items_loc, path)
-    _check_keys(doc, _CASE_KEYS, f"case {index + 1}", path)
-    where = getattr(doc, "loc", items_loc)
-    for key in ("name", "outcome") if doc.get("end") is None else ("name", "end"):
-        if not isinstance(doc.get(key), str) or not doc.get(key):
-            raise _error(f"case {index + 1} needs {key!r} (text)", loc_of(doc, key), path)
-    steps = doc.get("steps")
-    if steps is not None and (not isinstance(steps, int) or isinstance(steps, bool) or steps < 0):
-        raise _error(f"case {index + 1}: 'steps' must be a whole number >= 0",
-                     loc_of(doc, "steps"), path)
-    name = str(doc["name"])
-    fired = doc.get("fired")
-    if fired is not None and (not isinstance(fired, list) or not all(isinstance(x, str) for x in fired)):
-        raise _error(f"case {_describe(name)}: 'fired' must be a list of transition paths",
-                     loc_of(doc, "fired"), path)
+    if error is None:
+        what = f"case {describe(name)}:"
+        try:
+            inputs = _numbers(doc, "inputs", f"{what} input")
+            params = {**defaults, **_numbers(doc, "params", f"{what} param")}
+        except LoadError as exc:
+            error = str(exc)
+    if error is not None:
+        return Case(name=name, inputs={}, params={}, outcome="", loc=loc, error=error)
+    inputs_doc = doc.get("inputs") or {}
     return Case(
         name=name,
-        inputs=_numbers(doc, "inputs", f"case {_describe(name)}: input", path),
-        params=_numbers(doc, "params", f"case {_describe(name)}: param", path),
+        inputs=inputs,
+        params=params,
         outcome=None if doc.get("outcome") is None else str(doc["outcome"]),
-        fired=tuple(str(x) for x in fired) if fired is not None else None,
-        loc=where,
-        input_locs=_key_locs(doc, "inputs"),
+        fired=None if doc.get("fired") is None else tuple(map(str, doc["fired"])),
+        loc=loc,
+        input_locs={str(k): loc_of(inputs_doc, k, of_key=True) for k in inputs_doc},
         end=None if doc.get("end") is None else str(doc["end"]),
-        steps=steps,
+        steps=doc.get("steps"),
     )
-
-
-def _input_keys(machine: Any, flat: Any) -> dict[str, str]:
-    keys: dict[str, str] = {k: k for k in machine.inputs}
-    for name, data in flat.data.items():
-        keys.setdefault(name, data.key)
-        keys.setdefault(data.key, data.key)
-    return keys
 
 
 def load_test_file(path: str | os.PathLike[str], *, resolve_net: NetResolver | None = None,
@@ -388,13 +297,13 @@ def load_test_file(path: str | os.PathLike[str], *, resolve_net: NetResolver | N
     ``net:`` is a YAML file beside the test or in the folder above it (absolute paths and
     paths leaving that folder are refused unless ``allow_outside``), else a name that
     ``resolve_net`` (default :func:`registered_nets`) knows. Raises
-    :class:`~petri.errors.LoadError` (``file:line:col``) when the test file or its net is
-    invalid, and :class:`~petri.errors.BinderNotFound` for an unregistered binder. A broken
-    case does not stop the file: it loads with ``error`` set and runs as that case's ERROR.
+    :class:`~petri.errors.LoadError` (``file:line:col``) when the file or its net is invalid,
+    :class:`~petri.errors.BinderNotFound` for an unregistered binder; a broken case loads
+    with ``error`` set.
     """
     from petri import binders
     from petri.engine import compile as compile_machine
-    from petri.loader import load
+    from petri.loader import load, schema_problems
     from petri.yamlio import load_yaml, loc_of, read_yaml_file
 
     path = Path(path)
@@ -404,51 +313,38 @@ def load_test_file(path: str | os.PathLike[str], *, resolve_net: NetResolver | N
         raise LoadError(f"cannot read net test: {exc.strerror}", file=str(path)) from None
     doc = load_yaml(text, str(path))
     if not isinstance(doc, Mapping):
-        raise LoadError("a net test must be a mapping with 'net' and 'cases'", file=str(path), line=1, column=1)
-    _check_keys(doc, _TOP_KEYS, "a net test", path)
-    for key in ("net", "cases"):
-        if key not in doc:
-            raise LoadError(f"a net test needs {key!r}", file=str(path), line=1, column=1)
+        raise LoadError("a net test must be a mapping with 'net' and 'cases'", file=str(path),
+                        line=1, column=1)
+    broken: dict[int, str] = {}
+    for where, error in schema_problems(doc, "netest"):
+        if where[:1] != ("cases",) or len(where) < 2:
+            raise error
+        broken.setdefault(where[1], str(error))
     ref = doc["net"]
-    if not isinstance(ref, str):
-        raise _error("'net' must be a path or a net name", loc_of(doc, "net"), path)
     try:
         net_path = _resolve_net(ref, path, resolve_net, allow_outside)
     except _NetNotAllowed as exc:
-        raise _error(f"net {_describe(ref)} {exc}", loc_of(doc, "net"), path) from None
+        raise LoadError.at(f"net {describe(ref)} {exc}", loc_of(doc, "net")) from None
     except FileNotFoundError:
-        raise _error(f"net {_describe(ref)} not found: expected a YAML file relative to "
-                     f"{path.parent} or the name of a net registered under the entry-point "
-                     "group petri.nets (the shipped nets: decision, sub_p1, ...)",
-                     loc_of(doc, "net"), path) from None
+        raise LoadError.at(f"net {describe(ref)} not found: expected a YAML file relative to "
+                           f"{path.parent} or the name of a net registered under the "
+                           "entry-point group petri.nets (the shipped nets: decision, sub_p1, "
+                           "...)", loc_of(doc, "net")) from None
     binder = None
     if doc.get("binder") is not None:
-        if not isinstance(doc["binder"], str):
-            raise _error("'binder' must be the name of a registered binder", loc_of(doc, "binder"), path)
         binder = binders.get(str(doc["binder"]))
         if callable(getattr(binder, "for_net", None)):  # a binder may depend on the net's folder
             binder = binder.for_net(str(net_path))
-    cases_doc = doc["cases"]
-    if not isinstance(cases_doc, list):
-        raise _error("'cases' must be a list of cases", loc_of(doc, "cases"), path)
-    defaults = _numbers(doc, "params", "param", path)
-    cases = []
-    for i, item in enumerate(cases_doc):
-        case = _parse_case(item, i, loc_of(cases_doc, i), path)
-        cases.append(Case(case.name, case.inputs, {**defaults, **case.params}, case.outcome,
-                          case.fired, case.loc, case.error, case.input_locs, case.end,
-                          case.steps))
+    defaults = _numbers(doc, "params", "param")
+    cases = tuple(_case(item, i, loc_of(doc["cases"], i), broken.get(i), defaults)
+                  for i, item in enumerate(doc["cases"]))
     machine = compile_machine(load(net_path, binder=binder), binder=binder)
-    flat = machine.net
-    return NetTestFile(
-        path=path,
-        net_path=net_path,
-        cases=tuple(cases),
-        machine=machine,
-        transitions=tuple(t.path for t in flat.transitions),
-        keys=_input_keys(machine, flat),
-        binder=binder,
-    )
+    keys: dict[str, str] = {k: k for k in machine.inputs}
+    for name, data in machine.net.data.items():
+        keys.setdefault(name, data.key)
+        keys.setdefault(data.key, data.key)
+    return NetTestFile(path, net_path, cases, machine,
+                       tuple(t.path for t in machine.net.transitions), keys, binder)
 
 
 # --------------------------------------------------------------------------- running
@@ -456,76 +352,56 @@ def load_test_file(path: str | os.PathLike[str], *, resolve_net: NetResolver | N
 
 def _bind(test: NetTestFile, case: Case) -> dict[str, float]:
     """The run values of a case: every input key, absent ones 0."""
-    from petri.guards import default_key, split_keyed_read
+    from petri.guards import split_keyed_read
+    from petri.loader import input_key
 
     values = {k: 0.0 for k in test.machine.inputs}
     given: dict[str, str] = {}
-
-    def at(name: str) -> Location | None:
-        return case.input_locs.get(name) or case.loc
-
+    what = f"case {describe(case.name)}:"
     for name, value in case.inputs.items():
+        at = case.input_locs.get(name) or case.loc
         key = test.keys.get(name)
+        split = split_keyed_read(name) if key is None else None
+        if split is not None:
+            try:
+                key = input_key(test.binder, *split)
+            except ValueError as exc:
+                raise LoadError.at(f"{what} invalid input {describe(name)}: {exc}", at) from None
+            key = key if key in values else None
         if key is None:
-            split = split_keyed_read(name)
-            if split is not None:
-                func, arg = split
-                if test.binder is not None and func in test.binder.functions:
-                    try:
-                        key = test.binder.key(func, arg)
-                    except ValueError as exc:
-                        raise LoadError.at(f"case {_describe(case.name)}: invalid input "
-                                           f"{_describe(name)}: {exc}", at(name)) from None
-                else:
-                    key = default_key(func, arg)
-                if key not in values:
-                    key = None
-        if key is None:
-            valid = ", ".join(sorted(test.keys))
-            raise LoadError.at(f"case {_describe(case.name)}: unknown input {_describe(name)}: "
-                               f"the net reads {valid}", at(name))
+            raise LoadError.at(f"{what} unknown input {describe(name)}: the net reads "
+                               f"{', '.join(sorted(test.keys))}", at)
         if key in given and values[key] != value:
-            raise LoadError.at(f"case {_describe(case.name)}: inputs {given[key]!r} and "
-                               f"{_describe(name)} are the same value {key!r} with different "
-                               "numbers", at(name))
+            raise LoadError.at(f"{what} inputs {given[key]!r} and {describe(name)} are the "
+                               f"same value {key!r} with different numbers", at)
         given[key] = name
         values[key] = value
     return values
 
 
-def _binder_check(test: NetTestFile, values: Mapping[str, float]) -> str | None:
-    """The binder's word on a case's inputs as a whole (``check_inputs(values)``, optional
-    in the binder protocol): e.g. masses that sum above 1 cannot be one mass assignment."""
-    check = getattr(test.binder, "check_inputs", None)
-    return check(values) if callable(check) else None
-
-
-def _fired_diff(expected: Sequence[str], got: Sequence[str]) -> str:
-    lines = difflib.ndiff(list(expected), list(got))
-    return "\n".join("  " + line for line in lines if not line.startswith("?"))
-
-
 def run_case(test: NetTestFile, index: int) -> CaseResult:
     """Run case ``index`` of a loaded test file.
 
-    A case whose inputs do not fit the net, or whose run raises a
-    :class:`~petri.errors.PetriError`, fails with that message.
+    A case whose inputs do not fit the net (or that the binder's optional
+    ``check_inputs(values)`` refuses: masses summing above 1), or whose run raises, is an
+    ERROR with that message.
     """
     case = test.cases[index]
     if case.error is not None:
         return CaseResult(case.name, False, f"error: {case.error}", error=True)
     try:
         values = _bind(test, case)
-        problem = _binder_check(test, values)
+        check = getattr(test.binder, "check_inputs", None)
+        problem = check(values) if callable(check) else None
         if problem:
-            raise LoadError.at(f"case {_describe(case.name)}: inputs: {problem}",
+            raise LoadError.at(f"case {describe(case.name)}: inputs: {problem}",
                                next(iter(case.input_locs.values()), None) or case.loc)
         result = test.machine.run(values, params=case.params or None, trace=False,
                                   max_steps=case.steps)
     except PetriError as exc:
         return CaseResult(case.name, False, f"error: {exc}", error=True)
     except Exception as exc:  # noqa: BLE001 - one broken case never ends the run
-        return CaseResult(case.name, False, f"error: {type(exc).__name__}: {_describe(str(exc))}",
+        return CaseResult(case.name, False, f"error: {type(exc).__name__}: {describe(str(exc))}",
                           error=True)
     fired = tuple(result.fired)
     problems = []
@@ -534,7 +410,9 @@ def run_case(test: NetTestFile, index: int) -> CaseResult:
     if (case.end is None or case.outcome is not None) and result.outcome != case.outcome:
         problems.append(f"outcome: expected {case.outcome!r}, got {result.outcome!r}")
     if case.fired is not None and tuple(case.fired) != fired:
-        problems.append("fired: expected (-) vs got (+):\n" + _fired_diff(case.fired, fired))
+        diff = difflib.ndiff(list(case.fired), list(fired))
+        problems.append("fired: expected (-) vs got (+):\n"
+                        + "\n".join("  " + line for line in diff if not line.startswith("?")))
     if problems and case.fired is None:
         problems.append("fired: " + (", ".join(fired) or "(nothing)"))
     return CaseResult(case.name, not problems, "\n".join(problems), result.outcome, fired)
@@ -548,7 +426,7 @@ def run_file(path: str | os.PathLike[str], *, resolve_net: NetResolver | None = 
     except PetriError as exc:
         return FileResult(path, error=str(exc))
     except Exception as exc:  # noqa: BLE001 - one broken file never hides the others
-        return FileResult(path, error=f"{type(exc).__name__}: {_describe(str(exc))}")
+        return FileResult(path, error=f"{type(exc).__name__}: {describe(str(exc))}")
     results = tuple(run_case(test, i) for i in range(len(test.cases)))
     return FileResult(path, results, test.net_id, test.transitions)
 

@@ -117,7 +117,7 @@ def test_an_unregistered_binder_fails_the_file_with_the_registered_names():
 
 
 @pytest.mark.parametrize("text, message", [
-    ("cases: []\n", "needs 'net'"),
+    ("cases: []\n", "missing key 'net' in a net test"),
     ("net: ext_cascade\ncases: []\nextra: 1\n", "unknown key 'extra' in a net test"),
     ("net: no_such_net\ncases: []\n", "net 'no_such_net' not found"),
 ])
@@ -133,7 +133,7 @@ def test_a_malformed_test_file_is_a_load_error_with_its_line(tmp_path, text, mes
 
 @pytest.mark.parametrize("case, message", [
     ("{name: a, outcome: A, colour: red}", "unknown key 'colour' in case 1"),
-    ("{name: a}", "case 1 needs 'outcome'"),
+    ("{name: a}", "missing key 'outcome' in case 1"),
     ("{name: a, outcome: A, inputs: {x: high}}", "input 'x' must be a number"),
 ])
 def test_a_malformed_case_is_that_cases_error_with_its_line(tmp_path, case, message):
