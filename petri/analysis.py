@@ -1,19 +1,11 @@
-"""``check``: static and sampled analysis of a net.
+"""``check``: static and sampled analysis of a net (findings fail it, warnings do not).
 
-Four looks at one flattened net, each adding findings (problems: exit status 1) or
-warnings (worth reading, not failing):
-
-* **structure** (networkx, the net as a bipartite graph): places no token can reach,
-  transitions without input, data places no guard reads;
-* **the control skeleton** (guards abstracted: every transition with enough tokens may fire,
-  except where a guard-free transition of a lower priority number certainly fires first):
-  its reachability graph, boundedness (a marking strictly covering an earlier one on its own
-  path means unbounded growth, as in Karp-Miller), dead transitions, dead ends that are not
-  outcome markings, and structural conflicts (two transitions of equal priority sharing an
-  input place);
-* **P-invariants** from the incidence matrix (:mod:`petri.invariants`);
-* **sampling** the data space (:mod:`petri.sampling`): every sample must end in exactly one
-  outcome without an unresolved conflict, and every transition must be enabled by some sample.
+Four looks at one flat net: its **structure** (a bipartite networkx graph: places no token
+reaches, transitions without input, data places no guard reads); the **control skeleton**
+(guards abstracted, except that a guard-free transition certainly fires before those of a
+higher priority number): boundedness (Karp-Miller), dead transitions, dead ends, structural
+conflicts; **P-invariants** (:mod:`petri.invariants`); and **sampling** the data space
+(:mod:`petri.sampling`): every sample ends in one outcome, every transition is enabled by one.
 """
 from __future__ import annotations
 
@@ -66,13 +58,8 @@ class Finding:
 
 @dataclass
 class Report:
-    """What ``check`` found about one net.
-
-    ``findings`` fail the check; ``warnings`` do not. ``stats`` holds counts (places,
-    transitions, markings explored, samples, bounds per place) and ``sampling_stopped``
-    (why sampling ended early, else ``None``); ``invariants`` the
-    P-invariant basis; ``load_error`` is set when the net did not load.
-    """
+    """What ``check`` found about one net: ``findings`` (fail), ``warnings``, ``stats``
+    (counts, bounds, ``sampling_stopped``), the P-invariant basis, ``load_error``."""
 
     net: str
     findings: list[Finding] = field(default_factory=list)
@@ -89,9 +76,7 @@ class Report:
     @property
     def exit_status(self) -> int:
         """0: no findings; 1: findings; 2: the net does not load."""
-        if self.load_error is not None:
-            return 2
-        return 1 if self.findings else 0
+        return 2 if self.load_error is not None else 1 if self.findings else 0
 
     def to_json(self) -> dict[str, Any]:
         """The report as JSON-ready data."""
@@ -165,31 +150,22 @@ def net_graph(flat: FlatNet) -> nx.DiGraph:
 
 def structure(flat: FlatNet) -> tuple[list[Finding], list[Finding]]:
     """Structural findings and warnings of ``flat`` (no firing involved)."""
-    findings: list[Finding] = []
-    warnings: list[Finding] = []
     g = net_graph(flat)
     control = g.subgraph(n for n in g if n[0] != "d")
     marked = [("p", n) for n, p in flat.places.items() if p.tokens]
-    reached: set = set()
-    for node in marked:
-        reached |= nx.descendants(control, node) | {node}
-    if not marked:
-        findings.append(Finding("no-initial-marking", "no place holds a token initially: "
-                                "nothing can fire (expected tokens on a start place)"))
-    for name in flat.places:
-        if marked and ("p", name) not in reached:
-            findings.append(Finding("unreachable-place",
-                                    f"place {name!r} is not reachable from the initially marked "
-                                    "places by any path of arcs", name))
-    for t in flat.transitions:
-        if not t.inputs:
-            findings.append(Finding("source-transition",
-                                    f"transition {t.path!r} has no input place: it is always "
-                                    "enabled and makes the net unbounded", t.path))
+    reached = set(marked).union(*(nx.descendants(control, node) for node in marked))
+    findings = [] if marked else [Finding(
+        "no-initial-marking",
+        "no place holds a token initially: nothing can fire (expected tokens on a start place)")]
+    findings += [Finding("unreachable-place", f"place {name!r} is not reachable from the "
+                         "initially marked places by any path of arcs", name)
+                 for name in flat.places if marked and ("p", name) not in reached]
+    findings += [Finding("source-transition", f"transition {t.path!r} has no input place: it "
+                         "is always enabled and makes the net unbounded", t.path)
+                 for t in flat.transitions if not t.inputs]
     read = {d for t in flat.transitions for d in t.names.values()}
-    for name in flat.data:
-        if name not in read:
-            warnings.append(Finding("unread-data", f"data place {name!r} is read by no guard", name))
+    warnings = [Finding("unread-data", f"data place {name!r} is read by no guard", name)
+                for name in flat.data if name not in read]
     return findings, warnings
 
 
@@ -238,13 +214,9 @@ class Skeleton:
     unbounded: tuple[str, ...] | None = None
 
     @property
-    def initial(self) -> Marking:
-        return self.flat.initial_marking
-
-    @property
     def graph(self) -> nx.MultiDiGraph:
         """The graph with :class:`~petri.model.Marking` nodes and ``path`` on each edge."""
-        marks = [self._marking(row) for row in self.space.markings()]
+        marks = self._markings(dead_only=False)
         g = nx.MultiDiGraph()
         g.add_nodes_from(marks)
         src, dst, via = self.space.edge_list()
@@ -252,16 +224,17 @@ class Skeleton:
                          for a, b, t in zip(src, dst, via))
         return g
 
-    def _marking(self, row: Sequence[int]) -> Marking:
-        return Marking({p: int(v) for p, v in zip(self.flat.places, row) if v > 0})
-
     def fired(self) -> set[str]:
         return set(self.space.transitions) - set(self.space.dead_transitions)
 
     def terminal(self) -> list[Marking]:
         """The dead markings (nothing may fire)."""
-        marks = self.space.markings()
-        return [self._marking(marks[s]) for s in self.space.dead_states()]
+        return self._markings(dead_only=True)
+
+    def _markings(self, dead_only: bool) -> list[Marking]:
+        rows = self.space.markings()
+        return [Marking({p: int(v) for p, v in zip(self.flat.places, rows[s]) if v > 0})
+                for s in (self.space.dead_states() if dead_only else range(len(rows)))]
 
     def bounds(self) -> dict[str, int]:
         return {p: b for p, b in zip(self.flat.places, self.space.bounds.values()) if b}
@@ -292,18 +265,17 @@ def _skeleton_findings(flat: FlatNet, sk: Skeleton, max_markings: int) -> tuple[
     """Findings and warnings of the skeleton. For a net without outcome places a dead
     marking is a normal end and growth without bound is worth a warning, not a failure."""
     out: list[Finding] = []
-    warn: list[Finding] = []
     outcomes = set(flat.outcome_places)
     if sk.unbounded is not None:
         item = Finding("unbounded", f"the skeleton is unbounded: place(s) {', '.join(sk.unbounded)} "
                                     "grow without bound (a Karp-Miller ω marking)", sk.unbounded[0])
-        (out if outcomes else warn).append(item)
-        return out, warn
-    if not sk.complete:
-        (out if outcomes else warn).append(Finding(
-            "state-space", f"the skeleton has more than {max_markings} reachable markings: "
-                           "exploration stopped, boundedness and dead ends not decided"))
-        return out, warn
+    elif not sk.complete:
+        item = Finding("state-space", f"the skeleton has more than {max_markings} reachable "
+                       "markings: exploration stopped, boundedness and dead ends not decided")
+    else:
+        item = None
+    if item is not None:
+        return ([item], []) if outcomes else ([], [item])
     if outcomes:
         for m in sk.terminal():
             marked = [p for p in m if p in outcomes]
@@ -317,13 +289,11 @@ def _skeleton_findings(flat: FlatNet, sk: Skeleton, max_markings: int) -> tuple[
                                    f"the skeleton can end with tokens on several outcome places: "
                                    f"{', '.join(marked)}", marked[0]))
     fired = sk.fired()
-    for t in flat.transitions:
-        if t.path not in fired:
-            out.append(Finding("dead-transition",
-                               f"transition {t.path!r} can never fire, even with every guard "
-                               "true (not enough tokens, or a guard-free transition of lower "
-                               "priority number always fires first)", t.path))
-    return out, warn
+    out += [Finding("dead-transition", f"transition {t.path!r} can never fire, even with every "
+                    "guard true (not enough tokens, or a guard-free transition of lower priority "
+                    "number always fires first)", t.path)
+            for t in flat.transitions if t.path not in fired]
+    return out, []
 
 
 # --------------------------------------------------------------------------- check
@@ -346,10 +316,9 @@ def check(
     net_or_flat
         The net (hierarchical, as loaded) or its flat form.
     sampler
-        ``sampler(rng) -> {input key: value}``; default: uniform per input over its data
-        place's declared range ([0, 1] where none), plus the edge cases all low, all high
-        and all mid. A sampler with an ``edge_cases``
-        attribute (a list of value mappings) has those run first.
+        ``sampler(rng) -> {input key: value}``; default: uniform over each data place's
+        declared range ([0, 1] where none). Its ``edge_cases`` (value mappings), if any, run
+        first (the default's: all low, all high, all mid).
     samples
         How many random samples to run (0: no sampling).
     seed
@@ -369,19 +338,14 @@ def check(
     (True, 0, [{'a': 1, 'b': 1}])
     """
     flat = as_flat(net_or_flat)
-    report = Report(flat.name)
     findings, warnings = structure(flat)
     generic = not flat.outcome_places
     if generic:  # any P/T net: a source transition is a design choice, not a fault
         warnings += [f for f in findings if f.kind == "source-transition"]
         findings = [f for f in findings if f.kind != "source-transition"]
-    report.findings += findings
-    report.warnings += warnings
-
     sk = skeleton(flat, max_markings=max_markings)
     sk_findings, sk_warnings = _skeleton_findings(flat, sk, max_markings)
-    report.findings += sk_findings
-    report.warnings += sk_warnings
+    report = Report(flat.name, findings + sk_findings, warnings + sk_warnings)
     try:
         report.invariants = p_invariants(flat)
     except InvariantLimit as exc:
@@ -398,7 +362,7 @@ def check(
         initial={p: pl.tokens for p, pl in flat.places.items() if pl.tokens},
     )
 
-    choice = getattr(flat, "choice", "error")
+    choice = flat.choice
     conflicts = structural_conflicts(flat) if choice == "error" else []
     sampled: SamplingResult | None = None
     exact = generic and all(t.guard is None for t in flat.transitions)

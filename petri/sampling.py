@@ -1,27 +1,19 @@
 """Sampling the data space of a net: which transitions some input enables, what goes wrong.
 
-Each sample is a mapping ``{input key: value}``, drawn over each data place's declared range
-(``reads: {temp: {read: null, min: 10, max: 35}}``; [0, 1] where none is declared). Two
-kinds of net are sampled two ways:
-
-* a net with **outcome places** (a decision cascade) is *run* on each sample by the engine;
-  a run that raises a :class:`~petri.errors.RunError` (no outcome, several, a conflict at
-  equal priority, the step bound) is a counterexample. Along each run the transitions
-  enabled at every marking it passes through are recorded (a step bound's cycle counts as
-  enabled: its transitions did fire), so that ``check`` can name transitions no sample
-  enabled and conflicts a sample made real. A net that reads no input runs once, and
-  sampling stops at the first run that hits the step bound (each further one would cost the
-  whole bound only to repeat it).
-* a net **without outcome places** (any P/T net: a run may cycle for ever, and ending dead
-  is normal) is explored: for each distinct set of guard values the samples give, its state
-  space (:func:`petri.statespace.statespace`, bounded) says which transitions can fire, and,
-  for ``choice: error``, whether a marking enables several at the lowest priority.
+Samples ``{input key: value}`` are drawn over each data place's declared range ([0, 1] where
+none). A net with outcome places is *run* on each sample: a :class:`~petri.errors.RunError` is
+a counterexample, and the transitions enabled at each marking passed (a step bound's cycle
+too) are counted; sampling stops at the first step bound (each further run would cost the
+whole bound to repeat it). A net without outcome places (a run may cycle for ever, a dead end
+is normal) is explored: one bounded state space (:func:`petri.statespace.statespace`) per
+distinct set of guard values says which transitions can fire and where two conflict.
 """
 from __future__ import annotations
 
+from collections import Counter
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
-from itertools import combinations
+from itertools import chain, combinations
 from typing import Any
 
 import numpy as np
@@ -29,25 +21,14 @@ import numpy as np
 from petri.errors import ConflictError, RunError, StepBoundError
 from petri.model import FlatNet, Marking, Net
 
-__all__ = ["Sampler", "UniformSampler", "SamplingResult", "sample_net", "input_keys",
-           "input_ranges", "short_inputs", "conflict_pair", "EXPLORE_STATES"]
+__all__ = ["Sampler", "UniformSampler", "SamplingResult", "sample_net", "input_ranges",
+           "short_inputs", "conflict_pair", "EXPLORE_STATES"]
 
 Sampler = Callable[[np.random.Generator], Mapping[str, float]]
 """``sampler(rng) -> {input key: value}``; keys it leaves out count 0."""
 
 EXPLORE_STATES = 100_000
 """States explored per distinct guard mask of a net without outcome places."""
-
-
-def input_keys(flat: FlatNet) -> tuple[str, ...]:
-    """The input keys a run of ``flat`` reads, in data-place order, each once.
-
-    >>> from petri.model import DataPlace, FlatNet
-    >>> input_keys(FlatNet("n", {}, (), {}, {"a/x": DataPlace("a/x", None, "x"),
-    ...                                       "x": DataPlace("x", None, "x")}))
-    ('x',)
-    """
-    return tuple(dict.fromkeys(d.key for d in flat.data.values()))
 
 
 def input_ranges(flat: FlatNet) -> dict[str, tuple[float, float]]:
@@ -62,16 +43,10 @@ def input_ranges(flat: FlatNet) -> dict[str, tuple[float, float]]:
     """
     out: dict[str, tuple[float, float]] = {}
     for d in flat.data.values():
-        low = getattr(d, "low", None)
-        high = getattr(d, "high", None)
-        if low is None and high is None:
-            span = (0.0, 1.0)
-        elif high is None:
-            span = (float(low), float(low) + 1.0)
-        elif low is None:
-            span = (min(0.0, float(high) - 1.0), float(high))
-        else:
-            span = (float(low), float(high))
+        low, high = d.low, d.high
+        if low is None:
+            low = 0.0 if high is None else min(0.0, high - 1.0)
+        span = (float(low), float(low + 1.0 if high is None else high))
         if d.key in out:
             span = (max(out[d.key][0], span[0]), min(out[d.key][1], span[1]))
         out[d.key] = span
@@ -113,77 +88,62 @@ class UniformSampler:
 
 @dataclass
 class SamplingResult:
-    """What the samples showed.
-
-    ``enabled`` maps each transition path to how many samples enabled it; ``together`` maps
-    a pair of transitions (frozenset of paths) to the first input that enabled both at one
-    marking; ``conflicts`` the pairs an equal-priority conflict stopped a run (or, without
-    outcome places, a reachable marking) for, with that input; ``findings`` holds the first
-    counterexample of each other kind; ``stopped`` says why sampling ended before the last
-    sample, ``None`` when every sample ran.
+    """What the samples showed: ``enabled`` counts per transition path; ``together`` and
+    ``conflicts`` map a pair of paths (a frozenset) to the first input that enabled both at one
+    marking, or hit their equal-priority conflict; ``findings`` the first counterexample of
+    each other kind; ``stopped`` why sampling ended early (``None``: every sample ran).
     """
 
     count: int = 0
     failures: int = 0
-    enabled: dict[str, int] = field(default_factory=dict)
+    enabled: Counter[str] = field(default_factory=Counter)
     together: dict[frozenset[str], dict[str, float]] = field(default_factory=dict)
     conflicts: dict[frozenset[str], dict[str, float]] = field(default_factory=dict)
     findings: list[Any] = field(default_factory=list)
     stopped: str | None = None
 
 
-class _Enabling:
-    """The enabling rule over a flat net: :func:`petri.semantics.is_enabled`, then the guard
-    over the run's values."""
+class _Guards:
+    """Each transition's guard on a sample (one that fails counts false), and the transitions
+    a marking enables under them (:func:`petri.semantics.is_enabled`; every priority)."""
 
-    def __init__(self, flat: FlatNet) -> None:
+    def __init__(self, flat: FlatNet, params: Mapping[str, float] | None = None) -> None:
         from petri.semantics import capacities
 
         self.flat = flat
+        self.params = {k: float(v) for k, v in (params or {}).items()}
         self.capacity = capacities(flat)
-        self.checks = []
-        for t in flat.transitions:
-            fn = t.guard.compile(dict(t.names)) if t.guard is not None else None
-            self.checks.append((t, fn))
+        self.checks = [(t, None if t.guard is None else t.guard.compile(dict(t.names)))
+                       for t in flat.transitions]
 
-    def env(self, values: Mapping[str, float], params: Mapping[str, float]) -> dict[str, float]:
+    def mask(self, values: Mapping[str, float]) -> tuple[int, ...]:
         env = {name: float(values.get(d.key, 0.0)) for name, d in self.flat.data.items()}
-        env.update({k: float(v) for k, v in params.items()})
-        return env
+        env.update(self.params)
+        out = []
+        for _, fn in self.checks:
+            try:
+                out.append(int(fn is None or bool(fn(env))))
+            except (ArithmeticError, KeyError, ValueError):
+                out.append(0)
+        return tuple(out)
 
-    def guard(self, fn: Any, env: Mapping[str, float]) -> bool:
-        try:
-            return fn is None or bool(fn(env))
-        except (ArithmeticError, KeyError, ValueError):
-            return False
-
-    def enabled(self, marking: Marking, env: Mapping[str, float]) -> list[str]:
+    def enabled(self, marking: Marking, mask: Sequence[int]) -> list[str]:
         from petri.semantics import is_enabled
 
-        return [t.path for t, fn in self.checks
-                if is_enabled(t, marking, self.capacity) and self.guard(fn, env)]
-
-    def mask(self, env: Mapping[str, float]) -> tuple[int, ...]:
-        return tuple(int(self.guard(fn, env)) for _, fn in self.checks)
+        return [t.path for (t, _), g in zip(self.checks, mask)
+                if g and is_enabled(t, marking, self.capacity)]
 
 
-def conflict_pair(flat: FlatNet, counts: Sequence[int], rule: "_Enabling | None" = None,
-                  env: Mapping[str, float] | None = None) -> list[str]:
+def conflict_pair(flat: FlatNet, counts: Sequence[int], rule: _Guards | None = None,
+                  mask: Sequence[int] | None = None) -> list[str]:
     """The first two transitions that may fire at the lowest priority at the marking
     ``counts`` (token counts in place order): the conflict a state space found there."""
-    rule = rule if rule is not None else _Enabling(flat)
+    rule = rule if rule is not None else _Guards(flat)
     marking = Marking(dict(zip(flat.places, (int(v) for v in counts))))
-    now = set(rule.enabled(marking, env or {}))
+    now = set(rule.enabled(marking, rule.mask({}) if mask is None else mask))
     ts = [t for t in flat.transitions if t.path in now]
     low = min((t.priority for t in ts), default=0)
     return [t.path for t in ts if t.priority == low][:2]
-
-
-def _markings(result: Any, initial: Marking) -> Sequence[Marking]:
-    trace = getattr(result, "trace", None)
-    if trace is None:
-        return (initial,)
-    return (trace.initial, *(s.marking for s in trace.steps))
 
 
 _KINDS = (
@@ -257,67 +217,50 @@ def sample_net(
     flat: FlatNet = machine.net
     keys = tuple(machine.inputs)
     sampler = sampler if sampler is not None else UniformSampler(keys, ranges=input_ranges(flat))
-    run_params = {**machine.params, **(params or {})}
-    rule = _Enabling(flat)
+    rule = _Guards(flat, {**machine.params, **(params or {})})
     rng = np.random.default_rng(seed)
     edge = list(getattr(sampler, "edge_cases", ()))
-    total = len(edge) + samples if keys else 1
-
-    def inputs() -> Iterable[dict[str, float]]:
-        if not keys:  # no input: every sample is the same run
-            yield {}
-            return
-        for drawn in edge:
-            yield {k: float(drawn.get(k, 0.0)) for k in keys}
-        for _ in range(samples):
-            drawn = sampler(rng)
-            yield {k: float(drawn.get(k, 0.0)) for k in keys}
-
+    drawn = chain(edge, (sampler(rng) for _ in range(samples))) if keys else ({},)  # lazily
+    inputs = ({k: float(d.get(k, 0.0)) for k in keys} for d in drawn)
     if not flat.outcome_places:
-        return _explore_samples(flat, rule, inputs(), run_params)
-    return _run_samples(machine, flat, rule, inputs(), run_params, params, seed, total)
+        return _explore_samples(flat, rule, inputs)
+    return _run_samples(machine, rule, inputs, params, seed, len(edge) + samples if keys else 1)
 
 
-def _run_samples(machine, flat, rule, samples, run_params, params, seed, total) -> SamplingResult:
+def _run_samples(machine, rule, samples, params, seed, total) -> SamplingResult:
     from petri.analysis import Finding
 
     out = SamplingResult()
     seen_kinds: set[str] = set()
     for values in samples:
         out.count += 1
-        env = rule.env(values, run_params)
         try:
-            result = machine.run(values, params=params or None, trace=True)
-            markings = _markings(result, flat.initial_marking)
+            trace = machine.run(values, params=params or None, trace=True).trace
+            markings = (trace.initial, *(s.marking for s in trace.steps))
         except RunError as exc:
             out.failures += 1
             kind = _kind(exc)
-            markings = (flat.initial_marking,)
-            if kind == "conflict":
-                named = tuple(getattr(exc, "transitions", ()))[:2]
-                if len(named) == 2:
-                    out.conflicts.setdefault(frozenset(named), values)
-                    for path in named:
-                        out.enabled[path] = out.enabled.get(path, 0) + 1
-            elif kind not in seen_kinds:
+            markings = (machine.net.initial_marking,)
+            named = tuple(getattr(exc, "transitions", ()))[:2]
+            if kind == "conflict" and len(named) == 2:
+                out.conflicts.setdefault(frozenset(named), values)
+                out.enabled.update(named)
+            elif kind != "conflict" and kind not in seen_kinds:
                 seen_kinds.add(kind)
-                message = str(exc)
-                if len(message) > 400:
-                    message = message[:400] + " ..."
+                message = str(exc) if len(str(exc)) <= 400 else str(exc)[:400] + " ..."
                 out.findings.append(Finding(
                     f"sample-{kind}", f"sample {out.count} (seed {seed}) fails: {message}; "
                     f"inputs {short_inputs(values)}"))
-            for path in getattr(exc, "cycle", ()) or ():
-                out.enabled[path] = out.enabled.get(path, 0) + 1
+            out.enabled.update(getattr(exc, "cycle", ()) or ())
             if kind == "step-bound" and out.count < total:
                 out.stopped = (f"sampling stopped at sample {out.count} of {total}: its run hit "
                                "the step bound, and further samples would only repeat that "
                                "finding at the same cost (no never-enabled finding is drawn "
                                "from so few samples)")
+        mask = rule.mask(values)
         for m in markings:
-            now = rule.enabled(m, env)
-            for path in now:
-                out.enabled[path] = out.enabled.get(path, 0) + 1
+            now = rule.enabled(m, mask)
+            out.enabled.update(now)
             for a, b in combinations(now, 2):
                 out.together.setdefault(frozenset((a, b)), values)
         if out.stopped is not None:
@@ -325,7 +268,7 @@ def _run_samples(machine, flat, rule, samples, run_params, params, seed, total) 
     return out
 
 
-def _explore_samples(flat, rule, samples, run_params) -> SamplingResult:
+def _explore_samples(flat, rule, samples) -> SamplingResult:
     """Samples of a net without outcome places: one bounded state space per guard mask."""
     from petri.statespace import statespace
 
@@ -333,20 +276,19 @@ def _explore_samples(flat, rule, samples, run_params) -> SamplingResult:
     fired_by_mask: dict[tuple[int, ...], tuple[str, ...]] = {}
     for values in samples:
         out.count += 1
-        mask = rule.mask(rule.env(values, run_params))
+        mask = rule.mask(values)
         if mask not in fired_by_mask:
             space = statespace(flat, mask=mask, max_states=EXPLORE_STATES)
-            fired = tuple(t for t in space.transitions if t not in space.dead_transitions)
-            fired_by_mask[mask] = fired
+            fired_by_mask[mask] = tuple(t for t in space.transitions
+                                        if t not in space.dead_transitions)
             if not space.complete and out.stopped is None:
                 out.stopped = (f"the state space of sample {out.count} has more than "
                                f"{EXPLORE_STATES:,} states: transitions it did not reach are "
                                "not reported as never enabled")
-            if space.conflict is not None and getattr(flat, "choice", "error") == "error":
-                pair = conflict_pair(flat, space.conflict, rule, rule.env(values, run_params))
+            if space.conflict is not None and flat.choice == "error":
+                pair = conflict_pair(flat, space.conflict, rule, mask)
                 if len(pair) == 2:
                     out.conflicts.setdefault(frozenset(pair), values)
                     out.failures += 1
-        for path in fired_by_mask[mask]:
-            out.enabled[path] = out.enabled.get(path, 0) + 1
+        out.enabled.update(fired_by_mask[mask])
     return out
