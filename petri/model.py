@@ -1,11 +1,8 @@
 """The net model: immutable value objects for places, transitions, sub-nets and whole nets.
 
-A :class:`Net` is what the loader builds from one YAML file (hierarchical: substitution
-transitions hold their sub-nets). :func:`petri.flatten.flatten` turns it into a
-:class:`FlatNet`, the one form the interpreter, the batch evaluator, the analysis, the
-renderer and the PNML exporter work on. Nothing here knows about DSmT: a data place reads a
-named value that the caller binds (the key may be a keyed read such as ``m(Sp&Pa)``, which
-only the caller's binder understands).
+The loader builds a hierarchical :class:`Net` per YAML file; :func:`petri.flatten.flatten`
+turns it into the :class:`FlatNet` every tool works on. A data place reads a value the caller
+binds (a keyed read such as ``m(Sp&Pa)`` means something only to the caller's binder).
 """
 from __future__ import annotations
 
@@ -65,13 +62,9 @@ class Place:
 
 @dataclass(frozen=True)
 class DataPlace:
-    """A read-only place holding a value the caller binds.
-
-    ``read`` is the text written in the YAML (``m(Sp&Pa)``), or ``None`` when the place is
-    bound by its own name; ``key`` is the input name the caller supplies a value under (the
-    binder's canonical spelling of ``read``, or the place's name). ``low``/``high`` are the
-    declared range of its values (``reads: {temp: {read: null, min: 10, max: 35}}``), or
-    ``None`` when not declared (the sampler of ``check`` then uses [0, 1]).
+    """A read-only place holding a value the caller binds: ``read`` as written (``m(Sp&Pa)``,
+    ``None``: bound by its name), ``key`` the input name the value comes under, ``low`` and
+    ``high`` its declared range (``None`` when open; ``check`` samples [0, 1] then).
     """
 
     name: str
@@ -84,13 +77,9 @@ class DataPlace:
 
 @dataclass(frozen=True)
 class Transition:
-    """A transition: weighted input and output arcs, an optional guard, a priority.
-
-    Lower ``priority`` fires first when several are enabled (default 0). ``stage`` labels a
-    deciding transition (the application reports the stage of the last labelled one fired).
-    ``inhibit`` maps a place to ``n``: the transition is enabled only while the place holds
-    fewer than ``n`` tokens (``inhibit: [p]`` means n = 1: ``p`` empty).
-    """
+    """A transition: weighted arcs, an optional guard, a ``priority`` (lower fires first),
+    a ``stage`` label, and inhibitor arcs (``inhibit``: place -> n, enabled only while the place
+    holds fewer than n tokens)."""
 
     id: str
     inputs: Mapping[str, int]
@@ -105,11 +94,8 @@ class Transition:
 
 @dataclass(frozen=True)
 class Substitution:
-    """A substitution transition (CPN Tools' sense): it stands for the sub-net ``net``.
-
-    ``bind`` maps each port place of the sub-net to a place of the enclosing net; the two
-    are fused when the net is flattened.
-    """
+    """A substitution transition (CPN Tools' sense) standing for the sub-net ``net``;
+    ``bind`` maps each of its ports to the enclosing net's place it is fused with."""
 
     id: str
     net: "Net"
@@ -120,9 +106,7 @@ class Substitution:
 
 @dataclass(frozen=True)
 class ParamRange:
-    """The valid values of a param: ``low <= value <= high`` (``-inf``/``inf`` when open).
-
-    Declared in a net's YAML as ``name: {default: .., min: .., max: .., doc: ..}``.
+    """The valid values of a param, ``low <= value <= high`` (``-inf``/``inf`` when open).
 
     >>> r = ParamRange(0.0, 0.01)
     >>> 0.005 in r, -1.0 in r, str(r)
@@ -161,20 +145,15 @@ class Net:
     doc: str = ""
     source: str | None = field(default=None, compare=False)
     param_ranges: Mapping[str, ParamRange] = field(default_factory=frozen_map)
-    """The params written in the long form ``{default, min, max, doc}``, by name."""
+    """The ranges of the params written ``{default, min, max, doc}``, by name."""
     choice: str = "error"
-    """What several enabled transitions of the lowest priority do: ``error``, ``first`` (file
-    order) or ``random`` (uniform, seeded); see :data:`petri.semantics.CHOICES`."""
+    """Several enabled at the lowest priority: ``error``, ``first`` or ``random``."""
 
 
 @dataclass(frozen=True)
 class FlatTransition:
-    """A transition of the flattened net.
-
-    ``path`` is the net path used in traces (``decision/sub_p2/SpPa_to_Sp``); input and
-    output places are flat place names; the guard's names are resolved to flat data-place
-    names and params.
-    """
+    """A transition of the flat net: ``path`` as in traces (``decision/sub_p2/SpPa_to_Sp``),
+    flat place names, and ``names`` mapping each guard name to a flat data place or param."""
 
     path: str
     inputs: Mapping[str, int]
@@ -190,11 +169,8 @@ class FlatTransition:
 
 @dataclass(frozen=True)
 class FlatNet:
-    """A net with every substitution transition replaced by its sub-net's contents.
-
-    Place names of sub-nets are qualified by the substitution path (``sub_p2/enter``), except
-    port places, which are fused into the enclosing net's places. Params form one namespace.
-    """
+    """A net with every substitution replaced by its sub-net: places qualified by the
+    substitution path (``sub_p2/enter``) except fused ports; params in one namespace."""
 
     name: str
     places: Mapping[str, Place]
@@ -203,10 +179,9 @@ class FlatNet:
     data: Mapping[str, DataPlace]
     source: str | None = field(default=None, compare=False)
     param_ranges: Mapping[str, ParamRange] = field(default_factory=frozen_map)
-    """Each param some net of the hierarchy writes in the long form: the intersection of
-    the ranges they declare."""
+    """Per param, the intersection of the ranges the nets of the hierarchy declare."""
     choice: str = "error"
-    """The root net's ``choice:`` (``error``, ``first`` or ``random``)."""
+    """The root net's ``choice:``."""
 
     @property
     def outcome_places(self) -> tuple[str, ...]:
@@ -219,9 +194,8 @@ class FlatNet:
 
 
 class Marking(Mapping[str, int]):
-    """An immutable, canonical marking: place name -> token count, zero counts dropped.
-
-    Two markings with the same non-zero counts are equal and hash alike.
+    """An immutable, canonical marking: place name -> token count, zero counts dropped (so
+    markings with the same non-zero counts are equal and hash alike).
 
     >>> Marking({"a": 1, "b": 0}) == Marking({"a": 1})
     True

@@ -174,8 +174,7 @@ def load_yaml(text: str, file: str = "<string>", limits: Limits = DEFAULT_LIMITS
         node = loader.get_single_node()
         if node is None:
             return None
-        _check_expanded_size(node, file, limits)
-        return _Builder(loader, file, text, limits).build(node, 0)
+        return _Builder(loader, file, text, limits).build(node, 0)[0]
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         problem = exc.problem or exc.context or "invalid YAML"
@@ -228,103 +227,68 @@ def plain_yaml_problem(problem: str) -> str:
     return problem
 
 
-def _children(node: Node) -> list[Node]:
-    if isinstance(node, SequenceNode):
-        return list(node.value)
-    if isinstance(node, MappingNode):
-        return [n for pair in node.value for n in pair]
-    return []
-
-
-def _check_expanded_size(root: Node, file: str, limits: Limits) -> None:
-    """Refuse a document whose node count with aliases expanded exceeds ``max_nodes``.
-
-    Counted on the composed graph (each shared node once, memoised), so an alias bomb is
-    refused before anything is built; the error points at the outermost node still too big.
-    """
-    sizes: dict[int, int] = {}
-    cap = limits.max_nodes + 1
-
-    def size(node: Node, active: frozenset[int]) -> int:
-        key = id(node)
-        if key in sizes:
-            return sizes[key]
-        if key in active:  # recursive alias: the builder reports it with its location
-            return 1
-        total = 1
-        inner = active | {key}
-        for child in _children(node):
-            total = min(cap, total + size(child, inner))
-        sizes[key] = total
-        return total
-
-    if size(root, frozenset()) <= limits.max_nodes:
-        return
-    node = root
-    while True:
-        big = next((c for c in _children(node) if sizes.get(id(c), 0) > limits.max_nodes), None)
-        if big is None:
-            break
-        node = big
-    raise LoadError.at("too many YAML nodes (aliases expanded; an alias bomb?): expected at most "
-                       f"{limits.max_nodes}", _loc(file, node.start_mark))
-
-
 class _Builder:
+    """Turns the composed node graph into values. Each node is built once (an alias shares
+    its anchor's value) with its size (aliases expanded) and height, so an alias bomb costs
+    what its text costs and is refused by ``max_nodes`` where it grows too big."""
+
     def __init__(self, loader: yaml.SafeLoader, file: str, text: str, limits: Limits) -> None:
         self.loader = loader
         self.limits = limits
         self.file = file
         self.text = text
         self.active: set[int] = set()
+        self.built: dict[int, tuple[Any, int, int]] = {}  # id(node) -> value, size, height
 
     def error(self, message: str, node: Node) -> LoadError:
         return LoadError.at(message, _loc(self.file, node.start_mark))
 
-    def build(self, node: Node, depth: int) -> Any:
-        """The value of ``node`` (its expanded size was checked before: no count here)."""
-        if depth > self.limits.max_depth:
+    def build(self, node: Node, depth: int) -> tuple[Any, int, int]:
+        """``(value, size, height)`` of ``node`` found ``depth`` levels below the root."""
+        done = self.built.get(id(node))
+        if depth + (0 if done is None else done[2]) > self.limits.max_depth:
             raise self.error(f"YAML nested too deeply: expected at most {self.limits.max_depth} "
                              "levels of lists and mappings", node)
+        if done is not None:
+            return done
         if id(node) in self.active:
             raise self.error("recursive YAML alias: an anchor used inside itself", node)
         if isinstance(node, ScalarNode):
-            return self.scalar(node)
+            done = self.built[id(node)] = (self.scalar(node), 1, 0)
+            return done
         if node.tag not in _PLAIN_TAGS:
             raise self.error(f"YAML tag {node.tag!r} is not allowed: expected plain lists and mappings",
                              node)
         self.active.add(id(node))
-        try:
-            if isinstance(node, SequenceNode):
-                out = YList()
-                out.loc = _loc(self.file, node.start_mark)
-                out.item_locs = []
-                for item in node.value:
-                    out.append(self.build(item, depth + 1))
-                    out.item_locs.append(_loc(self.file, item.start_mark))
-                return out
-            if isinstance(node, MappingNode):
-                return self.mapping(node, depth)
-            raise self.error(f"unsupported YAML node {node.id}", node)  # pragma: no cover
-        finally:
-            self.active.discard(id(node))
-
-    def mapping(self, node: MappingNode, depth: int) -> YMap:
-        out = YMap()
+        out = YList() if isinstance(node, SequenceNode) else YMap()
         out.loc = _loc(self.file, node.start_mark)
-        out.key_locs, out.value_locs = {}, {}
-        for knode, vnode in node.value:
-            if not isinstance(knode, ScalarNode):
-                raise self.error("mapping keys must be plain text, not lists or mappings", knode)
-            key = knode.value
-            if key in out:
-                first = out.key_locs[key]
-                raise self.error(f"duplicate key {key!r} (first written at line {first.line})",
-                                 knode)
-            out[key] = self.build(vnode, depth + 1)
-            out.key_locs[key] = _loc(self.file, knode.start_mark)
-            out.value_locs[key] = _loc(self.file, vnode.start_mark)
-        return out
+        size, height = 1, 0
+        if isinstance(out, YList):
+            out.item_locs = []
+            for item in node.value:
+                value, n, h = self.build(item, depth + 1)
+                out.append(value)
+                out.item_locs.append(_loc(self.file, item.start_mark))
+                size, height = size + n, max(height, h + 1)
+        else:
+            out.key_locs, out.value_locs = {}, {}
+            for knode, vnode in node.value:
+                if not isinstance(knode, ScalarNode):
+                    raise self.error("mapping keys must be plain text, not lists or mappings", knode)
+                key = knode.value
+                if key in out:
+                    raise self.error(f"duplicate key {key!r} (first written at line "
+                                     f"{out.key_locs[key].line})", knode)
+                out[key], n, h = self.build(vnode, depth + 1)
+                out.key_locs[key] = _loc(self.file, knode.start_mark)
+                out.value_locs[key] = _loc(self.file, vnode.start_mark)
+                size, height = size + n + 1, max(height, h + 1)
+        self.active.discard(id(node))
+        if size > self.limits.max_nodes:
+            raise self.error("too many YAML nodes (aliases expanded; an alias bomb?): expected "
+                             f"at most {self.limits.max_nodes}", node)
+        done = self.built[id(node)] = (out, size, height)
+        return done
 
     def scalar(self, node: ScalarNode) -> Any:
         value = self.loader.construct_object(node, deep=True)
