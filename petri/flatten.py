@@ -1,11 +1,10 @@
 """Flatten a hierarchical net: every substitution transition replaced by its sub-net.
 
-Rules (docs/net-format.md): a sub-net's port places are fused with the parent places they are
-bound to; its other places and its data places are qualified by the substitution path
-(``sub_p2/enter``); params form one namespace (the outer net's default wins, and every range
-declared for a param applies: the default must lie in each); only the root's outcome labels
-count. The root follows the standalone-run rule: one token is added on each
-``in`` port, and each ``out`` port without an outcome label is an outcome labelled by its name.
+Rules (docs/net-format.md): ports fuse with the places they are bound to, other places and
+data places are qualified by the substitution path (``sub_p2/enter``); params form one
+namespace (the outer default wins and must lie in every declared range); only the root's
+outcome labels count, and the root runs standalone: a token on each ``in`` port, each
+unlabelled ``out`` port an outcome named after itself.
 """
 from __future__ import annotations
 
@@ -24,8 +23,8 @@ nested files would make 2**30)."""
 
 
 def flat_size(net: Net, _memo: dict[int, int] | None = None) -> int:
-    """The number of places and transitions of ``net`` once flattened (computed without
-    flattening: each distinct sub-net is counted once, then multiplied by its uses).
+    """The number of places and transitions of ``net`` once flattened, counted without
+    flattening (each distinct sub-net once, times its uses).
 
     >>> from petri.loader import load
     >>> flat_size(load('''
@@ -67,7 +66,10 @@ def flatten(net: Net) -> FlatNet:
     builder = _Flattener()
     builder.collect_params(net)
     builder.expand(net, "", {}, net.name, root=True)
-    builder.check_keys()
+    clash = next((d for d in builder.data.values() if d.key in builder.params), None)
+    if clash is not None:  # input keys and param names share the run's namespace
+        raise LoadError.at(f"data place {clash.name!r} is bound by the key {clash.key!r}, which "
+                           "is also a param name; expected distinct names", clash.loc)
     return FlatNet(
         name=net.name,
         places=frozen_map(builder.places),
@@ -104,12 +106,9 @@ class _Flattener:
                     f"param {k!r}: the default {format_number(self.params[k])} of net "
                     f"{self._given_by[k]!r} is outside the range {declared} declared here; "
                     "expected the nets to agree", declared.loc)
-            old = self.ranges.get(k)
-            if old is None:
-                self.ranges[k] = declared
-            else:
-                self.ranges[k] = ParamRange(max(old.low, declared.low), min(old.high, declared.high),
-                                            old.doc or declared.doc, declared.loc)
+            old = self.ranges.get(k, declared)
+            self.ranges[k] = ParamRange(max(old.low, declared.low), min(old.high, declared.high),
+                                        old.doc or declared.doc, declared.loc)
         for sub in net.substitutions:
             self.collect_params(sub.net)
 
@@ -120,11 +119,9 @@ class _Flattener:
         for name, p in net.places.items():
             if name in fused:
                 continue
-            tokens, outcome = p.tokens, p.outcome if root else None
-            if root and name in net.ports_in:
-                tokens += 1
-            if root and name in net.ports_out and outcome is None:
-                outcome = name
+            tokens = p.tokens + int(root and name in net.ports_in)  # the standalone-run rule
+            outcome = None if not root else name if p.outcome is None and name in net.ports_out \
+                else p.outcome
             self.places[q(name)] = Place(q(name), tokens, outcome, p.doc, p.loc, p.capacity)
         for name, d in net.data.items():
             self.data[qual + name] = dataclasses.replace(d, name=qual + name)
@@ -152,14 +149,6 @@ class _Flattener:
         for sub in net.substitutions:
             inner = {port: q(target) for port, target in sub.bind.items()}
             self.expand(sub.net, f"{qual}{sub.id}/", inner, f"{path}/{sub.id}", root=False)
-
-    def check_keys(self) -> None:
-        """Input keys and param names share the run's namespace: they must differ."""
-        for d in self.data.values():
-            if d.key in self.params:
-                raise LoadError.at(
-                    f"data place {d.name!r} is bound by the key {d.key!r}, which is also a param "
-                    "name; expected distinct names", d.loc)
 
 
 def _merge(arcs: Mapping[str, int], q, join=lambda a, b: a + b) -> dict[str, int]:
