@@ -28,7 +28,7 @@ from petri.yamlio import (DEFAULT_LIMITS, Limits, YList, YMap, has_top_key, load
                           locate_in, read_yaml_file)
 
 __all__ = ["load", "load_schema", "schema_path", "validate_schema", "schema_problems",
-           "input_key", "KEYS"]
+           "input_key", "finite", "KEYS"]
 
 KEYS: Mapping[str, frozenset[str]] = {
     "net": frozenset({"net", "doc", "choice", "functions", "ports", "params", "reads", "places",
@@ -339,15 +339,27 @@ class _Loader:
         return _NetBuilder(self, doc, file, folder, chain).build()
 
 
+def finite(value: Any, what: str, loc: Location | None) -> float:
+    """A number (the schema checked its type) as a finite float, else a LoadError at ``loc``.
+
+    >>> finite(10 ** 400, "param 't'", None)
+    Traceback (most recent call last):
+    ...
+    petri.errors.LoadError: param 't' is an integer of about 401 digits, too large for a float; expected a finite number
+    """
+    try:
+        number = float(value)
+    except OverflowError:
+        raise LoadError.at(f"{what} is {describe(value)}, too large for a float; expected a "
+                           "finite number", loc) from None
+    if not math.isfinite(number):
+        raise LoadError.at(f"{what} must be a finite number, got {format_number(number)}", loc)
+    return number
+
+
 def _finite(spec: Mapping[str, Any], key: str, what: str, label: str | None = None) -> float | None:
-    """``spec[key]`` as a finite float (None when absent); a LoadError for nan/inf."""
-    if key not in spec:
-        return None
-    value = float(spec[key])
-    if not math.isfinite(value):
-        raise LoadError.at(f"{what}: {label or key} must be a finite number, got "
-                           f"{format_number(value)}", loc_of(spec, key))
-    return value
+    """``spec[key]`` as a finite float, ``None`` when absent."""
+    return finite(spec[key], f"{what}: {label or key}", loc_of(spec, key)) if key in spec else None
 
 
 def _bounds(spec: Mapping[str, Any], what: str) -> tuple[float | None, float | None]:

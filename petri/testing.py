@@ -19,7 +19,6 @@ matches a net reading ``m(Pa|Cy)``); absent inputs count 0. A broken case is tha
 from __future__ import annotations
 
 import difflib
-import math
 import os
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -237,24 +236,12 @@ def _resolve_net(ref: str, test_path: Path, resolver: NetResolver | None,
     return Path(found).resolve()
 
 
-def _finite(value: Any, what: str, loc: Location | None) -> float:
-    """A number (the schema checked the type) as a finite float, else a LoadError at ``loc``."""
-    try:
-        number = float(value)
-    except OverflowError:
-        raise LoadError.at(f"{what} is {describe(value)}, too large for a float; expected a "
-                           "finite number", loc) from None
-    if not math.isfinite(number):
-        raise LoadError.at(f"{what} is {value}; expected a finite number (NaN and infinity are "
-                           "not inputs)", loc)
-    return number
-
-
 def _numbers(doc: Mapping, key: str, what: str) -> dict[str, float]:
+    from petri.loader import finite
     from petri.yamlio import loc_of
 
     value = doc.get(key) or {}
-    return {str(k): _finite(v, f"{what} {describe(str(k))}", loc_of(value, k))
+    return {str(k): finite(v, f"{what} {describe(str(k))}", loc_of(value, k))
             for k, v in value.items()}
 
 

@@ -84,7 +84,7 @@ def test_a_broken_case_is_its_error_and_the_other_cases_and_files_run(tmp_path, 
     assert "ERROR test_a.yaml: not a number" in lines and "ERROR test_a.yaml: infinite" in lines
     assert "PASS test_b.yaml: sphere wins" in lines and "2 passed, 3 failed" in lines
     assert "an integer of about 401 digits, too large" in text and big not in text
-    assert "expected a finite number (NaN and infinity are not inputs)" in text
+    assert "must be a finite number, got nan" in text and "got inf" in text
     assert "test_a.yaml:5:21:" in text   # the huge value's own place
 
 

@@ -80,6 +80,7 @@ def test_an_override_outside_the_range_is_an_input_error_on_every_run_path(tmp_p
     ("{default: 2, min: 0, max: 1}", 3, 16, "param 't': default 2 is outside its range [0, 1]"),
     ("{default: 0, min: 1, max: 0}", 3, 32, "param 't': max 0 is below min 1"),
     ("{default: 0, max: .inf}", 3, 24, "param 't': max must be a finite number"),
+    ("{default: 1" + "0" * 400 + "}", 3, 16, "an integer of about 401 digits, too large"),
     ("{min: 0, max: 1}", 3, 6, "missing key 'default' in param 't'"),
     ("{default: 0, low: 0}", 3, 19, "unknown key 'low' in param 't'; expected one of: "
                                     "default, doc, max, min"),
