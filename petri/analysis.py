@@ -18,6 +18,7 @@ from typing import Any
 import networkx as nx
 
 from petri._common import as_flat
+from petri.engine import compile as compile_machine
 from petri.errors import PetriError
 from petri.invariants import InvariantLimit, invariant_text, p_invariants
 from petri.model import FlatNet, FlatTransition, Marking, Net
@@ -369,7 +370,8 @@ def check(
     if exact and sk.complete:  # no guards: the skeleton is the state space, nothing to sample
         sampled = SamplingResult(count=1, enabled=dict.fromkeys(sk.fired(), 1))
         if sk.space.conflict is not None and choice == "error":
-            sampled.conflicts[frozenset(conflict_pair(flat, sk.space.conflict))] = {}
+            pair = conflict_pair(compile_machine(flat, binder=binder), sk.space.conflict)
+            sampled.conflicts[frozenset(pair)] = {}
     elif samples > 0 or sampler is not None:
         sampled = sample_net(net_or_flat, sampler=sampler, samples=samples, seed=seed,
                              params=params, binder=binder)

@@ -134,16 +134,17 @@ class _Guards:
                 if g and is_enabled(t, marking, self.capacity)]
 
 
-def conflict_pair(flat: FlatNet, counts: Sequence[int], rule: _Guards | None = None,
-                  mask: Sequence[int] | None = None) -> list[str]:
-    """The first two transitions that may fire at the lowest priority at the marking
-    ``counts`` (token counts in place order): the conflict a state space found there."""
-    rule = rule if rule is not None else _Guards(flat)
-    marking = Marking(dict(zip(flat.places, (int(v) for v in counts))))
-    now = set(rule.enabled(marking, rule.mask({}) if mask is None else mask))
-    ts = [t for t in flat.transitions if t.path in now]
-    low = min((t.priority for t in ts), default=0)
-    return [t.path for t in ts if t.priority == low][:2]
+def conflict_pair(machine: Any, counts: Sequence[int], values: Mapping[str, float] | None = None,
+                  params: Mapping[str, float] | None = None) -> list[str]:
+    """The first two transitions that may fire at the marking ``counts`` (token counts in
+    place order) by the engine's rule (:meth:`petri.engine.Machine.enabled`): the conflict a
+    state space found there (none when a guard fails to evaluate)."""
+    marking = dict(zip(machine.net.places, map(int, counts)))
+    try:
+        return list(machine.enabled(marking, {**dict.fromkeys(machine.inputs, 0.0), **(values or {})},
+                                    params))[:2]
+    except RunError:
+        return []
 
 
 _KINDS = (
@@ -223,7 +224,7 @@ def sample_net(
     drawn = chain(edge, (sampler(rng) for _ in range(samples))) if keys else ({},)  # lazily
     inputs = ({k: float(d.get(k, 0.0)) for k in keys} for d in drawn)
     if not flat.outcome_places:
-        return _explore_samples(flat, rule, inputs)
+        return _explore_samples(machine, rule, inputs, params)
     return _run_samples(machine, rule, inputs, params, seed, len(edge) + samples if keys else 1)
 
 
@@ -268,7 +269,7 @@ def _run_samples(machine, rule, samples, params, seed, total) -> SamplingResult:
     return out
 
 
-def _explore_samples(flat, rule, samples) -> SamplingResult:
+def _explore_samples(machine, rule, samples, params) -> SamplingResult:
     """Samples of a net without outcome places: one bounded state space per guard mask."""
     from petri.statespace import statespace
 
@@ -278,15 +279,15 @@ def _explore_samples(flat, rule, samples) -> SamplingResult:
         out.count += 1
         mask = rule.mask(values)
         if mask not in fired_by_mask:
-            space = statespace(flat, mask=mask, max_states=EXPLORE_STATES)
+            space = statespace(machine.net, mask=mask, max_states=EXPLORE_STATES)
             fired_by_mask[mask] = tuple(t for t in space.transitions
                                         if t not in space.dead_transitions)
             if not space.complete and out.stopped is None:
                 out.stopped = (f"the state space of sample {out.count} has more than "
                                f"{EXPLORE_STATES:,} states: transitions it did not reach are "
                                "not reported as never enabled")
-            if space.conflict is not None and flat.choice == "error":
-                pair = conflict_pair(flat, space.conflict, rule, mask)
+            if space.conflict is not None and machine.choice == "error":
+                pair = conflict_pair(machine, space.conflict, values, params)
                 if len(pair) == 2:
                     out.conflicts.setdefault(frozenset(pair), values)
                     out.failures += 1
