@@ -186,10 +186,6 @@ class Summary:
 # --------------------------------------------------------------------------- loading
 
 
-class _NetNotAllowed(Exception):
-    """A ``net:`` that names a file a net test may not read (outside, absolute, not YAML)."""
-
-
 def registered_nets(ref: str) -> Path | None:
     """The net named ``ref`` by a package registered under the entry-point group
     ``petri.nets`` (a callable name -> path), or ``None``: the default resolver, so
@@ -207,33 +203,38 @@ def registered_nets(ref: str) -> Path | None:
 
 
 def _resolve_net(ref: str, test_path: Path, resolver: NetResolver | None,
-                 allow_outside: bool = False) -> Path:
+                 allow_outside: bool, loc: Location | None) -> Path:
     """The net file a test's ``net:`` names: a YAML file beside the test or in the folder
     above (where its links lead too), else a name the resolver knows. An absolute path and a
     path leaving that folder are refused unless ``allow_outside``."""
     here = test_path.parent
     root = here.resolve().parent
-    if os.path.isabs(ref) and not allow_outside:
-        raise _NetNotAllowed(f"is an absolute path; a net test names its net relative to "
-                             f"its own file (inside {root}) or by a registered net's name")
     candidates = [here / ref]
     if not ref.endswith((".yaml", ".yml")) and "/" not in ref:
         candidates += [here / f"{ref}.yaml", here.parent / f"{ref}.yaml"]
-    for c in (c for c in candidates if c.exists()):
-        real = c.resolve()
-        if not allow_outside and not real.is_relative_to(root):
-            raise _NetNotAllowed(f"leads to {'a file' if c.is_symlink() else 'a path'} "
-                                 f"outside {root}; a net test's net stays in the folder of "
-                                 "the test or the one above it")
-        if not real.is_file():
-            raise _NetNotAllowed("is not a regular file; expected a YAML net")
-        if real.suffix not in (".yaml", ".yml"):
-            raise _NetNotAllowed("is not a .yaml or .yml file; expected a YAML net")
-        return real
-    found = (resolver or registered_nets)(ref)
-    if found is None:
-        raise FileNotFoundError(ref)
-    return Path(found).resolve()
+    cand = next((c for c in candidates if c.exists()), None)
+    real = None if cand is None else cand.resolve()
+    problem = None
+    if os.path.isabs(ref) and not allow_outside:
+        problem = (f"is an absolute path; a net test names its net relative to its own file "
+                   f"(inside {root}) or by a registered net's name")
+    elif real is not None and not allow_outside and not real.is_relative_to(root):
+        problem = (f"leads to {'a file' if cand.is_symlink() else 'a path'} outside "
+                   f"{root}; a net test's net stays in the folder of the test or the one above it")
+    elif real is not None and not real.is_file():
+        problem = "is not a regular file; expected a YAML net"
+    elif real is not None and real.suffix not in (".yaml", ".yml"):
+        problem = "is not a .yaml or .yml file; expected a YAML net"
+    elif real is None:
+        found = (resolver or registered_nets)(ref)
+        real = None if found is None else Path(found).resolve()
+        problem = None if found is not None else (
+            f"not found: expected a YAML file relative to {here} or the name of a net "
+            "registered under the entry-point group petri.nets (the shipped nets: decision, "
+            "sub_p1, ...)")
+    if problem is not None:
+        raise LoadError.at(f"net {describe(ref)} {problem}", loc)
+    return real
 
 
 def _numbers(doc: Mapping, key: str, what: str) -> dict[str, float]:
@@ -307,16 +308,7 @@ def load_test_file(path: str | os.PathLike[str], *, resolve_net: NetResolver | N
         if where[:1] != ("cases",) or len(where) < 2:
             raise error
         broken.setdefault(where[1], str(error))
-    ref = doc["net"]
-    try:
-        net_path = _resolve_net(ref, path, resolve_net, allow_outside)
-    except _NetNotAllowed as exc:
-        raise LoadError.at(f"net {describe(ref)} {exc}", loc_of(doc, "net")) from None
-    except FileNotFoundError:
-        raise LoadError.at(f"net {describe(ref)} not found: expected a YAML file relative to "
-                           f"{path.parent} or the name of a net registered under the "
-                           "entry-point group petri.nets (the shipped nets: decision, sub_p1, "
-                           "...)", loc_of(doc, "net")) from None
+    net_path = _resolve_net(doc["net"], path, resolve_net, allow_outside, loc_of(doc, "net"))
     binder = None
     if doc.get("binder") is not None:
         binder = binders.get(str(doc["binder"]))
