@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import json
 import os
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -213,6 +213,10 @@ class Skeleton:
     flat: FlatNet
     complete: bool
     unbounded: tuple[str, ...] | None = None
+
+    @property
+    def initial(self) -> Marking:
+        return self.flat.initial_marking
 
     @property
     def graph(self) -> nx.MultiDiGraph:
