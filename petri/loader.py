@@ -28,19 +28,7 @@ from petri.yamlio import (DEFAULT_LIMITS, Limits, YList, YMap, has_top_key, load
                           locate_in, read_yaml_file)
 
 __all__ = ["load", "load_schema", "schema_path", "validate_schema", "schema_problems",
-           "input_key", "finite", "KEYS"]
-
-KEYS: Mapping[str, frozenset[str]] = {
-    "net": frozenset({"net", "doc", "choice", "functions", "ports", "params", "reads", "places",
-                      "transitions"}),
-    "ports": frozenset({"in", "out"}),
-    "param": frozenset({"default", "min", "max", "doc"}),
-    "read": frozenset({"read", "min", "max", "doc"}),
-    "place": frozenset({"tokens", "capacity", "outcome", "doc"}),
-    "transition": frozenset({"id", "doc", "stage", "in", "out", "inhibit", "guard", "priority",
-                             "subnet", "bind"}),
-}
-"""The keys the loader reads, per kind of mapping (a test checks them against the schema)."""
+           "input_key", "finite"]
 
 _SUBSTITUTION_ONLY = frozenset({"subnet", "bind"})
 _TYPE_NAMES = {"integer": "an integer", "number": "a number", "string": "text",

@@ -8,7 +8,7 @@ import pytest
 
 import petri
 from petri.errors import GuardError, LoadError
-from petri.loader import KEYS, load_schema
+from petri.loader import load_schema
 
 FIXTURES = Path(__file__).parent / "fixtures"
 
@@ -290,14 +290,57 @@ def test_python_tags_are_refused(tmp_path):
     assert "YAML" in e.message
 
 
-def test_loader_keys_equal_the_json_schema_properties():
+EVERY_KEY = """\
+net: full
+doc: every key the schema allows
+choice: first
+functions: [n]
+ports: {in: [start], out: [done]}
+params: {t: 0.5, u: {default: 0.2, min: 0, max: 1, doc: a ranged param}}
+reads: {x: null, y: {read: m(A), min: -1, max: 2, doc: a ranged read}}
+places:
+  start: {tokens: 1, capacity: 2, doc: the start}
+  done: {outcome: finished}
+transitions:
+  - {id: go, doc: goes, stage: S, in: {start: 1}, out: [done], inhibit: [done],
+     guard: x > t and n(Q) >= 0, priority: 3}
+  - {id: sub, subnet: child, bind: {a: start, b: done}}
+"""
+CHILD = "net: child\nports: {in: [a], out: [b]}\nplaces: {a: {}, b: {}}\ntransitions: []\n"
+
+
+def test_every_key_the_schema_allows_reaches_the_model(tmp_path):
+    """The schema is the one list of keys; each of them must mean something to the loader."""
     schema = load_schema("net")
     defs = schema["$defs"]
-    assert KEYS["net"] == set(schema["properties"])
-    assert KEYS["ports"] == set(schema["properties"]["ports"]["properties"])
-    assert KEYS["param"] == set(defs["param"]["properties"])
-    assert KEYS["place"] == set(defs["place"]["properties"])
-    assert KEYS["transition"] == set(defs["transition"]["properties"])
+    used = {"net": set(schema["properties"]), "ports": set(schema["properties"]["ports"]["properties"]),
+            "param": set(defs["param"]["properties"]), "read": set(defs["read"]["properties"]),
+            "place": set(defs["place"]["properties"]), "transition": set(defs["transition"]["properties"])}
+    assert used == {
+        "net": {"net", "doc", "choice", "functions", "ports", "params", "reads", "places", "transitions"},
+        "ports": {"in", "out"}, "param": {"default", "min", "max", "doc"},
+        "read": {"read", "min", "max", "doc"}, "place": {"tokens", "capacity", "outcome", "doc"},
+        "transition": {"id", "doc", "stage", "in", "out", "inhibit", "guard", "priority",
+                       "subnet", "bind"}}
+    (tmp_path / "child.yaml").write_text(CHILD)
+    (tmp_path / "full.yaml").write_text(EVERY_KEY)
+    net = petri.load(tmp_path / "full.yaml")
+    assert (net.name, net.doc, net.choice, net.ports_in, net.ports_out) == \
+        ("full", "every key the schema allows", "first", ("start",), ("done",))
+    assert dict(net.params) == {"t": 0.5, "u": 0.2}
+    u = net.param_ranges["u"]
+    assert (u.low, u.high, u.doc) == (0, 1, "a ranged param")
+    y = net.data["y"]
+    assert (y.read, y.key, y.low, y.high) == ("m(A)", "m(A)", -1, 2)
+    start, done = net.places["start"], net.places["done"]
+    assert (start.tokens, start.capacity, start.doc, done.outcome) == (1, 2, "the start", "finished")
+    go = net.transitions[0]
+    assert (go.id, go.doc, go.stage, dict(go.inputs), dict(go.outputs), dict(go.inhibit),
+            go.guard.text, go.priority) == ("go", "goes", "S", {"start": 1}, {"done": 1},
+                                            {"done": 1}, "x > t and n(Q) >= 0", 3)
+    assert net.data["n(Q)"].read == "n(Q)"   # 'functions' lets guards read n(...)
+    sub = net.substitutions[0]
+    assert (sub.id, sub.net.name, dict(sub.bind)) == ("sub", "child", {"a": "start", "b": "done"})
 
 
 def test_schemas_are_valid_draft_2020_12():
