@@ -193,13 +193,13 @@ def load_yaml(text: str, file: str = "<string>", limits: Limits = DEFAULT_LIMITS
         loader.dispose()
 
 
+_INDENT = ("this line is indented differently from the lines above it (keys of one mapping "
+           "start in the same column)")
 _PLAIN = (  # PyYAML's words -> what a user can act on
     ("expected <block end>, but found '-'",
      "this list item '-' is indented differently from the items above it"),
-    ("expected <block end>", "this line is indented differently from the lines above it "
-     "(keys of one mapping start in the same column)"),
-    ("did not find expected key", "this line is indented differently from the lines above it "
-     "(keys of one mapping start in the same column)"),
+    ("expected <block end>", _INDENT),
+    ("did not find expected key", _INDENT),
     ("did not find expected '-' indicator", "this line is indented like a list item but does "
      "not start with '-'"),
     ("could not find expected ':'", "expected 'key: value' here (a missing ':', or a line "
