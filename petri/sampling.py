@@ -147,8 +147,7 @@ def conflict_pair(machine: Any, counts: Sequence[int], values: Mapping[str, floa
         return []
 
 
-_KINDS = (
-    ("did not stop", "step-bound"),
+_KINDS = (  # a StepBoundError or ConflictError is told by its class
     ("no outcome", "no-outcome"),
     ("several outcome", "several-outcomes"),
     ("division by zero", "guard-arithmetic"),
