@@ -44,7 +44,7 @@ _EXPORTS: dict[str, str] = {
     "Binder": "binders",
     # running
     "compile": "engine", "Machine": "engine", "RunResult": "engine", "Simulator": "engine",
-    "DEFAULT_MAX_STEPS": "engine", "BoundMachine": "compiled",
+    "DEFAULT_MAX_STEPS": "engine", "BoundMachine": "codegen",
     "BatchMachine": "batch", "BatchResult": "batch",
     "Trace": "trace", "Step": "trace",
     "is_enabled": "semantics", "fire": "semantics", "CHOICES": "semantics",

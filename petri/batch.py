@@ -1,16 +1,12 @@
-"""Run one net over many input rows at once with numpy (issue 5, item 2).
+"""Run one net over many input rows at once with numpy, and many runs on any backend.
 
-Guards are compiled from the checked tree into numpy array expressions (common
-sub-expressions computed once, params baked in as numbers); since data places are read-only,
-each guard is evaluated once per chunk of rows. Markings are int arrays and transitions fire
-by priority row-wise. A net whose one token visits each place at most once (a cascade such
-as the shipped decision net) runs place by place in topological order, so each transition
-is looked at once per chunk; other nets run step by step until no row has an enabled
-transition.
-
-Rows where anything unusual happens (a conflict at equal priority, the step bound, zero or
-several outcomes, a division by zero in a guard) are re-run on the single-run path, so they
-get its result or its :class:`~petri.errors.RunError`, which then names the first such row.
+Guards print from the checked tree as numpy column expressions (:class:`NumpyPrinter`, each
+distinct sub-expression once, params baked in); data places are read-only, so each guard is
+evaluated once per chunk of rows. A :func:`~petri.codegen.cascade` is walked place by place
+in topological order; other nets fire step by step, row-wise, until no row has an enabled
+transition. Rows where anything unusual happens (a conflict, the step bound, zero or several
+outcomes, a division by zero) are re-run on the single-run path: they get its result or its
+:class:`~petri.errors.RunError`, which then names the first such row.
 """
 from __future__ import annotations
 
@@ -23,17 +19,14 @@ from typing import Any
 
 import numpy as np
 
-from petri.codegen import (
-    NetTables, TransitionTable, acyclic_state_machine, outcome_table, place_order, token_trie,
-    transitions_by_place,
-)
+from petri.codegen import NetTables, cascade, outcome_table
 from petri.engine import Machine, RunResult, compile as compile_net
 from petri.errors import BackendError, InputError, RunError
-from petri.semantics import TOKEN_TESTS
 from petri.guards import Name, Node, Printer
 from petri.model import FlatNet, Net
+from petri.semantics import TOKEN_TESTS
 
-__all__ = ["BatchMachine", "BatchResult", "DEFAULT_CHUNK", "BACKENDS", "run_many"]
+__all__ = ["BatchMachine", "BatchResult", "Runs", "DEFAULT_CHUNK", "BACKENDS", "run_many"]
 
 DEFAULT_CHUNK = 8192
 """Rows per chunk: small enough that a chunk's columns stay in cache."""
@@ -42,8 +35,9 @@ _MAX_PATHS = 1 << 16
 
 @dataclass(frozen=True)
 class BatchResult:
-    """Per row: ``outcome`` indexes :attr:`outcomes`, ``stage`` indexes :attr:`stages`
-    (which may hold ``None``), ``path`` indexes :attr:`paths` (fired transition paths)."""
+    """The columns of :meth:`BatchMachine.run`: per row, ``outcome`` indexes :attr:`outcomes`,
+    ``stage`` indexes :attr:`stages` (which may hold ``None``), ``path`` indexes
+    :attr:`paths` (fired transition paths)."""
 
     outcome: np.ndarray
     stage: np.ndarray
@@ -70,6 +64,37 @@ class BatchResult:
         """Row ``i`` as ``Machine.run_vector`` gives it: ``(outcome, fired, stage)``."""
         return (self.outcomes[self.outcome[i]], self.paths[self.path[i]],
                 self.stages[self.stage[i]])
+
+
+@dataclass(frozen=True)
+class Runs(Sequence):
+    """Many runs of one net (:func:`run_many`): ``runs[i]`` is row ``i``'s
+    :class:`~petri.engine.RunResult` or its :class:`~petri.errors.RunError`; ``backend``
+    the one that ran them; :attr:`outcomes` and :attr:`paths` are the columns."""
+
+    results: tuple[RunResult | RunError, ...]
+    backend: str
+
+    def __len__(self) -> int:
+        return len(self.results)
+
+    def __getitem__(self, i):  # type: ignore[override]
+        return self.results[i]
+
+    @property
+    def outcomes(self) -> tuple[str | None, ...]:
+        """Each row's outcome label (``None`` for a failed run or a run without one)."""
+        return tuple(getattr(r, "outcome", None) for r in self.results)
+
+    @property
+    def paths(self) -> tuple[tuple[str, ...] | None, ...]:
+        """Each row's fired transition paths (``None`` for a failed run)."""
+        return tuple(getattr(r, "fired", None) for r in self.results)
+
+    @property
+    def errors(self) -> dict[int, RunError]:
+        """The failed rows, by index."""
+        return {i: r for i, r in enumerate(self.results) if isinstance(r, RunError)}
 
 
 # ----------------------------------------------------------------------------- guards
@@ -129,33 +154,23 @@ def _compile_guards(tables: NetTables, params: Sequence[float]):
     return namespace["guards"]
 
 
+def _int_type(most: int) -> type:
+    return np.int8 if most < 128 else np.int16 if most < 32768 else np.int32
+
+
 # ----------------------------------------------------------------------------- firing
 class BatchMachine:
     """A net run over arrays of rows: ``run(values)`` with ``values`` of shape (N, inputs).
 
-    Parameters
-    ----------
-    net : Machine, Net or FlatNet
-    params : mapping, optional
-        Param overrides, bound once (an unknown name is an InputError).
-    chunk : int
-        Rows per chunk.
-    threads : int, optional
-        Worker threads over chunks (numpy releases the GIL); default: the CPU count, at most 2.
+    ``net`` is a Machine, Net or FlatNet; ``params`` overrides are bound once (an unknown name
+    is an InputError); ``chunk`` rows go per chunk, over ``threads`` worker threads (numpy
+    releases the GIL; default: the CPU count, at most 2).
 
     Examples
     --------
+    >>> from petri.engine import _TINY
     >>> from petri.loader import load
-    >>> bm = BatchMachine(load('''
-    ... net: tiny
-    ... params: {t: 0.5}
-    ... reads: {x: null}
-    ... places: {start: {tokens: 1}, hi: {outcome: high}, lo: {outcome: low}}
-    ... transitions:
-    ...   - {id: up, in: [start], out: [hi], guard: x > t, stage: cmp}
-    ...   - {id: down, in: [start], out: [lo], priority: 1}
-    ... '''))
-    >>> r = bm.run(np.array([[0.7], [0.2]]))
+    >>> r = BatchMachine(load(_TINY)).run(np.array([[0.7], [0.2]]))
     >>> [r.row(i) for i in range(2)]
     [('high', ('tiny/up',), 'cmp'), ('low', ('tiny/down',), None)]
     """
@@ -167,57 +182,28 @@ class BatchMachine:
         self.inputs = self.machine.inputs
         self.chunk = int(chunk)
         self.threads = max(1, min(2, os.cpu_count() or 1) if threads is None else int(threads))
-        tables = self.machine.codegen_tables()
-        self._tables = tables
-        if not self.machine.net.outcome_places:
-            raise BackendError(f"the numpy backend runs nets with outcome places only; net "
-                               f"{self.machine.net.name!r} has none")
-        self._guards = _compile_guards(tables, tuple(self.bound.params.values()))
-        places = self.machine.places
         flat = self.machine.net
-        labels = [flat.places[p].outcome for p in places]
-        self.outcomes, outcome_of = outcome_table(labels)
+        if not flat.outcome_places:
+            raise BackendError(f"the numpy backend runs nets with outcome places only; net "
+                               f"{flat.name!r} has none")
+        self._tables: NetTables = self.machine.codegen_tables()
+        self._guards = _compile_guards(self._tables, tuple(self.bound.params.values()))
+        self.outcomes, outcome_of = outcome_table([flat.places[p].outcome
+                                                   for p in self.machine.places])
         self._outcome_of = np.array(list(outcome_of) + [-1], dtype=np.int16)
         self._k_of_path = {t.path: k for k, t in enumerate(flat.transitions)}
         self._lock = threading.Lock()
         self._paths: list[tuple[int, ...]] = []
         self._path_index: dict[tuple[int, ...], int] = {}
-        self._token = self._plan_token() if acyclic_state_machine(tables) else None
-
-    # -- the plan for cascades: one token, each place visited at most once ---------------
-    def _plan_token(self):
-        tables = self._tables
-        by_place = transitions_by_place(tables)
-        start = tables.initial.index(1)
-        order = place_order(tables)
-        trie = token_trie(tables, _MAX_PATHS)
-        if trie is None:
-            return None
-        nodes, nxt = trie
-        k1 = len(tables.transitions)
-        table = np.zeros(len(nodes) * k1, dtype=np.int32)
-        for (node, k), to in nxt.items():
-            table[node * k1 + k] = to
-        for _, fired in nodes:
-            self._path_id(fired)
-        levels = {}
-        for p in order:
-            ts = by_place.get(p, [])
-            lv: dict[int, list[int]] = {}
-            for t in ts:
-                lv.setdefault(t.priority, []).append(t.k)
-            if lv:
-                levels[p] = list(lv.values())
-        small = np.int8 if len(nodes) < 128 else np.int16 if len(nodes) < 32768 else np.int32
-        place_of = np.array([p for p, _ in nodes], dtype=small)
-        order = [p for p in order if p in levels]
-        at_place: dict[int, list[int]] = {}
-        for i, (p, _) in enumerate(nodes):
-            at_place.setdefault(p, []).append(i)
-        unique = None
-        if all(len(at_place.get(p, ())) == 1 for p in order):
-            unique = {p: at_place[p][0] for p in order}
-        return start, order, levels, table.astype(small), k1, place_of, unique
+        self._plan = plan = cascade(self._tables, _MAX_PATHS)
+        if plan is not None:  # its trie nodes are the first path codes
+            for fired in plan.paths:
+                self._path_id(fired)
+            small = _int_type(max(len(plan.paths), len(self._tables.initial) + 1))
+            self._next = np.array(plan.next, dtype=small)
+            self._place_of = np.array(plan.place_of, dtype=small)
+            self._unique = ({p: plan.nodes_at[p][0] for p in plan.order}
+                            if all(len(plan.nodes_at[p]) == 1 for p in plan.order) else None)
 
     def _path_id(self, fired: tuple[int, ...]) -> int:
         with self._lock:
@@ -227,7 +213,6 @@ class BatchMachine:
                 self._paths.append(fired)
             return i
 
-    # -- running ------------------------------------------------------------------------
     def run(self, values: np.ndarray, *, errors: dict[int, RunError] | None = None
             ) -> BatchResult:
         """Decide every row of ``values`` (shape ``(N, len(inputs))``, ``inputs`` order).
@@ -241,7 +226,7 @@ class BatchMachine:
                              f"{', '.join(self.inputs)}; got {v.shape}")
         starts = range(0, len(v), self.chunk)
 
-        def one(a: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        def one(a: int) -> tuple[np.ndarray, np.ndarray]:
             cols = np.ascontiguousarray(v[a:a + self.chunk].T)
             return self.run_columns(list(cols), offset=a, rows=v[a:a + self.chunk],
                                     errors=errors)
@@ -251,11 +236,9 @@ class BatchMachine:
                 parts = list(pool.map(one, starts))
         else:
             parts = [one(a) for a in starts]
-        if not parts:
-            empty = np.zeros(0, dtype=np.int32)
-            return self.result_of(empty, empty, errors)
-        return self.result_of(np.concatenate([p[0] for p in parts]),
-                              np.concatenate([p[1] for p in parts]), errors)
+        empty = [np.zeros(0, dtype=np.int32)]
+        return self.result_of(np.concatenate([p[0] for p in parts] or empty),
+                              np.concatenate([p[1] for p in parts] or empty), errors)
 
     @property
     def fired_sequences(self) -> tuple[tuple[int, ...], ...]:
@@ -265,62 +248,53 @@ class BatchMachine:
     def result_of(self, outcome: np.ndarray, path: np.ndarray,
                   errors: Mapping[int, RunError] | None = None) -> BatchResult:
         """The :class:`BatchResult` of outcome and path indices from :meth:`run_columns`."""
-        stages, stage_of = self._stages()
-        return BatchResult(outcome, stage_of[path], path, self.outcomes, stages,
-                           tuple(tuple(self.machine.net.transitions[k].path for k in f)
-                                 for f in self._paths), dict(errors or {}), self.machine)
-
-    def _stages(self) -> tuple[tuple[str | None, ...], np.ndarray]:
-        flat = self.machine.net
+        ts = self.machine.net.transitions
         stages: list[str | None] = [None]
         of = []
         for fired in self._paths:
-            s = next((flat.transitions[k].stage for k in reversed(fired)
-                      if flat.transitions[k].stage is not None), None)
+            s = next((ts[k].stage for k in reversed(fired) if ts[k].stage is not None), None)
             if s not in stages:
                 stages.append(s)
             of.append(stages.index(s))
-        return tuple(stages), np.array(of, dtype=np.int16)
+        return BatchResult(outcome, np.array(of, dtype=np.int16)[path], path, self.outcomes,
+                           tuple(stages), tuple(tuple(ts[k].path for k in f) for f in self._paths),
+                           dict(errors or {}), self.machine)
 
     def run_columns(self, cols: Sequence[np.ndarray], *, offset: int = 0,
                     rows: np.ndarray | None = None,
                     errors: dict[int, RunError] | None = None) -> tuple[np.ndarray, np.ndarray]:
         """One chunk given as input columns: ``(outcome index, path index)`` per row.
 
-        Paths index the machine's table of fired sequences (see :meth:`run`); ``offset``
-        numbers the rows in error messages; ``rows`` (the chunk as ``(n, inputs)``) is only
-        needed to re-run unusual rows (taken from ``cols`` when absent).
+        ``offset`` numbers the rows in error messages; ``rows`` (the chunk as ``(n, inputs)``)
+        is only needed to re-run unusual rows (taken from ``cols`` when absent).
         """
         n = len(cols[0]) if len(cols) else (0 if rows is None else len(rows))
         bad = np.zeros(n, dtype=bool)
         with np.errstate(invalid="ignore", over="ignore"):
             guards = self._guards(cols, bad)
         guards = [np.broadcast_to(np.asarray(g, dtype=bool), (n,)) for g in guards]
-        if self._token is not None:
-            outcome, path = self._fire_token(guards, bad, n)
-        else:
-            outcome, path = self._fire_steps(guards, bad, n)
+        fire = self._fire_token if self._plan is not None else self._fire_steps
+        outcome, path = fire(guards, bad, n)
         if bad.any():
             self._redo(np.flatnonzero(bad), cols, rows, offset, outcome, path, errors)
         return outcome, path
 
     def _fire_token(self, guards: list[np.ndarray], bad: np.ndarray, n: int):
-        start, order, levels, table, k1, place_of, unique = self._token
+        plan, table, place_of, unique = self._plan, self._next, self._place_of, self._unique
+        k1 = plan.n_transitions
         node = np.zeros(n, dtype=place_of.dtype if unique else np.int32)
-        first = True
-        for p in order:
-            if unique is not None:  # one trie node per place: destinations are constants
-                at = np.ones(n, dtype=bool) if first else node == unique[p]
-            else:
-                at = np.ones(n, dtype=bool) if first else place_of[node] == p
-            first = False
+        for i, p in enumerate(plan.order):
+            if i == 0:
+                at = np.ones(n, dtype=bool)
+            else:  # one trie node per place: destinations are constants
+                at = node == unique[p] if unique is not None else place_of[node] == p
             if not at.any():
                 continue
             choice = None if unique is not None else np.full(n, -1, dtype=np.int32)
-            for level in levels[p]:
+            for level in plan.levels[p]:
                 seen = None
-                for k in level:
-                    e = at & guards[k]  # rows at p where k is enabled
+                for t in level:
+                    e = at & guards[t.k]  # rows at p where t is enabled
                     if seen is None:
                         seen = e
                     else:  # equal priority: the single path decides (unless choice: first)
@@ -329,32 +303,28 @@ class BatchMachine:
                         e &= ~seen
                         seen = seen | e
                     if unique is not None:
-                        np.copyto(node, table[unique[p] * k1 + k], where=e)
+                        np.copyto(node, table[unique[p] * k1 + t.k], where=e)
                     else:
-                        choice[e] = k
+                        choice[e] = t.k
                 at &= ~seen
             if choice is not None:
-                fired = choice >= 0
-                node = np.where(fired, table[node * k1 + np.maximum(choice, 0)], node)
-        if len(order) > self.machine.max_steps:
+                node = np.where(choice >= 0, table[node * k1 + np.maximum(choice, 0)], node)
+        if len(plan.order) > self.machine.max_steps:
             depth = np.array([len(f) for f in self._paths], dtype=np.int32)
             bad |= depth[node] > self.machine.max_steps
-        # node ids are path ids: they were registered in trie order
-        outcome = self._outcome_of[place_of[node]]
+        outcome = self._outcome_of[place_of[node]]  # node ids are path ids (trie order)
         bad |= outcome < 0
         return outcome.astype(np.int32), node.astype(np.int32)
 
     def _fire_steps(self, guards: list[np.ndarray], bad: np.ndarray, n: int):
         tables = self._tables
         marking = np.repeat(np.array(tables.initial, dtype=np.int64)[:, None], n, axis=1)
-        levels: dict[int, list[TransitionTable]] = {}
-        for t in sorted(tables.transitions, key=lambda t: (t.priority, t.k)):
-            levels.setdefault(t.priority, []).append(t)
+        levels = tables.levels()
         history = []
         for step in range(tables.max_steps + 1):
             found = np.zeros(n, dtype=bool)
             choice = np.full(n, -1, dtype=np.int32)
-            for level in levels.values():
+            for level in levels:
                 count = np.zeros(n, dtype=np.uint8)
                 for t in level:
                     e = guards[t.k] & ~found
@@ -386,15 +356,11 @@ class BatchMachine:
                 count += hit
                 outcome[hit] = label
         bad |= count != 1
-        path = np.zeros(n, dtype=np.int32)
-        if history:
-            seq = np.stack(history, axis=1)
-            uniq, inverse = np.unique(seq, axis=0, return_inverse=True)
-            ids = np.array([self._path_id(tuple(int(k) for k in u if k >= 0)) for u in uniq])
-            path = ids[inverse.reshape(-1)].astype(np.int32)
-        else:
-            path[:] = self._path_id(())
-        return outcome, path
+        if not history:
+            return outcome, np.full(n, self._path_id(()), dtype=np.int32)
+        uniq, inverse = np.unique(np.stack(history, axis=1), axis=0, return_inverse=True)
+        ids = np.array([self._path_id(tuple(int(k) for k in u if k >= 0)) for u in uniq])
+        return outcome, ids[inverse.reshape(-1)].astype(np.int32)
 
     def _redo(self, rows_idx: np.ndarray, cols, rows, offset: int,
               outcome: np.ndarray, path: np.ndarray,
@@ -420,18 +386,17 @@ BACKENDS = ("auto", "interpreter", "compiled", "numpy", "numba")
 
 
 def run_many(machine: Machine, rows: Any, *, params: Mapping[str, Any] | None = None,
-             backend: str = "auto") -> tuple[list[RunResult | RunError], str]:
+             backend: str = "auto") -> Runs:
     """Run ``machine`` once per row of ``rows`` (``(N, inputs)`` numbers, ``inputs`` order)
-    on ``backend``; per row its :class:`~petri.engine.RunResult` or its
-    :class:`~petri.errors.RunError`, and the backend used. Every backend gives equal results
-    (the fast ones replay their fired paths); ``numpy`` and ``numba`` refuse a net they
-    cannot express with :class:`~petri.errors.BackendError`.
+    on ``backend``: the :class:`Runs`. Every backend gives equal results (the fast ones
+    replay their fired paths); ``numpy`` and ``numba`` refuse a net they cannot express
+    with :class:`~petri.errors.BackendError`.
 
+    >>> from petri.engine import _TINY
     >>> from petri.loader import load
-    >>> m = compile_net(load(_TINY_NET))
-    >>> results, used = run_many(m, [[0.7], [0.2]])
-    >>> used, [r.outcome for r in results]
-    ('numpy', ['high', 'low'])
+    >>> runs = run_many(compile_net(load(_TINY)), [[0.7], [0.2]])
+    >>> runs.backend, runs.outcomes, runs[1].fired
+    ('numpy', ('high', 'low'), ('tiny/down',))
     """
     if backend not in BACKENDS:
         raise InputError(f"unknown backend {backend!r}: expected one of {', '.join(BACKENDS)}")
@@ -450,7 +415,7 @@ def run_many(machine: Machine, rows: Any, *, params: Mapping[str, Any] | None = 
                 out.append(run(dict(zip(machine.inputs, x.tolist())), params))
             except RunError as exc:
                 out.append(exc)
-        return out, backend
+        return Runs(tuple(out), backend)
     if backend == "numpy":
         batch = BatchMachine(machine, params).run(v, errors=errors)
     else:
@@ -460,19 +425,8 @@ def run_many(machine: Machine, rows: Any, *, params: Mapping[str, Any] | None = 
             raise BackendError("the numba backend needs numba, which is not installed")
         net = jit.JitNet(machine)
         outcome, path = net.run(v, params, errors=errors)
-        ts = machine.net.transitions
-        paths = tuple(tuple(ts[k].path for k in f) for f in net.paths)
+        paths = tuple(tuple(machine.net.transitions[k].path for k in f) for f in net.paths)
         batch = BatchResult(outcome, np.zeros(len(v), dtype=np.int16), path, net.outcomes,
                             (None,), paths, errors, machine)
-    return [errors[i] if i in errors else batch.result(i) for i in range(len(v))], backend
-
-
-_TINY_NET = """
-net: tiny
-params: {t: 0.5}
-reads: {x: null}
-places: {start: {tokens: 1}, hi: {outcome: high}, lo: {outcome: low}}
-transitions:
-  - {id: up, in: [start], out: [hi], guard: x > t}
-  - {id: down, in: [start], out: [lo], priority: 1}
-"""
+    return Runs(tuple(errors[i] if i in errors else batch.result(i) for i in range(len(v))),
+                backend)

@@ -1,42 +1,40 @@
-"""Compile a flat net into one generated Python function (the fast single-run path).
+"""Generated Python for a :class:`~petri.engine.Machine`, and the tables every fast backend reads.
 
-The source is emitted only from the validated guard tree's node types and from numbers and
-identifiers of our own (``v0, v1, ...`` for input values, ``p0, ...`` for params, ``m0, ...``
-for the marking, ``t0, ...`` for temporaries); user text (names, paths, labels) never
-enters the source: it stays in tables the function receives as default arguments. The
-source is then ``exec``-ed in an empty namespace.
-
-The generated function fires by priority exactly like :class:`petri.engine.Machine`: the
-marking lives in local ints, each guard is a generated expression evaluated lazily (at most
-once per run), and the lowest enabled priority fires. Anything unusual (a conflict at equal
-priority, the step bound, an exception in a guard, a bad input) hands the run to the
-reference interpreter, so results and error messages are the interpreter's.
+The source is printed from the checked guard tree (:class:`PythonPrinter`) and from numbers
+and identifiers of our own (``v0`` inputs, ``p0`` params, ``m0`` marking, ``t0``
+temporaries); user text (names, paths, labels) never enters it. The function fires by
+priority like the interpreter, each guard evaluated at most once per run; anything unusual
+(a conflict, the step bound, an exception, a bad input) hands the run to
+``Machine.interpret``, so results and errors are the interpreter's. :func:`cascade` is the
+plan of an acyclic state machine that :mod:`petri.batch` and :mod:`petri.jit` both walk.
 """
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from petri.guards import Name, Node, Op, Printer
-from petri.semantics import TOKEN_TESTS
 
-__all__ = [
-    "NetTables", "TransitionTable", "generate_source", "build_function", "acyclic_state_machine",
-    "token_trie", "outcome_table", "MAX_SOURCE",
-]
+if TYPE_CHECKING:  # pragma: no cover
+    from petri.engine import Machine
 
-_TEST = {op: op for op in TOKEN_TESTS}  # the token tests are spelled alike in Python
+__all__ = ["NetTables", "TransitionTable", "Cascade", "BoundMachine", "generate_source",
+           "build_function", "build_run", "acyclic_state_machine", "cascade", "outcome_table",
+           "MAX_SOURCE"]
+
 MAX_SOURCE = 2_000_000
 """Nets whose generated source would be larger run on the interpreter only."""
+_MEMO_LIMIT = 4096
+
 
 @dataclass(frozen=True)
 class TransitionTable:
-    """One transition as the generator sees it: indices, priority and its guard tree.
+    """One transition as the generators see it: indices, priority, guard tree, token tests.
 
-    ``leaf`` maps each operand text of the guard to ``("v", i)`` (input value ``i``) or
-    ``("p", j)`` (param ``j``).
+    ``leaf`` maps each operand text of the guard to ``("v", i)`` (input ``i``) or ``("p", j)``
+    (param ``j``); ``tests`` are :func:`petri.semantics.conditions` as ``(place, test, bound)``.
     """
 
     k: int
@@ -46,12 +44,11 @@ class TransitionTable:
     guard: Node | None
     leaf: dict[str, tuple[str, int]]
     tests: tuple[tuple[int, str, int], ...] = ()
-    """The token conditions ``(place, test, bound)`` of :func:`petri.semantics.conditions`."""
 
 
 @dataclass(frozen=True)
 class NetTables:
-    """What the generator needs of a compiled net."""
+    """What the generators need of a compiled net (``Machine.codegen_tables()``)."""
 
     initial: tuple[int, ...]
     transitions: tuple[TransitionTable, ...]
@@ -60,45 +57,16 @@ class NetTables:
     max_steps: int
     choice: str = "error"
 
+    def levels(self, ts: Sequence[TransitionTable] | None = None
+               ) -> list[list[TransitionTable]]:
+        """``ts`` (default: all) grouped by priority, lowest number first, file order within."""
+        out: dict[int, list[TransitionTable]] = {}
+        for t in sorted(self.transitions if ts is None else ts, key=lambda t: (t.priority, t.k)):
+            out.setdefault(t.priority, []).append(t)
+        return list(out.values())
 
-class PythonPrinter(Printer):
-    """Guard trees as Python expressions over our own local names (the operator table's
-    ``python`` column); an op without one calls its ``python`` function (``_f0, ...``)."""
 
-    backend = "python"
-
-    def __init__(self, params: Sequence[float] | None) -> None:
-        super().__init__(self._leaf)
-        self.params = params
-        self.consts: list[float] = []
-        self.calls: list[Callable[..., Any]] = []
-        self.table: dict[str, tuple[str, int]] = {}
-
-    def number(self, value: float) -> str:
-        value = float(value)
-        if math.isfinite(value):
-            return repr(value)
-        self.consts.append(value)
-        return f"k{len(self.consts) - 1}"
-
-    def _leaf(self, node: Node) -> str:
-        kind, i = self.table[node.id if isinstance(node, Name) else node.text]  # type: ignore[union-attr]
-        if kind == "v":
-            return f"v{int(i)}"
-        return self.number(self.params[i]) if self.params is not None else f"p{int(i)}"
-
-    def guard(self, tree: Node, leaf: dict[str, tuple[str, int]]) -> str:
-        self.table = leaf
-        return self.expr(tree)
-
-    def compare(self, texts: list[str], ops: Sequence[str]) -> str:
-        if len(ops) == 1:
-            return super().compare(texts, ops)
-        return "(" + " ".join(x for pair in zip(texts, ops) for x in pair) + f" {texts[-1]})"
-
-    def unknown(self, op: Op, texts: list[str]) -> str:
-        self.calls.append(op.python)
-        return f"_f{len(self.calls) - 1}({', '.join(texts)})"
+# --------------------------------------------------------------------------- cascades
 
 
 def acyclic_state_machine(tables: NetTables) -> bool:
@@ -118,9 +86,9 @@ def acyclic_state_machine(tables: NetTables) -> bool:
     return not _depth_first(list(succ), succ)[1]
 
 
-def _depth_first(starts: Sequence[int], succ: dict[int, Any]) -> tuple[list[int], bool]:
-    """The nodes reachable from ``starts`` in post-order, and whether a cycle was met; with
-    an explicit stack, so a chain of any length fits (no recursion limit)."""
+def _depth_first(starts: Sequence[int], succ: Mapping[int, Any]) -> tuple[list[int], bool]:
+    """The nodes reachable from ``starts`` in post-order, and whether a cycle was met
+    (an explicit stack: a chain of any length fits)."""
     state: dict[int, int] = {}
     order: list[int] = []
     cycle = False
@@ -144,45 +112,54 @@ def _depth_first(starts: Sequence[int], succ: dict[int, Any]) -> tuple[list[int]
     return order, cycle
 
 
-def token_trie(tables: NetTables, limit: int) -> tuple[list[tuple[int, tuple[int, ...]]],
-                                                       dict[tuple[int, int], int]] | None:
-    """The trie of fired sequences of an :func:`acyclic_state_machine` (None past ``limit``).
+@dataclass(frozen=True)
+class Cascade:
+    """An :func:`acyclic_state_machine` as the numpy and numba backends walk it.
 
-    Nodes are ``(place, fired transition indices)`` in breadth-first order from the start
-    (node 0); ``place`` is ``len(tables.initial)`` once a transition without output consumed
-    the token. ``nxt[(node, k)]`` is the node after transition ``k`` fires at ``node``.
+    ``order``: the places with transitions, topologically from ``start``; ``levels[p]``: their
+    priority levels. The trie of fired sequences numbers the path codes: node ``i`` has fired
+    ``paths[i]`` and left the token on ``place_of[i]`` (``len(initial)`` once consumed);
+    ``next[i * n_transitions + k]`` is the node after ``k`` fires; ``nodes_at[p]`` the nodes
+    on place ``p``.
     """
-    n_places = len(tables.initial)
-    by_place = transitions_by_place(tables)
-    nodes: list[tuple[int, tuple[int, ...]]] = [(tables.initial.index(1), ())]
-    nxt: dict[tuple[int, int], int] = {}
-    i = 0
-    while i < len(nodes):
-        place, fired = nodes[i]
+
+    start: int
+    order: tuple[int, ...]
+    levels: Mapping[int, list[list[TransitionTable]]]
+    paths: tuple[tuple[int, ...], ...]
+    place_of: tuple[int, ...]
+    next: tuple[int, ...]
+    nodes_at: Mapping[int, tuple[int, ...]]
+    n_transitions: int
+
+
+def cascade(tables: NetTables, limit: int) -> Cascade | None:
+    """The :class:`Cascade` of ``tables``; ``None`` when it is not an acyclic state machine
+    or has more than ``limit`` fired sequences."""
+    if not acyclic_state_machine(tables):
+        return None
+    by_place: dict[int, list[TransitionTable]] = {}
+    for level in tables.levels():
+        for t in level:
+            by_place.setdefault(t.inputs[0][0], []).append(t)
+    start, k1, gone = tables.initial.index(1), len(tables.transitions), len(tables.initial)
+    succ = {p: [t.outputs[0][0] for t in ts if t.outputs] for p, ts in by_place.items()}
+    order = [p for p in reversed(_depth_first([start], succ)[0]) if p in by_place]
+    nodes: list[tuple[int, tuple[int, ...]]] = [(start, ())]
+    nxt = [0] * k1
+    for i, (place, fired) in enumerate(nodes):  # breadth first: grows while it runs
         for t in by_place.get(place, ()):
-            nxt[(i, t.k)] = len(nodes)
-            nodes.append((t.outputs[0][0] if t.outputs else n_places, fired + (t.k,)))
+            nxt[i * k1 + t.k] = len(nodes)
+            nodes.append((t.outputs[0][0] if t.outputs else gone, fired + (t.k,)))
+            nxt += [0] * k1
             if len(nodes) > limit:
                 return None
-        i += 1
-    return nodes, nxt
-
-
-def transitions_by_place(tables: NetTables) -> dict[int, list[TransitionTable]]:
-    """Input place -> its transitions in firing order (priority, then index); one-input nets."""
-    by_place: dict[int, list[TransitionTable]] = {}
-    for t in sorted(tables.transitions, key=lambda t: (t.priority, t.k)):
-        by_place.setdefault(t.inputs[0][0], []).append(t)
-    return by_place
-
-
-def place_order(tables: NetTables) -> list[int]:
-    """The places reachable from the start of an acyclic state machine, topologically."""
-    by_place = transitions_by_place(tables)
-    succ = {p: [t.outputs[0][0] for t in ts if t.outputs] for p, ts in by_place.items()}
-    order, _ = _depth_first([tables.initial.index(1)], succ)
-    order.reverse()
-    return order
+    at: dict[int, list[int]] = {}
+    for i, (p, _) in enumerate(nodes):
+        at.setdefault(p, []).append(i)
+    return Cascade(start, tuple(order), {p: tables.levels(by_place[p]) for p in order},
+                   tuple(f for _, f in nodes), tuple(p for p, _ in nodes), tuple(nxt),
+                   {p: tuple(v) for p, v in at.items()}, k1)
 
 
 def outcome_table(labels: Sequence[str | None]) -> tuple[tuple[str, ...], tuple[int, ...]]:
@@ -192,54 +169,81 @@ def outcome_table(labels: Sequence[str | None]) -> tuple[tuple[str, ...], tuple[
     return outcomes, tuple(outcomes.index(x) if x is not None else -1 for x in labels)
 
 
+# --------------------------------------------------------------------------- generated Python
+
+
+class PythonPrinter(Printer):
+    """Guard trees as Python over our own local names (the table's ``python`` column); an op
+    without one calls its ``python`` function (``_f0, ...``), so every guard prints."""
+
+    backend = "python"
+
+    def __init__(self, params: Sequence[float] | None) -> None:
+        super().__init__(self._leaf)
+        self.params = params
+        self.consts: list[float] = []
+        self.calls: list[Callable[..., Any]] = []
+        self.table: Mapping[str, tuple[str, int]] = {}
+
+    def number(self, value: float) -> str:
+        value = float(value)
+        if math.isfinite(value):
+            return repr(value)
+        self.consts.append(value)
+        return f"k{len(self.consts) - 1}"
+
+    def _leaf(self, node: Node) -> str:
+        kind, i = self.table[node.id if isinstance(node, Name) else node.text]  # type: ignore[union-attr]
+        if kind == "v":
+            return f"v{int(i)}"
+        return self.number(self.params[i]) if self.params is not None else f"p{int(i)}"
+
+    def guard(self, t: TransitionTable) -> str:
+        self.table = t.leaf
+        return "True" if t.guard is None else self.expr(t.guard)
+
+    def compare(self, texts: list[str], ops: Sequence[str]) -> str:
+        if len(ops) == 1:
+            return super().compare(texts, ops)
+        return "(" + " ".join(x for pair in zip(texts, ops) for x in pair) + f" {texts[-1]})"
+
+    def unknown(self, op: Op, texts: list[str]) -> str:
+        self.calls.append(op.python)
+        return f"_f{len(self.calls) - 1}({', '.join(texts)})"
+
+
+def _unpack(names: str, count: int, value: str) -> list[str]:
+    if not count:
+        return []
+    return [f"    {', '.join(f'{names}{i}' for i in range(count))}{',' if count == 1 else ''} = {value}"]
+
+
 def generate_source(tables: NetTables, params: Sequence[float] | None
                     ) -> tuple[str, list[float], list[Callable[..., Any]]]:
-    """The source of ``run(x[, p])``, the non-finite constants it names ``k0, k1, ...`` and
-    the functions it calls as ``_f0, _f1, ...`` (ops without a Python spelling).
-
-    With ``params`` given, their values are baked in as number literals (a bound function
-    taking ``x`` only); otherwise the function takes the param values as ``p``.
-    """
+    """The source of ``run(x[, p])``, the non-finite constants it names ``k0, ...`` and the
+    functions it calls as ``_f0, ...``; ``params`` given, they are baked in as literals."""
     em = PythonPrinter(params)
-    cache = not acyclic_state_machine(tables)
-    ts = sorted(tables.transitions, key=lambda t: (t.priority, t.k))
+    cache = not acyclic_state_machine(tables)  # else no guard is looked at twice
     guard: dict[int, str] = {}
-    for t in ts:
-        if t.guard is None:
-            guard[t.k] = "True"
-            continue
-        text = em.guard(t.guard, t.leaf)
-        guard[t.k] = f"(g{t.k} if g{t.k} is not None else (g{t.k} := bool({text})))" if cache else text
-
-    def marked(t: TransitionTable) -> str:  # petri.semantics.conditions, printed
-        return " and ".join(f"m{int(i)} {_TEST[op]} {int(b)}" for i, op, b in t.tests) or "True"
-
-    slow = "_slow(x)" if params is not None else "_slow(x, p)"
+    for t in sorted(tables.transitions, key=lambda t: t.k):
+        text = em.guard(t)
+        if cache and t.guard is not None:
+            text = f"(g{t.k} if g{t.k} is not None else (g{t.k} := bool({text})))"
+        guard[t.k] = text
     head = "x" if params is not None else "x, p"
     consts = "".join(f", k{i}=_k[{i}]" for i in range(len(em.consts)))
     consts += "".join(f", _f{i}=_fs[{i}]" for i in range(len(em.calls)))
-    lines = [f"def run({head}, _slow=_slow, _make=_make, _memo=_memo, _U=_U{consts}):"]
-    body = ["try:"]
-    ins = ", ".join(f"v{i}" for i in range(tables.n_inputs))
-    if tables.n_inputs:
-        body.append(f"    {ins}{',' if tables.n_inputs == 1 else ''} = x")
-    if params is None and tables.n_params:
-        ps = ", ".join(f"p{i}" for i in range(tables.n_params))
-        body.append(f"    {ps}{',' if tables.n_params == 1 else ''} = p")
-    for i, n in enumerate(tables.initial):
-        body.append(f"    m{i} = {int(n)}")
+    body = ["try:", *_unpack("v", tables.n_inputs, "x")]
+    if params is None:
+        body += _unpack("p", tables.n_params, "p")
+    body += [f"    m{i} = {int(n)}" for i, n in enumerate(tables.initial)]
     if cache:
-        for t in ts:
-            if t.guard is not None:
-                body.append(f"    g{t.k} = None")
+        body += [f"    g{t.k} = None" for t in tables.transitions if t.guard is not None]
     body += ["    fl = []", "    n = 0", "    while True:"]
-    levels: dict[int, list[TransitionTable]] = {}
-    for t in ts:
-        levels.setdefault(t.priority, []).append(t)
     first = tables.choice == "first"
-    for level in levels.values():
+    for level in tables.levels():
         body.append("        k = -1")
-        for g, (mark, group) in enumerate(_groups(level, marked)):
+        for g, (mark, group) in enumerate(_groups(level)):
             body.append(f"        if {'k < 0 and ' if first and g else ''}{mark}:")
             for pos, t in enumerate(group):
                 if first:
@@ -253,17 +257,12 @@ def generate_source(tables: NetTables, params: Sequence[float] | None
                  "                raise _U", "            n += 1", "            fl.append(k)"]
         _dispatch(sorted(level, key=lambda t: t.k), "            ", body)
         body.append("            continue")
-    body.append("        break")
-    marking = ", ".join(f"m{i}" for i in range(len(tables.initial)))
-    body.append(f"    key = ({marking}{',' if marking else ''} *fl)")
-    body.append("except Exception:")
-    body.append(f"    return {slow}")
-    body.append("r = _memo.get(key)")
-    body.append("if r is None:")
-    body.append(f"    return _make(key, {head})")
-    body.append("return r")
-    lines += ["    " + b for b in body]
-    return "\n".join(lines) + "\n", em.consts, em.calls
+    marking = "".join(f"m{i}, " for i in range(len(tables.initial)))
+    body += ["        break", f"    key = ({marking}*fl,)", "except Exception:",
+             f"    return _slow({head})", "r = _memo.get(key)", "if r is None:",
+             f"    return _make(key, {head})", "return r"]
+    lines = [f"def run({head}, _slow=_slow, _make=_make, _memo=_memo, _U=_U{consts}):"]
+    return "\n".join(lines + ["    " + b for b in body]) + "\n", em.consts, em.calls
 
 
 def _dispatch(ts: list[TransitionTable], ind: str, body: list[str]) -> None:
@@ -283,12 +282,11 @@ def _dispatch(ts: list[TransitionTable], ind: str, body: list[str]) -> None:
     _dispatch(ts[mid:], ind + "    ", body)
 
 
-def _groups(level: list[TransitionTable], marked: Callable[[TransitionTable], str]
-            ) -> list[tuple[str, list[TransitionTable]]]:
-    """Consecutive transitions of one priority level with the same input arcs, together."""
+def _groups(level: list[TransitionTable]) -> list[tuple[str, list[TransitionTable]]]:
+    """Consecutive transitions of one level with the same token tests, under one ``if``."""
     out: list[tuple[str, list[TransitionTable]]] = []
     for t in level:
-        mark = marked(t)
+        mark = " and ".join(f"m{int(i)} {op} {int(b)}" for i, op, b in t.tests) or "True"
         if out and out[-1][0] == mark:
             out[-1][1].append(t)
         else:
@@ -305,8 +303,8 @@ def build_function(tables: NetTables, params: Sequence[float] | None,
                    memo: dict) -> Callable[..., Any] | None:
     """Generate, compile and return ``run``; ``None`` when the source would be too large.
 
-    ``slow(x[, p])`` runs the reference interpreter; ``make(key, x[, p])`` builds (and
-    memoises in ``memo``) the result for a final marking plus fired indices ``key``.
+    ``slow(x[, p])`` runs the interpreter; ``make(key, x[, p])`` builds (and memoises in
+    ``memo``) the result for ``key``, the final marking followed by the fired indices.
     """
     source, consts, calls = generate_source(tables, params)
     if len(source) > MAX_SOURCE:
@@ -317,6 +315,47 @@ def build_function(tables: NetTables, params: Sequence[float] | None,
         return None
     namespace: dict[str, Any] = {"__builtins__": {"max": max, "min": min, "abs": abs,
                                                   "bool": bool, "Exception": Exception}}
-    namespace.update(_slow=slow, _make=make, _memo=memo, _U=_Unusual, _k=tuple(consts), _fs=tuple(calls))
+    namespace.update(_slow=slow, _make=make, _memo=memo, _U=_Unusual, _k=tuple(consts),
+                     _fs=tuple(calls))
     exec(code, namespace)  # noqa: S102 - source generated from the checked guard tree only
     return namespace["run"]
+
+
+def build_run(machine: "Machine", params: tuple[float, ...] | None,
+              shape: Callable[[Any], Any]) -> Callable[..., Any]:
+    """``machine``'s generated run (``params`` baked in, or taken as ``p``), whose results
+    are ``shape(RunResult)``; the interpreter when no function could be generated."""
+    memo: dict = {}
+    places = len(machine.places)
+
+    def slow(x: Sequence[Any], p: Sequence[float] = params) -> Any:  # type: ignore[assignment]
+        return shape(machine.interpret(machine.values_of(x), dict(zip(machine.params, p))))
+
+    def make(key: tuple[int, ...], x: Sequence[Any], p: Sequence[float] = params) -> Any:  # type: ignore[assignment]
+        try:
+            r = shape(machine.result_of(key[:places], key[places:]))
+        except Exception:
+            return slow(x, p)
+        if len(memo) < _MEMO_LIMIT:
+            memo[key] = r
+        return r
+
+    return build_function(machine.codegen_tables(), params, slow, make, memo) or slow
+
+
+class BoundMachine:
+    """A machine with its params fixed: :attr:`run_vector` is one generated function.
+
+    ``run_vector(x)`` takes the input values in ``machine.inputs`` order and returns
+    ``(outcome, fired, stage)``; ``params`` holds the bound values by name.
+    """
+
+    def __init__(self, machine: "Machine", params: Mapping[str, float]) -> None:
+        self.machine = machine
+        self.params: Mapping[str, float] = dict(params)
+        self.run_vector: Callable[[Sequence[float]], tuple[str, tuple[str, ...], str | None]] = \
+            build_run(machine, tuple(self.params.values()),
+                      lambda r: (r.outcome, r.fired, r.stage))
+
+    def __repr__(self) -> str:
+        return f"<BoundMachine {self.machine.net.name} {dict(self.params)!r}>"

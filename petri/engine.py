@@ -14,12 +14,11 @@ from dataclasses import dataclass
 from typing import Any, Callable
 
 from petri.binders import Binder
-from petri.codegen import NetTables, TransitionTable, acyclic_state_machine
-from petri.compiled import BoundMachine, FastPath, number as _number, param_value
+from petri.codegen import BoundMachine, NetTables, TransitionTable, acyclic_state_machine, build_run
 from petri.errors import ConflictError, InputError, LoadError, PetriError, RunError, StepBoundError
 from petri.flatten import flatten
 from petri.guards import split_keyed_read
-from petri.model import FlatNet, FlatTransition, Marking, Net, ParamRange, frozen_map
+from petri.model import FlatNet, FlatTransition, Marking, Net, ParamRange, format_number, frozen_map
 from petri.semantics import CHOICES, TOKEN_TESTS, capacities, choose, conditions, end_of_run
 from petri.trace import Step, Trace
 
@@ -27,6 +26,7 @@ __all__ = ["compile", "Machine", "BoundMachine", "RunResult", "Simulator", "DEFA
 
 DEFAULT_MAX_STEPS = 10_000
 """Default bound on the number of firings of one run."""
+_BIND_LIMIT = 64
 
 _TINY = """\
 net: tiny
@@ -41,15 +41,13 @@ transitions:
 
 @dataclass(frozen=True)
 class RunResult:
-    """What one run ended with (many runs: :class:`petri.batch.BatchResult`).
+    """What one run ended with (many runs: :class:`petri.batch.Runs`).
 
     ``end`` is ``outcome`` (the label ``outcome`` of the one marked outcome place
     ``outcome_place``), ``dead`` (no transition enabled, a net without outcome places),
     ``steps`` (the step bound, a net without outcome places) or ``until`` (a simulator's
-    ``run(until=...)``); ``outcome``/``outcome_place`` are ``None`` unless ``end`` is
-    ``outcome``. ``fired`` holds the paths of the fired transitions in order; ``stage`` the
-    stage label of the last fired transition that has one; ``trace`` a
-    :class:`~petri.trace.Trace` when asked for.
+    ``run(until=...)``). ``fired``: the fired paths in order; ``stage``: the stage of the
+    last fired transition that has one; ``trace``: a :class:`~petri.trace.Trace` if asked.
     """
 
     outcome: str | None
@@ -110,22 +108,14 @@ def compile(
 ) -> "Machine":  # noqa: A001 - petri.compile is the public name
     """Compile a net (flattened first when hierarchical) into a :class:`Machine`.
 
-    ``binder``, when given, recomputes the input keys of keyed reads (for a net loaded
-    without one). ``max_steps`` bounds each run's firings, ``choice`` overrides the net's
-    ``choice:`` and ``seed`` is the default seed of runs (``choice: random``).
+    ``binder`` recomputes the input keys of keyed reads (a net loaded without one);
+    ``max_steps`` bounds each run's firings, ``choice`` overrides the net's ``choice:``,
+    ``seed`` is the default seed of runs (``choice: random``).
 
     Examples
     --------
     >>> from petri.loader import load
-    >>> machine = compile(load('''
-    ... net: tiny
-    ... params: {t: 0.5}
-    ... reads: {x: null}
-    ... places: {start: {tokens: 1}, hi: {outcome: high}, lo: {outcome: low}}
-    ... transitions:
-    ...   - {id: up, in: [start], out: [hi], guard: x > t, stage: cmp}
-    ...   - {id: down, in: [start], out: [lo], priority: 1}
-    ... '''))
+    >>> machine = compile(load(_TINY))
     >>> machine.inputs, dict(machine.params)
     (('x',), {'t': 0.5})
     >>> r = machine.run({"x": 0.7})
@@ -152,6 +142,16 @@ def compile(
     return Machine(flat, max_steps=max_steps, seed=seed)
 
 
+def number(value: Any, what: str) -> float:
+    """``value`` as a float, or an :class:`InputError` naming ``what``."""
+    if isinstance(value, (str, bytes, bool)) or value is None:
+        raise InputError(f"{what} must be a number, got {value!r}")
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        raise InputError(f"{what} must be a number, got {value!r}") from None
+
+
 class Machine:
     """A compiled net: index tables and guard closures built once, :meth:`run` many times."""
 
@@ -164,6 +164,7 @@ class Machine:
         self._initial = tuple(net.places[n].tokens for n in self._places)
         self.inputs: tuple[str, ...] = tuple(dict.fromkeys(d.key for d in net.data.values()))
         self.params: Mapping[str, float] = frozen_map(net.params)
+        self._defaults = tuple(self.params.values())
         #: The declared range of each param written ``{default, min, max, doc}``; an override
         #: outside it is an :class:`~petri.errors.InputError`.
         self.param_ranges: Mapping[str, ParamRange] = frozen_map(net.param_ranges)
@@ -179,7 +180,8 @@ class Machine:
         if max_steps is None and len(ts) >= self.max_steps and \
                 acyclic_state_machine(self.codegen_tables()):
             self.max_steps = len(ts) + 1  # a token visiting each place once always stops
-        self._fast = FastPath(self)
+        self._fast: Callable[..., RunResult] | None = None
+        self._bound: dict[tuple[float, ...], BoundMachine] = {}
 
     def _compile_transition(self, k: int, t: FlatTransition, index: Mapping[str, int]) -> _T:
         lookup = {}
@@ -284,10 +286,21 @@ class Machine:
                 (seed is not None and seed != self.seed):
             return self.interpret(values, params, trace=trace, max_steps=max_steps, choice=choice,
                                   seed=seed)
-        return self._fast.run(values, params)
+        p = self._param_values(params)
+        try:
+            x = [values[k] for k in self.inputs]
+        except (KeyError, TypeError):
+            return self.interpret(values, params)  # raises the interpreter's error
+        for v in x:
+            if type(v) is not float:
+                x = [number(v, f"input {k!r}") for k, v in zip(self.inputs, x)]
+                break
+        if self._fast is None:
+            self._fast = build_run(self, None, lambda r: r)
+        return self._fast(x, p)
 
     def bind(self, params: Mapping[str, Any] | None = None) -> BoundMachine:
-        """A :class:`~petri.compiled.BoundMachine` with ``params`` fixed (cached per values).
+        """A :class:`~petri.codegen.BoundMachine` with ``params`` fixed (cached per values).
 
         Examples
         --------
@@ -298,12 +311,31 @@ class Machine:
         >>> m.run_vector([0.5])
         ('low', ('tiny/down',), None)
         """
-        return self._fast.bind(params)
+        p = self._param_values(params)
+        bound = self._bound.get(p)
+        if bound is None:
+            bound = BoundMachine(self, dict(zip(self.params, p)))
+            if len(self._bound) >= _BIND_LIMIT:  # forget the oldest
+                del self._bound[next(iter(self._bound))]
+            self._bound[p] = bound
+        return bound
 
     def run_vector(self, x: Sequence[float], params: Mapping[str, Any] | None = None
                    ) -> tuple[str, tuple[str, ...], str | None]:
         """Run on input values given in :attr:`inputs` order: ``(outcome, fired, stage)``."""
-        return self._fast.bind(params).run_vector(x)
+        return self.bind(params).run_vector(x)
+
+    def values_of(self, x: Sequence[Any]) -> dict[str, Any]:
+        """Input values given in :attr:`inputs` order, by key (an InputError unless as many)."""
+        try:
+            items = list(x)
+        except TypeError:
+            raise InputError(f"input values must be a sequence of {len(self.inputs)} numbers "
+                             f"({', '.join(self.inputs)}); got {x!r}") from None
+        if len(items) != len(self.inputs):
+            raise InputError(f"expected {len(self.inputs)} input values "
+                             f"({', '.join(self.inputs)}); got {len(items)}")
+        return dict(zip(self.inputs, items))
 
     def simulate(self, values: Mapping[str, Any] | None = None,
                  params: Mapping[str, Any] | None = None, *, choice: str | None = None,
@@ -346,18 +378,34 @@ class Machine:
         except MemoryError:
             raise RunError(f"out of memory running net {self.net.name!r}") from None
 
+    def _param_values(self, params: Mapping[str, Any] | None) -> tuple[float, ...]:
+        """All param values in :attr:`params` order, ``params`` overriding the defaults: an
+        InputError for an unknown name, a value not a number, or one outside its range."""
+        if params is None or not isinstance(params, Mapping):
+            if params is None:
+                return self._defaults
+            raise InputError(f"params must be a mapping of name -> number, got "
+                             f"{type(params).__name__}")
+        if not params:
+            return self._defaults
+        env = dict(self.params)
+        for name, value in params.items():
+            if name not in self.params:
+                raise InputError(f"unknown param {name!r} for net {self.net.name!r}; expected "
+                                 f"one of: {', '.join(self.params) or 'none'}")
+            v = env[name] = number(value, f"param {name!r}")
+            rng = self.param_ranges.get(name)
+            if rng is not None and v not in rng:
+                raise InputError(f"param {name!r} = {format_number(v)} is outside its range "
+                                 f"{rng} for net {self.net.name!r}")
+        return tuple(env.values())
+
     def _env(self, values: Mapping[str, Any] | None, params: Mapping[str, Any] | None
              ) -> dict[str, float]:
         if values is not None and not isinstance(values, Mapping):
             raise InputError(f"input values must be a mapping of input key -> number, got "
                              f"{type(values).__name__}")
-        if params is not None and not isinstance(params, Mapping):
-            raise InputError(f"params must be a mapping of name -> number, got "
-                             f"{type(params).__name__}")
-        env = dict(self.params)
-        if params:
-            for name, v in params.items():
-                env[name] = param_value(self, name, v)
+        env = dict(zip(self.params, self._param_values(params)))
         values = values or {}
         for key in self.inputs:
             try:
@@ -367,7 +415,7 @@ class Machine:
                     f"missing input value {key!r} for net {self.net.name!r}; "
                     f"expected values for: {', '.join(self.inputs)}"
                 ) from None
-            env[key] = _number(v, f"input {key!r}")
+            env[key] = number(v, f"input {key!r}")
         return env
 
     def _candidates(self, m: list[int], env: Mapping[str, float], cache: list[bool | None],

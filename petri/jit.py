@@ -40,10 +40,7 @@ from pathlib import Path
 from types import ModuleType
 from typing import Any
 
-from petri.codegen import (
-    NetTables, TransitionTable, acyclic_state_machine, outcome_table, place_order,
-    token_trie, transitions_by_place,
-)
+from petri.codegen import cascade, outcome_table
 from petri.engine import Machine, compile as compile_net
 from petri.errors import BackendError, RunError
 from petri.guards import Binary, Name, Node, Printer, walk
@@ -189,43 +186,25 @@ class JitSource:
 
 
 def net_source(machine: Machine, name: str = "net") -> JitSource | None:
-    """The numba source of ``machine`` as ``name(v, p)``; ``None`` unless it is an acyclic
-    state machine with at most :data:`MAX_PATHS` fired sequences."""
+    """The numba source of ``machine`` as ``name(v, p)``; ``None`` unless it is a
+    :func:`~petri.codegen.cascade` with at most :data:`MAX_PATHS` fired sequences."""
     if not name.isidentifier():
         raise ValueError(f"not an identifier: {name!r}")  # pragma: no cover
-    tables: NetTables = machine.codegen_tables()
-    if not acyclic_state_machine(tables) or not machine.net.outcome_places:
+    tables = machine.codegen_tables()
+    plan = cascade(tables, MAX_PATHS) if machine.net.outcome_places else None
+    if plan is None:
         return None
-    trie = token_trie(tables, MAX_PATHS)
-    if trie is None:
-        return None
-    nodes, nxt = trie
-    flat = machine.net
-    outcomes, outcome_of = outcome_table([flat.places[p].outcome for p in machine.places])
+    outcomes, outcome_of = outcome_table([machine.net.places[p].outcome for p in machine.places])
     em = NumbaPrinter(name)
-    by_place = transitions_by_place(tables)
-    order = [p for p in place_order(tables) if by_place.get(p)]
-    at_place: dict[int, list[int]] = {}
-    for i, (p, _) in enumerate(nodes):
-        at_place.setdefault(p, []).append(i)
-    k1 = len(tables.transitions)
-    division = any(_has_division(t.guard) for t in tables.transitions)
     bad = f"return ({SENTINEL}, {SENTINEL})"
-    body = [f"def {name}(v, p):"]
-    for i in range(tables.n_inputs):
-        body.append(f"    v{i} = v[{i}]")
-    for j in range(tables.n_params):
-        body.append(f"    p{j} = p[{j}]")
-    if division:
+    body = [f"def {name}(v, p):", *(f"    v{i} = v[{i}]" for i in range(tables.n_inputs)),
+            *(f"    p{j} = p[{j}]" for j in range(tables.n_params))]
+    if any(_has_division(t.guard) for t in tables.transitions):
         body.append("    bad = np.zeros(1, np.uint8)")
-    body += [f"    place = {tables.initial.index(1)}", "    node = 0", "    n = 0"]
-    for p in order:
-        body.append(f"    if place == {p}:")
-        body.append("        k = -1")
-        levels: dict[int, list[TransitionTable]] = {}
-        for t in by_place[p]:
-            levels.setdefault(t.priority, []).append(t)
-        for depth, level in enumerate(levels.values()):
+    body += [f"    place = {plan.start}", "    node = 0", "    n = 0"]
+    for p in plan.order:
+        body += [f"    if place == {p}:", "        k = -1"]
+        for depth, level in enumerate(plan.levels[p]):
             ind = "        " if depth == 0 else "            "
             if depth:
                 body.append("        if k < 0:")
@@ -233,37 +212,28 @@ def net_source(machine: Machine, name: str = "net") -> JitSource | None:
                 em.table = t.leaf
                 guard = "True" if t.guard is None else em.expr(t.guard)
                 if _has_division(t.guard):
-                    body.append(f"{ind}g = {guard}")
-                    body.append(f"{ind}if bad[0] != 0:")
-                    body.append(f"{ind}    {bad}")
+                    body += [f"{ind}g = {guard}", f"{ind}if bad[0] != 0:", f"{ind}    {bad}"]
                     guard = "g"
                 body.append(f"{ind}if {guard}:")
                 if pos and tables.choice == "first":
-                    body.append(f"{ind}    if k < 0:")
-                    body.append(f"{ind}        k = {int(t.k)}")
+                    body += [f"{ind}    if k < 0:", f"{ind}        k = {int(t.k)}"]
                     continue
                 if pos:
-                    body.append(f"{ind}    if k >= 0:")
-                    body.append(f"{ind}        {bad}")
+                    body += [f"{ind}    if k >= 0:", f"{ind}        {bad}"]
                 body.append(f"{ind}    k = {int(t.k)}")
-        unique = len(at_place[p]) == 1
-        for pos, t in enumerate(by_place[p]):
+        nodes = plan.nodes_at[p]
+        for pos, t in enumerate(t for level in plan.levels[p] for t in level):
             to = t.outputs[0][0] if t.outputs else len(tables.initial)
-            body.append(f"        {'if' if pos == 0 else 'elif'} k == {int(t.k)}:")
-            body.append(f"            place = {int(to)}")
-            if unique:
-                body.append(f"            node = {int(nxt[(at_place[p][0], t.k)])}")
-            else:
-                body.append(f"            node = {name}_T[node * {k1} + {int(t.k)}]")
-            body.append("            n += 1")
-    body.append(f"    if n > {int(tables.max_steps)}:")
-    body.append(f"        {bad}")
-    first = True
-    for place, code in enumerate(outcome_of):
-        if code >= 0:
-            body.append(f"    {'if' if first else 'elif'} place == {int(place)}:")
-            body.append(f"        return ({int(code)}, node)")
-            first = False
+            step = (plan.next[nodes[0] * plan.n_transitions + t.k] if len(nodes) == 1
+                    else f"{name}_T[node * {plan.n_transitions} + {int(t.k)}]")
+            body += [f"        {'if' if pos == 0 else 'elif'} k == {int(t.k)}:",
+                     f"            place = {int(to)}", f"            node = {step}",
+                     "            n += 1"]
+    body += [f"    if n > {int(tables.max_steps)}:", f"        {bad}"]
+    ends = [(place, code) for place, code in enumerate(outcome_of) if code >= 0]
+    for pos, (place, code) in enumerate(ends):
+        body += [f"    {'if' if pos == 0 else 'elif'} place == {int(place)}:",
+                 f"        return ({int(code)}, node)"]
     body.append(f"    {bad}")
     helpers = [
         f"{INLINE}\ndef {name}_mx(a, b):\n    return b if b > a else a\n",
@@ -271,14 +241,10 @@ def net_source(machine: Machine, name: str = "net") -> JitSource | None:
         f"{INLINE}\ndef {name}_div(a, b, bad):\n    if b == 0.0:\n        bad[0] = 1\n"
         "        return 0.0\n    return a / b\n",
     ]
-    if not all(len(at_place[p]) == 1 for p in order):
-        table = [0] * (len(nodes) * k1)
-        for (node, k), to in nxt.items():
-            table[node * k1 + k] = to
-        helpers.append(f"{name}_T = np.array({table!r}, dtype=np.int64)\n")
+    if any(len(plan.nodes_at[p]) > 1 for p in plan.order):
+        helpers.append(f"{name}_T = np.array({list(plan.next)!r}, dtype=np.int64)\n")
     source = "\n".join(helpers) + f"\n{DECORATOR}\n" + "\n".join(body) + "\n"
-    return JitSource(name, source, outcomes, tuple(f for _, f in nodes), machine.inputs,
-                     tuple(machine.params))
+    return JitSource(name, source, outcomes, plan.paths, machine.inputs, tuple(machine.params))
 
 
 _ROWS = """

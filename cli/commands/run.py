@@ -163,7 +163,7 @@ def _run_rows(machine: Any, keys: Mapping[str, str], params: Mapping[str, float]
         good.append((line, [row[k] for k in machine.inputs]))
     matrix = np.array([x for _, x in good], dtype=float).reshape(len(good), len(machine.inputs))
     try:
-        results, _ = run_many(machine, matrix, params=params or None, backend=args.backend)
+        results = run_many(machine, matrix, params=params or None, backend=args.backend)
     except petri.BackendError as exc:
         raise UsageError(f"run --backend {args.backend}: {exc}") from None
     for (line, _), r in zip(good, results):
