@@ -31,10 +31,12 @@ _MEMO_LIMIT = 4096
 
 @dataclass(frozen=True)
 class TransitionTable:
-    """One transition as the generators see it: indices, priority, guard tree, token tests.
+    """One transition as the interpreter and the generators see it: place indices, guard.
 
     ``leaf`` maps each operand text of the guard to ``("v", i)`` (input ``i``) or ``("p", j)``
-    (param ``j``); ``tests`` are :func:`petri.semantics.conditions` as ``(place, test, bound)``.
+    (param ``j``); ``tests`` are :func:`petri.semantics.conditions` as ``(place, test, bound)``;
+    ``evaluate`` is the guard's closure (:meth:`petri.guards.Guard.compile`), ``text`` its
+    text, ``operands`` its ``(operand text, env key)`` pairs, ``where`` its file location.
     """
 
     k: int
@@ -44,6 +46,12 @@ class TransitionTable:
     guard: Node | None
     leaf: dict[str, tuple[str, int]]
     tests: tuple[tuple[int, str, int], ...] = ()
+    path: str = ""
+    stage: str | None = None
+    evaluate: Callable[[Mapping[str, float]], bool] | None = None
+    text: str | None = None
+    operands: tuple[tuple[str, str], ...] = ()
+    where: str = ""
 
 
 @dataclass(frozen=True)

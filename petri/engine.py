@@ -9,13 +9,14 @@ from __future__ import annotations
 
 import dataclasses
 import random
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass
-from typing import Any, Callable
+from typing import Any
 
 from petri.binders import Binder
 from petri.codegen import BoundMachine, NetTables, TransitionTable, acyclic_state_machine, build_run
-from petri.errors import ConflictError, InputError, LoadError, PetriError, RunError, StepBoundError
+from petri.errors import ConflictError, InputError, LoadError, RunError, StepBoundError
 from petri.flatten import flatten
 from petri.guards import split_keyed_read
 from petri.model import FlatNet, FlatTransition, Marking, Net, ParamRange, format_number, frozen_map
@@ -68,23 +69,6 @@ class RunResult:
         ``fired``, ``marking`` (non-zero places only), ``steps``."""
         return {"end": self.end, "outcome": self.outcome, "fired": list(self.fired),
                 "marking": self.marking.to_dict(), "steps": self.steps}
-
-
-@dataclass(frozen=True)
-class _T:
-    """A transition with its arcs as index tables and its guard as a closure."""
-
-    k: int
-    path: str
-    priority: int
-    stage: str | None
-    inputs: tuple[tuple[int, int], ...]
-    outputs: tuple[tuple[int, int], ...]
-    tests: tuple[tuple[int, str, int], ...]  # the token conditions (petri.semantics)
-    guard: Callable[[Mapping[str, float]], bool] | None
-    guard_text: str | None
-    operands: tuple[tuple[str, str], ...]  # (operand text, env key)
-    where: str
 
 
 def _rekey(flat: FlatNet, binder: Binder) -> FlatNet:
@@ -168,13 +152,12 @@ class Machine:
         #: The declared range of each param written ``{default, min, max, doc}``; an override
         #: outside it is an :class:`~petri.errors.InputError`.
         self.param_ranges: Mapping[str, ParamRange] = frozen_map(net.param_ranges)
-        self._outcomes = tuple(
-            (index[n], n, p.outcome) for n, p in net.places.items() if p.outcome is not None
-        )
+        self._outcomes = tuple((index[n], n, p.outcome) for n, p in net.places.items()
+                               if p.outcome is not None)
         self.choice = net.choice
-        self._capacity = capacities(net)
-        ts = [self._compile_transition(k, t, index) for k, t in enumerate(net.transitions)]
-        self._transitions = tuple(ts)
+        capacity = capacities(net)
+        ts = tuple(self._table(k, t, index, capacity) for k, t in enumerate(net.transitions))
+        self._transitions = ts
         self._path_index = {t.path: t for t in ts}
         self._order = tuple(sorted(ts, key=lambda t: (t.priority, t.k)))
         if max_steps is None and len(ts) >= self.max_steps and \
@@ -183,24 +166,22 @@ class Machine:
         self._fast: Callable[..., RunResult] | None = None
         self._bound: dict[tuple[float, ...], BoundMachine] = {}
 
-    def _compile_transition(self, k: int, t: FlatTransition, index: Mapping[str, int]) -> _T:
-        lookup = {}
-        for text, flat in t.names.items():
-            lookup[text] = self.net.data[flat].key if flat in self.net.data else flat
-        guard = t.guard
-        return _T(
-            k=k,
-            path=t.path,
-            priority=t.priority,
-            stage=t.stage,
-            inputs=tuple((index[p], w) for p, w in t.inputs.items()),
-            outputs=tuple((index[p], w) for p, w in t.outputs.items()),
-            tests=tuple((index[p], op, b) for p, op, b in conditions(t, self._capacity)),
-            guard=None if guard is None else guard.compile(lookup),
-            guard_text=None if guard is None else guard.text,
-            operands=tuple((o, lookup[o]) for o in guard.operands()) if guard else (),
-            where=f" ({t.loc})" if t.loc else "",
-        )
+    def _table(self, k: int, t: FlatTransition, index: Mapping[str, int],
+               capacity: Mapping[str, int]) -> TransitionTable:
+        lookup = {text: self.net.data[flat].key if flat in self.net.data else flat
+                  for text, flat in t.names.items()}
+        inputs = {key: i for i, key in enumerate(self.inputs)}
+        params = {key: i for i, key in enumerate(self.params)}
+        g = t.guard
+        operands = tuple((o, lookup[o]) for o in g.operands()) if g else ()
+        return TransitionTable(
+            k, t.priority, tuple((index[p], w) for p, w in t.inputs.items()),
+            tuple((index[p], w) for p, w in t.outputs.items()), None if g is None else g.tree,
+            {text: ("v", inputs[key]) if key in inputs else ("p", params[key])
+             for text, key in operands},
+            tuple((index[p], op, b) for p, op, b in conditions(t, capacity)),
+            t.path, t.stage, None if g is None else g.compile(lookup),
+            None if g is None else g.text, operands, f" ({t.loc})" if t.loc else "")
 
     @property
     def places(self) -> tuple[str, ...]:
@@ -208,17 +189,8 @@ class Machine:
         return self._places
 
     def codegen_tables(self) -> NetTables:
-        """The net as :mod:`petri.codegen` and :mod:`petri.batch` read it (index tables)."""
-        inputs = {k: i for i, k in enumerate(self.inputs)}
-        params = {k: i for i, k in enumerate(self.params)}
-        ts = []
-        for t in self._transitions:
-            leaf = {text: ("v", inputs[key]) if key in inputs else ("p", params[key])
-                    for text, key in t.operands}
-            tree = self.net.transitions[t.k].guard
-            ts.append(TransitionTable(t.k, t.priority, t.inputs, t.outputs,
-                                      None if tree is None else tree.tree, leaf, t.tests))
-        return NetTables(self._initial, tuple(ts), len(self.inputs), len(self.params),
+        """The net as :mod:`petri.codegen`, :mod:`petri.batch` and :mod:`petri.jit` read it."""
+        return NetTables(self._initial, self._transitions, len(self.inputs), len(self.params),
                          self.max_steps, self.choice)
 
     def result_of(self, marking: Sequence[int], fired: Sequence[int],
@@ -234,58 +206,41 @@ class Machine:
         return RunResult(label, place, final, tuple(t.path for t in ts), stage, None, end)
 
     def replay(self, fired: Sequence[str]) -> RunResult:
-        """The :class:`RunResult` of the run that fired the paths ``fired`` from the initial
-        marking (what a batch backend's fired path means; :func:`petri.semantics.effect`)."""
+        """The :class:`RunResult` of firing the paths ``fired`` from the initial marking
+        (what a batch backend's fired path means)."""
         m = list(self._initial)
-        ks = []
-        for path in fired:
-            t = self._path_index[path]
-            for i, w in t.inputs:
-                m[i] -= w
-            for i, w in t.outputs:
-                m[i] += w
-            ks.append(t.k)
-        return self.result_of(m, ks)
+        ts = [self._path_index[path] for path in fired]
+        for t in ts:
+            _move(m, t)
+        return self.result_of(m, [t.k for t in ts])
 
     def __repr__(self) -> str:
         return f"<Machine {self.net.name}: {len(self._places)} places, {len(self._transitions)} transitions>"
 
     # -- running -----------------------------------------------------------
 
-    def run(
-        self,
-        values: Mapping[str, Any] | None = None,
-        params: Mapping[str, Any] | None = None,
-        *,
-        trace: bool = False,
-        max_steps: int | None = None,
-        choice: str | None = None,
-        seed: int | None = None,
-    ) -> RunResult:
+    def run(self, values: Mapping[str, Any] | None = None,
+            params: Mapping[str, Any] | None = None, *, trace: bool = False,
+            max_steps: int | None = None, choice: str | None = None,
+            seed: int | None = None) -> RunResult:
         """Run the net on ``values`` (input key -> number; extra keys are ignored).
 
-        ``params`` overrides param defaults by name (an unknown name, or a value outside the
-        param's declared range, is an :class:`~petri.errors.InputError`). With ``trace=True`` the
-        result carries a :class:`~petri.trace.Trace`. ``max_steps`` bounds the firings
-        (``end: steps`` for a net without outcome places); ``choice`` overrides the net's
-        ``choice:``, ``seed`` seeds ``random``. Without a trace the run goes through the code
-        generated by :mod:`petri.codegen` (same results, same errors).
+        ``params`` overrides param defaults by name (an unknown name, or a value outside its
+        declared range, is an :class:`~petri.errors.InputError`); ``trace=True`` adds a
+        :class:`~petri.trace.Trace`; ``max_steps`` bounds the firings (``end: steps`` for a
+        net without outcome places); ``choice`` overrides the net's, ``seed`` seeds
+        ``random``. Without those, the run is the code of :mod:`petri.codegen` (same results,
+        same errors).
         """
-        values = {} if values is None else values
-        try:
-            return self._run(values, params, trace, max_steps, choice, seed)
-        except MemoryError:
-            raise RunError(f"out of memory running net {self.net.name!r}") from None
-        except RecursionError:
-            raise RunError(f"net {self.net.name!r} is nested too deeply to run (Python's "
-                           "recursion limit)") from None
+        with _limits(self):
+            return self._run({} if values is None else values, params, trace, max_steps,
+                             choice, seed)
 
     def _run(self, values, params, trace, max_steps, choice, seed) -> RunResult:
-        if trace or (max_steps is not None and max_steps != self.max_steps) or \
-                (choice is not None and choice != self.choice) or \
-                (seed is not None and seed != self.seed):
-            return self.interpret(values, params, trace=trace, max_steps=max_steps, choice=choice,
-                                  seed=seed)
+        if trace or max_steps not in (None, self.max_steps) or \
+                choice not in (None, self.choice) or seed not in (None, self.seed):
+            return self.interpret(values, params, trace=trace, max_steps=max_steps,
+                                  choice=choice, seed=seed)
         p = self._param_values(params)
         try:
             x = [values[k] for k in self.inputs]
@@ -340,15 +295,14 @@ class Machine:
     def simulate(self, values: Mapping[str, Any] | None = None,
                  params: Mapping[str, Any] | None = None, *, choice: str | None = None,
                  seed: int = 0, marking: Mapping[str, int] | None = None) -> "Simulator":
-        """A :class:`Simulator` stepping through a run from ``marking`` (default: the initial
-        marking)."""
+        """A :class:`Simulator` from ``marking`` (default: the initial marking)."""
         return Simulator(self, values, params, choice=choice, seed=seed, marking=marking)
 
     def enabled(self, marking: Mapping[str, int] | None = None,
                 values: Mapping[str, Any] | None = None,
                 params: Mapping[str, Any] | None = None) -> tuple[str, ...]:
-        """The paths of the transitions that may fire at ``marking``: token conditions and
-        guard true, lowest enabled priority only (:mod:`petri.semantics`)."""
+        """The paths that may fire at ``marking``: token conditions and guard true, lowest
+        enabled priority only (:mod:`petri.semantics`)."""
         return self.simulate(values, params, marking=marking).enabled()
 
     def fire(self, marking: Mapping[str, int] | None, transition: str,
@@ -360,23 +314,15 @@ class Machine:
         sim.fire(transition)
         return sim.marking
 
-    def interpret(
-        self,
-        values: Mapping[str, Any] | None = None,
-        params: Mapping[str, Any] | None = None,
-        *,
-        trace: bool = False,
-        max_steps: int | None = None,
-        choice: str | None = None,
-        seed: int | None = None,
-    ) -> RunResult:
+    def interpret(self, values: Mapping[str, Any] | None = None,
+                  params: Mapping[str, Any] | None = None, *, trace: bool = False,
+                  max_steps: int | None = None, choice: str | None = None,
+                  seed: int | None = None) -> RunResult:
         """Run on the reference interpreter (the semantics the generated code follows)."""
-        sim = Simulator(self, values, params, choice=choice,
-                        seed=self.seed if seed is None else seed, record=trace)
-        try:
+        with _limits(self):
+            sim = Simulator(self, values, params, choice=choice,
+                            seed=self.seed if seed is None else seed, record=trace)
             return sim.run(max_steps=self.max_steps if max_steps is None else max_steps)
-        except MemoryError:
-            raise RunError(f"out of memory running net {self.net.name!r}") from None
 
     def _param_values(self, params: Mapping[str, Any] | None) -> tuple[float, ...]:
         """All param values in :attr:`params` order, ``params`` overriding the defaults: an
@@ -408,21 +354,17 @@ class Machine:
         env = dict(zip(self.params, self._param_values(params)))
         values = values or {}
         for key in self.inputs:
-            try:
-                v = values[key]
-            except KeyError:
-                raise InputError(
-                    f"missing input value {key!r} for net {self.net.name!r}; "
-                    f"expected values for: {', '.join(self.inputs)}"
-                ) from None
-            env[key] = number(v, f"input {key!r}")
+            if key not in values:
+                raise InputError(f"missing input value {key!r} for net {self.net.name!r}; "
+                                 f"expected values for: {', '.join(self.inputs)}")
+            env[key] = number(values[key], f"input {key!r}")
         return env
 
     def _candidates(self, m: list[int], env: Mapping[str, float], cache: list[bool | None],
-                    limit: int | None) -> list[_T]:
+                    limit: int | None) -> list[TransitionTable]:
         """The transitions that may fire at ``m``: token conditions and guard, lowest
         enabled priority only, in file order; at most ``limit`` of them."""
-        found: list[_T] = []
+        found: list[TransitionTable] = []
         for t in self._order:
             if found and t.priority > found[0].priority:
                 break
@@ -437,35 +379,24 @@ class Machine:
                     break
         return found
 
-    def _guard(self, t: _T, env: Mapping[str, float]) -> bool:
-        if t.guard is None:
+    def _guard(self, t: TransitionTable, env: Mapping[str, float]) -> bool:
+        if t.evaluate is None:
             return True
         try:
-            return bool(t.guard(env))
-        except ZeroDivisionError:
-            raise RunError(
-                f"division by zero in the guard of transition {t.path!r}{t.where}: {t.guard_text}"
-            ) from None
-        except OverflowError:
-            raise RunError(
-                f"numeric overflow in the guard of transition {t.path!r}{t.where}: {t.guard_text}"
-            ) from None
+            return bool(t.evaluate(env))
         except (ArithmeticError, ValueError) as exc:  # a function's domain (sqrt of -1 ...)
-            raise RunError(
-                f"{exc} in the guard of transition {t.path!r}{t.where}: {t.guard_text}"
-            ) from None
+            what = ("division by zero" if isinstance(exc, ZeroDivisionError) else
+                    "numeric overflow" if isinstance(exc, OverflowError) else str(exc))
+            raise RunError(f"{what} in the guard of transition {t.path!r}{t.where}: "
+                           f"{t.text}") from None
 
-    def _step(self, index: int, t: _T, env: Mapping[str, float], m: list[int]) -> Step:
-        return Step(
-            index=index,
-            transition=t.path,
-            stage=t.stage,
-            guard=t.guard_text,
-            operands={text: env[key] for text, key in t.operands},
-            consumed={self._places[i]: w for i, w in t.inputs},
-            produced={self._places[i]: w for i, w in t.outputs},
-            marking=Marking(dict(zip(self._places, m))),
-        )
+    def _step(self, index: int, t: TransitionTable, env: Mapping[str, float], m: list[int]
+              ) -> Step:
+        return Step(index=index, transition=t.path, stage=t.stage, guard=t.text,
+                    operands={text: env[key] for text, key in t.operands},
+                    consumed={self._places[i]: w for i, w in t.inputs},
+                    produced={self._places[i]: w for i, w in t.outputs},
+                    marking=Marking(dict(zip(self._places, m))))
 
     def _outcome(self, m: list[int], marking: Marking) -> tuple[str, str]:
         marked = [(n, label) for i, n, label in self._outcomes if m[i] > 0]
@@ -473,15 +404,10 @@ class Machine:
             return marked[0]
         if not marked:
             places = ", ".join(n for _, n, _ in self._outcomes) or "none declared"
-            raise RunError(
-                f"run of net {self.net.name!r} ended in no outcome place: final marking "
-                f"{marking.to_dict()}; expected a token on one of: {places}"
-            )
-        names = ", ".join(n for n, _ in marked)
-        raise RunError(
-            f"run of net {self.net.name!r} ended in several outcome places: {names}; "
-            "expected exactly one"
-        )
+            raise RunError(f"run of net {self.net.name!r} ended in no outcome place: final "
+                           f"marking {marking.to_dict()}; expected a token on one of: {places}")
+        raise RunError(f"run of net {self.net.name!r} ended in several outcome places: "
+                       f"{', '.join(n for n, _ in marked)}; expected exactly one")
 
     def _bound_error(self, fired: Sequence[str], bound: int) -> StepBoundError:
         paths = list(fired)
@@ -499,6 +425,26 @@ class Machine:
             f"net {self.net.name!r} did not stop within {bound} steps; it cycles through: "
             f"{' -> '.join(cycle)}; expected a run that ends (check the cycle's guards and arcs)",
             steps=bound, cycle=tuple(cycle))
+
+
+@contextmanager
+def _limits(machine: Machine) -> Iterator[None]:
+    """Python's memory and recursion limits met while running, as a RunError."""
+    try:
+        yield
+    except MemoryError:
+        raise RunError(f"out of memory running net {machine.net.name!r}") from None
+    except RecursionError:
+        raise RunError(f"net {machine.net.name!r} is nested too deeply to run (Python's "
+                       "recursion limit)") from None
+
+
+def _move(m: list[int], t: TransitionTable) -> None:
+    """Fire ``t`` on the marking list ``m`` (:func:`petri.semantics.effect`)."""
+    for i, w in t.inputs:
+        m[i] -= w
+    for i, w in t.outputs:
+        m[i] += w
 
 
 class Simulator:
@@ -534,7 +480,7 @@ class Simulator:
         self._m = list(machine._initial) if marking is None else self._marking_list(marking)
         self._start = Marking(dict(zip(machine.places, self._m)))
         self._cache: list[bool | None] = [None] * len(machine._transitions)
-        self._fired: list[_T] = []
+        self._fired: list[TransitionTable] = []
         self._record = record
         self.history: list[Step] = []
         """The :class:`~petri.trace.Step` of each firing so far (kept when ``record``)."""
@@ -565,7 +511,7 @@ class Simulator:
         """The paths that may fire now (lowest enabled priority, file order)."""
         return tuple(t.path for t in self._candidates(None))
 
-    def _candidates(self, limit: int | None) -> list[_T]:
+    def _candidates(self, limit: int | None) -> list[TransitionTable]:
         return self.machine._candidates(self._m, self.env, self._cache, limit)
 
     def fire(self, transition: str) -> Step:
@@ -577,14 +523,10 @@ class Simulator:
                            f"enabled: {', '.join(self.enabled()) or 'none'}")
         return self._fire(t)
 
-    def _fire(self, t: _T) -> Step:
-        m = self._m
-        for i, w in t.inputs:
-            m[i] -= w
-        for i, w in t.outputs:
-            m[i] += w
+    def _fire(self, t: TransitionTable) -> Step:
+        _move(self._m, t)
         self._fired.append(t)
-        step = self.machine._step(len(self._fired), t, self.env, m) if self._record else None
+        step = self.machine._step(len(self._fired), t, self.env, self._m) if self._record else None
         if step is not None:
             self.history.append(step)
         return step  # type: ignore[return-value]
@@ -595,7 +537,7 @@ class Simulator:
         t = self._pick()
         return None if t is None else self._fire(t)
 
-    def _pick(self) -> _T | None:
+    def _pick(self) -> TransitionTable | None:
         cands = self._candidates(1 if self.choice == "first" else 2 if self.choice == "error" else None)
         if not cands:
             return None
