@@ -24,11 +24,8 @@ def guard_text(transition: FlatTransition) -> str | None:
     guard: Any = transition.guard
     if guard is None:
         return None
-    for attr in ("text",):
-        value = getattr(guard, attr, None)
-        if isinstance(value, str):
-            return " ".join(value.split())
-    return " ".join(str(guard).split())
+    text = getattr(guard, "text", None)
+    return " ".join((text if isinstance(text, str) else str(guard)).split())
 
 
 def local_name(flat: FlatNet, path: str) -> str:

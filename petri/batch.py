@@ -26,7 +26,7 @@ from petri.guards import Name, Node, Printer
 from petri.model import FlatNet, Net
 from petri.semantics import TOKEN_TESTS
 
-__all__ = ["BatchMachine", "BatchResult", "Runs", "DEFAULT_CHUNK", "BACKENDS", "run_many"]
+__all__ = ["BatchMachine", "BatchResult", "Runs", "DEFAULT_CHUNK", "BACKENDS", "run_many", "rerun"]
 
 DEFAULT_CHUNK = 8192
 """Rows per chunk: small enough that a chunk's columns stay in cache."""
@@ -276,7 +276,10 @@ class BatchMachine:
         fire = self._fire_token if self._plan is not None else self._fire_steps
         outcome, path = fire(guards, bad, n)
         if bad.any():
-            self._redo(np.flatnonzero(bad), cols, rows, offset, outcome, path, errors)
+            row = (lambda i: [c[i] for c in cols]) if rows is None else rows.__getitem__
+            rerun(self.bound, np.flatnonzero(bad), row, outcome, path, self.outcomes,
+                  lambda fired: self._path_id(tuple(self._k_of_path[p] for p in fired)),
+                  errors, offset)
         return outcome, path
 
     def _fire_token(self, guards: list[np.ndarray], bad: np.ndarray, n: int):
@@ -362,23 +365,24 @@ class BatchMachine:
         ids = np.array([self._path_id(tuple(int(k) for k in u if k >= 0)) for u in uniq])
         return outcome, ids[inverse.reshape(-1)].astype(np.int32)
 
-    def _redo(self, rows_idx: np.ndarray, cols, rows, offset: int,
-              outcome: np.ndarray, path: np.ndarray,
-              errors: dict[int, RunError] | None = None) -> None:
-        """Re-run unusual rows on the single-run path; its RunError names the first row
-        (or goes into ``errors``)."""
-        for i in rows_idx:
-            x = [float(c[i]) for c in cols] if rows is None else [float(v) for v in rows[i]]
-            try:
-                label, fired, _ = self.bound.run_vector(x)
-            except RunError as exc:
-                if errors is None:
-                    raise type(exc)(f"row {offset + int(i)}: {exc}") from None
-                errors[offset + int(i)] = exc
-                outcome[i], path[i] = -1, self._path_id(())
-                continue
-            outcome[i] = self.outcomes.index(label)
-            path[i] = self._path_id(tuple(self._k_of_path[p] for p in fired))
+
+
+def rerun(bound: Any, rows: Sequence[int], row: Any, outcome: np.ndarray, path: np.ndarray,
+          outcomes: Sequence[str], path_code: Any, errors: dict[int, RunError] | None = None,
+          offset: int = 0) -> None:
+    """Re-run the unusual ``rows`` (``row(i)``: their input values) on ``bound.run_vector``,
+    writing their codes (``path_code(fired)``); a RunError names the first row, or goes into
+    ``errors`` (codes -1 and the empty path)."""
+    for i in rows:
+        try:
+            label, fired, _ = bound.run_vector([float(x) for x in row(i)])
+        except RunError as exc:
+            if errors is None:
+                raise type(exc)(f"row {offset + int(i)}: {exc}") from None
+            errors[offset + int(i)] = exc
+            outcome[i], path[i] = -1, path_code(())
+            continue
+        outcome[i], path[i] = outcomes.index(label), path_code(fired)
 
 
 BACKENDS = ("auto", "interpreter", "compiled", "numpy", "numba")

@@ -20,14 +20,10 @@ GROUP = "petri.binders"
 
 @runtime_checkable
 class Binder(Protocol):
-    """Resolves keyed reads.
-
-    ``functions`` are the keyed-read function names it resolves (``{"m"}``);
-    ``key(func, arg)`` returns the canonical input key (``"m(Sp&Pa)"``) or raises
-    ``ValueError`` with a message when ``arg`` is not valid. Optionally,
-    ``check_inputs(values) -> str | None`` judges a net test case's inputs as a whole
-    (``petri.testing`` reports the message as that case's error: masses summing above 1).
-    """
+    """Resolves the keyed reads of its ``functions`` (``{"m"}``): ``key(func, arg)`` is the
+    canonical input key (``"m(Sp&Pa)"``) or a ``ValueError`` saying why ``arg`` is not valid.
+    Optional ``check_inputs(values) -> str | None`` judges a net test case's inputs as a whole
+    (``petri.testing`` reports the message as that case's error)."""
 
     functions: Collection[str]
 

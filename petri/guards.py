@@ -36,36 +36,10 @@ from petri.model import Location
 if TYPE_CHECKING:  # pragma: no cover
     from petri.binders import Binder
 
-__all__ = [
-    "Num",
-    "Bool",
-    "Name",
-    "KeyedRead",
-    "Unary",
-    "Binary",
-    "Compare",
-    "BoolOp",
-    "Not",
-    "Call",
-    "Node",
-    "Guard",
-    "Token",
-    "Op",
-    "OPERATORS",
-    "FUNCTIONS",
-    "BACKENDS",
-    "Printer",
-    "RESERVED",
-    "tokenize",
-    "parse_guard",
-    "compile_guard",
-    "walk",
-    "default_key",
-    "split_keyed_read",
-    "MAX_GUARD_DEPTH",
-    "MAX_GUARD_CHARS",
-    "MAX_CALL_ARGS",
-]
+__all__ = ["Num", "Bool", "Name", "KeyedRead", "Unary", "Binary", "Compare", "BoolOp", "Not",
+           "Call", "Node", "Guard", "Token", "Op", "OPERATORS", "FUNCTIONS", "BACKENDS", "Printer",
+           "RESERVED", "tokenize", "parse_guard", "compile_guard", "walk", "default_key",
+           "split_keyed_read", "MAX_GUARD_DEPTH", "MAX_GUARD_CHARS", "MAX_CALL_ARGS"]
 
 Locate = Callable[[int], Location]
 
@@ -203,15 +177,13 @@ BACKENDS = ("python", "numpy", "numba")
 class Op:
     """One guard operator or function: the single declaration of what it means.
 
-    ``python`` is the meaning (the interpreter calls it; an exception it raises, such as
-    ``ZeroDivisionError``, ends the run with a :class:`~petri.errors.RunError`); ``spell`` is
-    its spelling per backend, a template over the argument texts ``{0}``, ``{1}``, ... (or
-    ``{*}``: all of them joined by ``", "``), or a function ``(printer, texts) -> text`` that
-    builds the text from other entries through ``printer.apply``. A variadic op whose
-    template names two arguments is folded left to right. A backend without a spelling refuses a guard using
-    the op (generated Python calls ``python`` instead, so it accepts every guard).
-    ``leaves`` holds faster spellings usable when every argument is a name or a number
-    (``{t}`` is then a fresh temporary of generated Python).
+    ``python`` is the meaning (the interpreter calls it; an exception it raises ends the run
+    with a :class:`~petri.errors.RunError`). ``spell`` is its spelling per backend: a
+    template over the argument texts ``{0}``, ``{1}`` (folded left to right for more
+    arguments) or ``{*}`` (all, joined by ``", "``), or a function ``(printer, texts) ->
+    text`` built through ``printer.apply``. A backend without a spelling refuses the op
+    (generated Python calls ``python`` instead). ``leaves``: faster spellings when every
+    argument is a name or a number (``{t}``: a fresh temporary of generated Python).
 
     Examples
     --------
@@ -567,13 +539,17 @@ class _Parser:
     def and_(self) -> Node:
         return self._bool_chain("and", self.not_)
 
+    def nested(self, pos: int, build: Callable[[], Node]) -> Node:
+        """``build()`` one level deeper (:meth:`enter`)."""
+        self.enter(pos)
+        node = build()
+        self.level -= 1
+        return node
+
     def not_(self) -> Node:
         if self.is_word("not"):
             pos = self.next().pos
-            self.enter(pos)
-            node = Not(self.not_(), pos)
-            self.level -= 1
-            return node
+            return self.nested(pos, lambda: Not(self.not_(), pos))
         return self.comparison()
 
     def comparison(self) -> Node:
@@ -597,10 +573,7 @@ class _Parser:
     def unary(self) -> Node:
         if self.is_op("-", "+"):
             op = self.next()
-            self.enter(op.pos)
-            node = Unary(op.text, self.unary(), op.pos)
-            self.level -= 1
-            return node
+            return self.nested(op.pos, lambda: Unary(op.text, self.unary(), op.pos))
         return self.atom()
 
     def atom(self) -> Node:
@@ -618,21 +591,19 @@ class _Parser:
             self.next()
             return KeyedRead(tok.text, tok.arg, default_key(tok.text, tok.arg), tok.pos, tok.arg_pos)
         if tok.kind == "CALL":
-            self.enter(tok.pos)
-            node = self.call()
-            self.level -= 1
-            return node
+            return self.nested(tok.pos, self.call)
         if self.is_op("("):
-            self.enter(self.next().pos)
-            node = self.or_()
-            self.expect_op(")", "to close '('")
-            self.level -= 1
-            return node
+            return self.nested(self.next().pos, self.parenthesised)
         raise self.ctx.error(
             f"expected an operand (a number, a name, a keyed read, a call or '(') "
             f"but found {_describe(tok)}",
             tok.pos,
         )
+
+    def parenthesised(self) -> Node:
+        node = self.or_()
+        self.expect_op(")", "to close '('")
+        return node
 
     def call(self) -> Node:
         func = self.next()
@@ -737,13 +708,8 @@ def split_keyed_read(text: str) -> tuple[str, str] | None:
     return (m.group(), arg) if arg else None
 
 
-def _check(
-    ctx: _Ctx,
-    node: Node,
-    names: Collection[str],
-    functions: Collection[str],
-    binder: "Binder | None",
-) -> tuple[Node, str]:
+def _check(ctx: _Ctx, node: Node, names: Collection[str], functions: Collection[str],
+           binder: "Binder | None") -> tuple[Node, str]:
     """Check names and types; return the node (keyed reads re-keyed) and 'num' or 'bool'."""
 
     def need(child: Node, want: str, what: str) -> Node:
@@ -754,16 +720,15 @@ def _check(
         return new
 
     match node:
-        case Num() :
+        case Num():
             return node, "num"
         case Bool():
             return node, "bool"
         case Name(id=name, pos=pos):
             if name not in names:
                 valid = ", ".join(sorted(names)) or "none declared"
-                raise ctx.error(
-                    f"unknown name {name!r} in guard: expected a param or data place ({valid})", pos
-                )
+                raise ctx.error(f"unknown name {name!r} in guard: expected a param or data "
+                                f"place ({valid})", pos)
             return node, "num"
         case KeyedRead(func=func, raw_arg=arg, pos=pos, arg_pos=arg_pos):
             known = set(functions) | (set(binder.functions) if binder is not None else set())
@@ -1003,32 +968,15 @@ class Guard:
         return bool(self._default_fn(env))
 
 
-def compile_guard(
-    text: str,
-    *,
-    names: Collection[str] = (),
-    functions: Collection[str] = (),
-    binder: "Binder | None" = None,
-    locate: Locate | None = None,
-    loc: Location | None = None,
-) -> Guard:
+def compile_guard(text: str, *, names: Collection[str] = (), functions: Collection[str] = (),
+                  binder: "Binder | None" = None, locate: Locate | None = None,
+                  loc: Location | None = None) -> Guard:
     """Parse and check a guard; return a :class:`Guard`.
 
-    Parameters
-    ----------
-    text
-        The guard as written.
-    names
-        The declared params and data-place names it may read.
-    functions
-        The keyed-read functions it may use (besides those of ``binder``).
-    binder
-        Resolves keyed reads of its ``functions`` to input keys; its ``ValueError`` becomes
-        a :class:`~petri.errors.GuardError` at the argument.
-    locate
-        Turns an offset in ``text`` into a file location for error messages.
-    loc
-        Where the guard is written (kept on the Guard).
+    ``names``: the params and data places it may read; ``functions``: the keyed-read
+    functions it may use besides those of ``binder``, which resolves its keyed reads to input
+    keys (its ``ValueError`` becomes a GuardError at the argument); ``locate`` turns an offset
+    of ``text`` into a file location for messages; ``loc`` is kept on the Guard.
 
     Examples
     --------
@@ -1043,9 +991,6 @@ def compile_guard(
     tree = _parse(ctx)
     checked, kind = _check(ctx, tree, frozenset(names), frozenset(functions), binder)
     if kind != "bool":
-        raise ctx.error(
-            "a guard must be a condition (a comparison, 'and', 'or', 'not', true, false), "
-            "not a number",
-            0,
-        )
+        raise ctx.error("a guard must be a condition (a comparison, 'and', 'or', 'not', true, "
+                        "false), not a number", 0)
     return Guard(text, checked, loc)

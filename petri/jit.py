@@ -1,28 +1,18 @@
 """Compile a net into numba source: ``net(v, p) -> (outcome code, path code)`` per row.
 
-The numba backend of the batch path (issue 5). Like :mod:`petri.codegen`, the source is
-emitted only from the validated guard tree's node types and from numbers and identifiers of
-our own (``v0`` inputs, ``p0`` params, ``k`` the chosen transition, ``place``, ``node``);
-user text (names, paths, labels) never enters it: it stays in the tables of
-:class:`JitNet`.
+The numba backend of the batch path. As in :mod:`petri.codegen`, the source is printed from
+the checked guard tree and identifiers of our own; user text stays in :class:`JitNet`'s
+tables. Only a :func:`~petri.codegen.cascade` compiles: the function walks its places in
+topological order, evaluating at the token's place the guards of each priority level once;
+the path code is the trie node, indexing :attr:`JitNet.paths`. Anything unusual (a conflict,
+the step bound, no outcome, a division by zero) returns ``(-1, -1)``, and the row is re-run on
+the single-run path, which gives its result or its :class:`~petri.errors.RunError`.
 
-For an :func:`~petri.codegen.acyclic_state_machine` (one token visiting each place at most
-once, such as the shipped cascade) the generated function walks the places in topological
-order; at the token's place the guards of each priority level are evaluated once, in
-order; the first true one fires, a second true one at the same level is a conflict. The
-path code is the node of the trie of fired sequences (:func:`~petri.codegen.token_trie`),
-so it indexes :attr:`JitNet.paths`. Anything unusual (a conflict at equal priority, the
-step bound, zero outcomes, a division by zero) returns the sentinel ``(-1, -1)``: the
-caller re-runs that row on the reference path, which gives the result or the proper
-:class:`~petri.errors.RunError`. Other nets are not compiled (:func:`net_source` gives
-``None``); use :class:`petri.batch.BatchMachine`.
-
-numba is imported lazily, only when a function is loaded. The source is written to
-``$XDG_CACHE_HOME/dsmt-grasp/jit/<sha256>.py`` (default ``~/.cache``) and imported from
-there, so numba's ``cache=True`` keeps the machine code in the ``__pycache__`` beside it
-across processes. That folder is trusted: it is used only when it belongs to the current user
-and no one else can write to it; otherwise (or when it is not writable) each process uses a
-fresh private ``tempfile.mkdtemp`` folder (see :func:`cache_dir`).
+numba is imported only when a function is loaded. The source is written to
+``$XDG_CACHE_HOME/dsmt-grasp/jit/<sha256>.py`` (default ``~/.cache``) and imported from there,
+so numba's ``cache=True`` keeps the machine code beside it across processes. That folder is
+trusted, so it is used only when it belongs to the current user and no one else can write
+to it; otherwise each process uses a fresh private folder (:func:`cache_dir`).
 """
 from __future__ import annotations
 
@@ -34,7 +24,7 @@ import stat
 import sys
 import tempfile
 import threading
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from types import ModuleType
@@ -258,10 +248,8 @@ def run_rows(values, p, outcome, path):
 class JitNet:
     """A net compiled with numba: ``run(values)`` -> outcome and path codes per row.
 
-    Rows the generated code cannot decide (the sentinel) are re-run on
-    ``Machine.bind(params).run_vector``, so they get its result or its
-    :class:`~petri.errors.RunError` (naming the row). Raises ``ValueError`` when the net is
-    not an acyclic state machine (use :class:`petri.batch.BatchMachine`).
+    Rows the generated code cannot decide are re-run on ``Machine.bind(params).run_vector``
+    (:func:`petri.batch.rerun`); a net that is not a cascade is a BackendError.
     """
 
     def __init__(self, net: Machine | Net | FlatNet) -> None:
@@ -281,6 +269,9 @@ class JitNet:
             errors: dict[int, RunError] | None = None):
         """``(outcome codes, path codes)`` of every row of ``values`` ``(N, inputs)``."""
         import numpy as np
+
+        from petri.batch import rerun
+
         v = np.ascontiguousarray(values, dtype=np.float64)
         if v.ndim != 2 or v.shape[1] != len(self.machine.inputs):
             raise ValueError(f"values must have shape (rows, {len(self.machine.inputs)}); "
@@ -291,23 +282,8 @@ class JitNet:
         path = np.empty(len(v), dtype=np.int32)
         if len(v):
             self.module.run_rows(v, p, outcome, path)
-        self.redo(np.flatnonzero(outcome < 0), v, bound, outcome, path, errors)
-        return outcome, path
-
-    def redo(self, rows: Sequence[int], values: Any, bound: Any, outcome: Any, path: Any,
-             errors: dict[int, RunError] | None = None) -> None:
-        """Re-run the sentinel ``rows`` of ``values`` on ``bound.run_vector`` (a RunError
-        names its row, or goes into ``errors``)."""
         k_of = {t.path: k for k, t in enumerate(self.machine.net.transitions)}
         index = {f: i for i, f in enumerate(self.paths)}
-        for i in rows:
-            try:
-                label, fired, _ = bound.run_vector([float(x) for x in values[i]])
-            except RunError as exc:
-                if errors is None:
-                    raise type(exc)(f"row {int(i)}: {exc}") from None
-                errors[int(i)] = exc
-                outcome[i], path[i] = -1, 0
-                continue
-            outcome[i] = self.outcomes.index(label)
-            path[i] = index[tuple(k_of[f] for f in fired)]
+        rerun(bound, np.flatnonzero(outcome < 0), v.__getitem__, outcome, path, self.outcomes,
+              lambda fired: index[tuple(k_of[f] for f in fired)], errors)
+        return outcome, path

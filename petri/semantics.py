@@ -1,16 +1,11 @@
 """The firing rule of place/transition nets, written once (SPEC section 9).
 
-A transition may fire at a marking when every *token condition* of :func:`conditions` holds
-(each input place holds at least the arc weight, each inhibitor place fewer than its
-threshold, each place with a capacity has room for what the firing adds) and its guard is
-true. Among those, only the ones of the lowest priority number may fire; when there are
-several, the net's ``choice`` decides (:func:`choose`). Firing moves the tokens of
-:func:`effect`. A run ends as :func:`end_of_run` says.
-
-The interpreter (:mod:`petri.engine`) executes these functions; the generated code
-(:mod:`petri.codegen`, :mod:`petri.batch`, :mod:`petri.jit`) prints the same conditions
-(:data:`TOKEN_TESTS` spells each test the same in every backend) and hands anything it does
-not decide itself (a choice among several, the step bound) back to the interpreter.
+A transition may fire when every token condition of :func:`conditions` holds and its guard
+is true; of those, only the lowest priority number fires, the net's ``choice`` deciding
+among several (:func:`choose`); firing moves the tokens of :func:`effect`; a run ends as
+:func:`end_of_run` says. The interpreter (:mod:`petri.engine`) executes these; the generated
+code prints the same conditions (:data:`TOKEN_TESTS` is spelled alike in every backend) and
+hands what it does not decide (a choice among several, the step bound) to the interpreter.
 
 >>> from petri.model import FlatTransition, Marking
 >>> t = FlatTransition("n/t", {"a": 1}, {"b": 2}, None, inhibit={"c": 1})
@@ -34,9 +29,8 @@ __all__ = ["CHOICES", "TOKEN_TESTS", "conditions", "effect", "capacities", "is_e
            "choose", "end_of_run"]
 
 CHOICES = ("error", "first", "random")
-"""The values of a net's ``choice:``: what several enabled transitions at the lowest priority
-do: ``error`` (a :class:`~petri.errors.ConflictError`), ``first`` (file order), ``random``
-(uniformly, from the run's seed)."""
+"""A net's ``choice:`` among several enabled at the lowest priority: a
+:class:`~petri.errors.ConflictError`, the first in file order, or one drawn from the seed."""
 
 TOKEN_TESTS: Mapping[str, Callable[[int, int], bool]] = {
     ">=": operator.ge, "<": operator.lt, "<=": operator.le}
@@ -93,10 +87,9 @@ def fire(t: FlatTransition, marking: Mapping[str, int],
 
 
 def choose(candidates: Sequence[T], choice: str, rng: random.Random | None) -> T | None:
-    """The one of ``candidates`` (the enabled transitions of the lowest priority, in file
-    order) that fires: the only one, the first (``first``), one drawn uniformly with
-    ``rng.randrange`` (``random``; drawn only when there are several), or ``None`` for a
-    conflict (``error`` with several)."""
+    """The one of ``candidates`` (enabled, lowest priority, file order) that fires: the only
+    one, the first (``first``), one drawn with ``rng.randrange`` (``random``, only among
+    several), or ``None`` for a conflict (``error``)."""
     if len(candidates) == 1 or choice == "first":
         return candidates[0]
     if choice == "random":
@@ -105,10 +98,9 @@ def choose(candidates: Sequence[T], choice: str, rng: random.Random | None) -> T
 
 
 def end_of_run(dead: bool, has_outcomes: bool) -> str:
-    """How a run that stopped ends: ``outcome`` (nothing enabled, the net has outcome places:
-    exactly one must be marked), ``dead`` (nothing enabled, no outcome places) or ``steps``
-    (the step bound was reached with a transition still enabled: an error for a net with
-    outcome places, a normal end for one without)."""
+    """How a stopped run ends: ``outcome`` (nothing enabled, a net with outcome places: one
+    must be marked), ``dead`` (nothing enabled, none) or ``steps`` (the step bound reached:
+    an error with outcome places, a normal end without)."""
     if dead:
         return "outcome" if has_outcomes else "dead"
     return "steps"
