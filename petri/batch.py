@@ -22,7 +22,7 @@ import numpy as np
 from petri.codegen import NetTables, cascade, outcome_table
 from petri.engine import Machine, RunResult, compile as compile_net
 from petri.errors import BackendError, InputError, RunError
-from petri.guards import Name, Node, Printer
+from petri.guards import Printer
 from petri.model import FlatNet, Net
 from petri.semantics import TOKEN_TESTS
 
@@ -105,23 +105,12 @@ class NumpyPrinter(Printer):
     backend = "numpy"
 
     def __init__(self, params: Sequence[float]) -> None:
-        super().__init__(self._leaf)
-        self.params = params
+        super().__init__(params=params)
         self.lines: list[str] = []
         self.memo: dict[str, str] = {}
-        self.consts: list[float] = []
-        self.table: Mapping[str, tuple[str, int]] = {}
 
-    def number(self, value: float) -> str:
-        value = float(value)
-        if np.isfinite(value):
-            return repr(value)
-        self.consts.append(value)
-        return f"k{len(self.consts) - 1}"
-
-    def _leaf(self, node: Node) -> str:
-        kind, i = self.table[node.id if isinstance(node, Name) else node.text]  # type: ignore[union-attr]
-        return f"c[{int(i)}]" if kind == "v" else self.number(self.params[i])
+    def value(self, i: int) -> str:
+        return f"c[{int(i)}]"
 
     def wrap(self, text: str) -> str:
         name = self.memo.get(text)
@@ -142,10 +131,7 @@ def _div(a: Any, b: Any, bad: np.ndarray) -> Any:
 
 def _compile_guards(tables: NetTables, params: Sequence[float]):
     gc = NumpyPrinter(params)
-    names = []
-    for t in tables.transitions:
-        gc.table = t.leaf
-        names.append("True" if t.guard is None else gc.expr(t.guard))
+    names = [gc.guard(t) for t in tables.transitions]
     source = "def guards(c, bad):\n" + "\n".join(gc.lines) + (
         "\n" if gc.lines else "") + f"    return ({', '.join(names)}{',' if names else ''})\n"
     namespace: dict[str, Any] = {"__builtins__": {}, "_div": _div, "_np": np}

@@ -10,12 +10,11 @@ plan of an acyclic state machine that :mod:`petri.batch` and :mod:`petri.jit` bo
 """
 from __future__ import annotations
 
-import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
-from petri.guards import Name, Node, Op, Printer
+from petri.guards import Node, Op, Printer
 
 if TYPE_CHECKING:  # pragma: no cover
     from petri.engine import Machine
@@ -187,28 +186,8 @@ class PythonPrinter(Printer):
     backend = "python"
 
     def __init__(self, params: Sequence[float] | None) -> None:
-        super().__init__(self._leaf)
-        self.params = params
-        self.consts: list[float] = []
+        super().__init__(params=params)
         self.calls: list[Callable[..., Any]] = []
-        self.table: Mapping[str, tuple[str, int]] = {}
-
-    def number(self, value: float) -> str:
-        value = float(value)
-        if math.isfinite(value):
-            return repr(value)
-        self.consts.append(value)
-        return f"k{len(self.consts) - 1}"
-
-    def _leaf(self, node: Node) -> str:
-        kind, i = self.table[node.id if isinstance(node, Name) else node.text]  # type: ignore[union-attr]
-        if kind == "v":
-            return f"v{int(i)}"
-        return self.number(self.params[i]) if self.params is not None else f"p{int(i)}"
-
-    def guard(self, t: TransitionTable) -> str:
-        self.table = t.leaf
-        return "True" if t.guard is None else self.expr(t.guard)
 
     def compare(self, texts: list[str], ops: Sequence[str]) -> str:
         if len(ops) == 1:

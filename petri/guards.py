@@ -830,9 +830,11 @@ class Printer:
     """Prints checked guard trees as source for one backend, from the table alone.
 
     A backend printer (generated Python in :mod:`petri.codegen`, numpy in :mod:`petri.batch`,
-    numba in :mod:`petri.jit`) sets :attr:`backend`, says how leaves and numbers are written,
-    and may override :meth:`wrap` (numpy computes each sub-expression once) or
-    :meth:`unknown`. An op without a spelling for the backend is refused with
+    numba in :mod:`petri.jit`) sets :attr:`backend` and may override :meth:`number`,
+    :meth:`value`, :meth:`wrap` (numpy computes each sub-expression once) or :meth:`unknown`.
+    Leaves are ``leaf(node)``, or by default looked up in :attr:`table` (operand text ->
+    ``("v", i)``: input ``i``, or ``("p", j)``: param ``j``, baked in from ``params`` if
+    given). An op without a spelling for the backend is refused with
     :class:`~petri.errors.BackendError`, never guessed (SymPy's printers do the same).
 
     Examples
@@ -844,13 +846,37 @@ class Printer:
 
     backend = "python"
 
-    def __init__(self, leaf: Callable[[Node], str], prefix: str = "") -> None:
-        self.leaf = leaf
+    def __init__(self, leaf: Callable[[Node], str] | None = None, prefix: str = "",
+                 params: Sequence[float] | None = None) -> None:
+        self.leaf = leaf or self._table_leaf
         self.prefix = prefix
+        self.params = params
         self.temps = 0
+        self.consts: list[float] = []
+        self.table: Mapping[str, tuple[str, int]] = {}
 
     def number(self, value: float) -> str:
-        return repr(float(value))
+        """A number literal; a non-finite one is the constant ``k0, k1, ...`` of :attr:`consts`."""
+        value = float(value)
+        if math.isfinite(value):
+            return repr(value)
+        self.consts.append(value)
+        return f"k{len(self.consts) - 1}"
+
+    def value(self, i: int) -> str:
+        """Input value ``i``."""
+        return f"v{int(i)}"
+
+    def _table_leaf(self, node: Node) -> str:
+        kind, i = self.table[_operand_text(node)]
+        if kind == "v":
+            return self.value(i)
+        return self.number(self.params[i]) if self.params is not None else f"p{int(i)}"
+
+    def guard(self, t: Any) -> str:
+        """The guard of transition table ``t`` (its ``guard`` tree over its ``leaf`` table)."""
+        self.table = t.leaf
+        return "True" if t.guard is None else self.expr(t.guard)
 
     def temp(self) -> str:
         self.temps += 1

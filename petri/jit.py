@@ -33,7 +33,7 @@ from typing import Any
 from petri.codegen import cascade, outcome_table
 from petri.engine import Machine, compile as compile_net
 from petri.errors import BackendError, RunError
-from petri.guards import Binary, Name, Node, Printer, walk
+from petri.guards import Binary, Node, Printer, walk
 from petri.model import FlatNet, Net
 
 __all__ = ["JitSource", "JitNet", "net_source", "load_module", "cache_dir", "available",
@@ -137,10 +137,6 @@ class NumbaPrinter(Printer):
 
     backend = "numba"
 
-    def __init__(self, prefix: str) -> None:
-        super().__init__(self._leaf, prefix)
-        self.table: Mapping[str, tuple[str, int]] = {}
-
     def number(self, value: float) -> str:
         value = float(value)
         if math.isfinite(value):
@@ -148,10 +144,6 @@ class NumbaPrinter(Printer):
         if math.isnan(value):
             return "math.nan"
         return "math.inf" if value > 0 else "(-math.inf)"
-
-    def _leaf(self, node: Node) -> str:
-        kind, i = self.table[node.id if isinstance(node, Name) else node.text]  # type: ignore[union-attr]
-        return f"{'v' if kind == 'v' else 'p'}{int(i)}"
 
 
 def _has_division(tree: Node | None) -> bool:
@@ -185,7 +177,7 @@ def net_source(machine: Machine, name: str = "net") -> JitSource | None:
     if plan is None:
         return None
     outcomes, outcome_of = outcome_table([machine.net.places[p].outcome for p in machine.places])
-    em = NumbaPrinter(name)
+    em = NumbaPrinter(prefix=name)
     bad = f"return ({SENTINEL}, {SENTINEL})"
     body = [f"def {name}(v, p):", *(f"    v{i} = v[{i}]" for i in range(tables.n_inputs)),
             *(f"    p{j} = p[{j}]" for j in range(tables.n_params))]
@@ -199,8 +191,7 @@ def net_source(machine: Machine, name: str = "net") -> JitSource | None:
             if depth:
                 body.append("        if k < 0:")
             for pos, t in enumerate(level):
-                em.table = t.leaf
-                guard = "True" if t.guard is None else em.expr(t.guard)
+                guard = em.guard(t)
                 if _has_division(t.guard):
                     body += [f"{ind}g = {guard}", f"{ind}if bad[0] != 0:", f"{ind}    {bad}"]
                     guard = "g"
