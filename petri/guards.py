@@ -36,8 +36,7 @@ from petri.model import Location
 if TYPE_CHECKING:  # pragma: no cover
     from petri.binders import Binder
 
-__all__ = ["Num", "Bool", "Name", "KeyedRead", "Unary", "Binary", "Compare", "BoolOp", "Not",
-           "Call", "Node", "Guard", "Token", "Op", "OPERATORS", "FUNCTIONS", "BACKENDS", "Printer",
+__all__ = ["Num", "Bool", "Name", "KeyedRead", "Apply", "Compare", "Node", "Guard", "Token", "Op", "OPERATORS", "FUNCTIONS", "BACKENDS", "Printer",
            "RESERVED", "tokenize", "parse_guard", "compile_guard", "walk", "default_key",
            "split_keyed_read", "MAX_GUARD_DEPTH", "MAX_GUARD_CHARS", "MAX_CALL_ARGS"]
 
@@ -95,22 +94,20 @@ class KeyedRead:
 
 
 @dataclass(frozen=True)
-class Unary:
-    """``-x`` or ``+x``."""
+class Apply:
+    """An entry of the operator table applied: ``a + b`` is ``Apply("+", (a, b))``, ``-a``
+    ``Apply("neg", (a,))``, and so ``not a``, ``a and b and c``; with ``call``, a function
+    of :data:`FUNCTIONS` such as ``max(a, b)``."""
 
     op: str
-    operand: "Node"
+    args: tuple["Node", ...]
+    call: bool = field(default=False, repr=False)
     pos: int = field(default=0, compare=False, repr=False)
 
-
-@dataclass(frozen=True)
-class Binary:
-    """``a + b``, ``a - b``, ``a * b``, ``a / b``."""
-
-    op: str
-    left: "Node"
-    right: "Node"
-    pos: int = field(default=0, compare=False, repr=False)
+    @property
+    def entry(self) -> "Op":
+        """The table entry applied."""
+        return FUNCTIONS[self.op] if self.call else OPERATORS[self.op]
 
 
 @dataclass(frozen=True)
@@ -122,33 +119,7 @@ class Compare:
     pos: int = field(default=0, compare=False, repr=False)
 
 
-@dataclass(frozen=True)
-class BoolOp:
-    """``a and b and ...`` or ``a or b or ...`` (short-circuit)."""
-
-    op: str
-    values: tuple["Node", ...]
-    pos: int = field(default=0, compare=False, repr=False)
-
-
-@dataclass(frozen=True)
-class Not:
-    """``not a``."""
-
-    operand: "Node"
-    pos: int = field(default=0, compare=False, repr=False)
-
-
-@dataclass(frozen=True)
-class Call:
-    """``min(...)``, ``max(...)`` or ``abs(x)``."""
-
-    func: str
-    args: tuple["Node", ...]
-    pos: int = field(default=0, compare=False, repr=False)
-
-
-Node = Union[Num, Bool, Name, KeyedRead, Unary, Binary, Compare, BoolOp, Not, Call]
+Node = Union[Num, Bool, Name, KeyedRead, Apply, Compare]
 
 
 def walk(node: Node) -> Iterator[Node]:
@@ -157,7 +128,7 @@ def walk(node: Node) -> Iterator[Node]:
     Examples
     --------
     >>> [type(n).__name__ for n in walk(parse_guard("-x < 1"))]
-    ['Compare', 'Unary', 'Name', 'Num']
+    ['Compare', 'Apply', 'Name', 'Num']
     """
     stack = [node]
     while stack:  # iterative: any depth
@@ -267,6 +238,7 @@ OPERATORS: Mapping[str, Op] = {
                                             "numpy": "_div({0}, {1}, bad)",
                                             "numba": "{p}_div({0}, {1}, bad)"}),
     "neg": Op("neg", (1, 1), operator.neg, {b: "(-{0})" for b in BACKENDS}),
+    "pos": Op("pos", (1, 1), operator.pos, {b: "{0}" for b in BACKENDS}),
     **{c: Op(c, (2, 2), f, _infix(c), result="bool") for c, f in (
         ("<", operator.lt), ("<=", operator.le), (">", operator.gt), (">=", operator.ge),
         ("==", operator.eq), ("!=", operator.ne))},
@@ -275,7 +247,8 @@ OPERATORS: Mapping[str, Op] = {
     "not": Op("not", (1, 1), operator.not_, {"python": "(not {0})", "numpy": "_np.logical_not({0})",
                                              "numba": "(not {0})"}, "bool", "bool"),
 }
-"""The operators of the guard language (``neg`` is unary minus), each declared once."""
+"""The operators of the guard language (``neg`` and ``pos``: unary minus and plus), each
+declared once."""
 
 FUNCTIONS: dict[str, Op] = {
     "min": Op("min", (1, None), min, {"python": "min({*})",
@@ -531,7 +504,7 @@ class _Parser:
         while self.is_word(word):
             self.next()
             values.append(sub())
-        return first if len(values) == 1 else BoolOp(word, tuple(values), pos)
+        return first if len(values) == 1 else Apply(word, tuple(values), pos=pos)
 
     def or_(self) -> Node:
         return self._bool_chain("or", self.and_)
@@ -549,7 +522,7 @@ class _Parser:
     def not_(self) -> Node:
         if self.is_word("not"):
             pos = self.next().pos
-            return self.nested(pos, lambda: Not(self.not_(), pos))
+            return self.nested(pos, lambda: Apply("not", (self.not_(),), pos=pos))
         return self.comparison()
 
     def comparison(self) -> Node:
@@ -567,13 +540,14 @@ class _Parser:
         while self.tok.kind == "OP" and _BINARY_PREC.get(self.tok.text, 0) >= min_prec:
             op = self.next()
             right = self.arith(_BINARY_PREC[op.text] + 1)
-            left = Binary(op.text, left, right, op.pos)
+            left = Apply(op.text, (left, right), pos=op.pos)
         return left
 
     def unary(self) -> Node:
         if self.is_op("-", "+"):
             op = self.next()
-            return self.nested(op.pos, lambda: Unary(op.text, self.unary(), op.pos))
+            return self.nested(op.pos, lambda: Apply("neg" if op.text == "-" else "pos",
+                                                      (self.unary(),), pos=op.pos))
         return self.atom()
 
     def atom(self) -> Node:
@@ -624,7 +598,7 @@ class _Parser:
             raise self.ctx.error(
                 f"{func.text}() takes {want} argument(s), got {len(args)}", func.pos
             )
-        return Call(func.text, tuple(args), func.pos)
+        return Apply(func.text, tuple(args), True, func.pos)
 
 
 def parse_guard(text: str, *, locate: Locate | None = None) -> Node:
@@ -633,7 +607,7 @@ def parse_guard(text: str, *, locate: Locate | None = None) -> Node:
     Examples
     --------
     >>> parse_guard("x >= t_B - eps")
-    Compare(operands=(Name(id='x'), Binary(op='-', left=Name(id='t_B'), right=Name(id='eps'))), ops=('>=',))
+    Compare(operands=(Name(id='x'), Apply(op='-', args=(Name(id='t_B'), Name(id='eps')))), ops=('>=',))
     """
     ctx = _Ctx(text, locate)
     return _parse(ctx)
@@ -653,11 +627,7 @@ def _parse(ctx: _Ctx) -> Node:
 
 def _children(node: Node) -> tuple[Node, ...]:
     match node:
-        case Unary(operand=o) | Not(operand=o):
-            return (o,)
-        case Binary(left=a, right=b):
-            return (a, b)
-        case Compare(operands=xs) | BoolOp(values=xs) | Call(args=xs):
+        case Compare(operands=xs) | Apply(args=xs):
             return xs
     return ()
 
@@ -742,19 +712,13 @@ def _check(ctx: _Ctx, node: Node, names: Collection[str], functions: Collection[
                 except ValueError as exc:
                     raise ctx.error(f"invalid keyed read {func}({arg}): {exc}", arg_pos) from None
             return KeyedRead(func, arg, key, pos, arg_pos), "num"
-        case Unary(op=op, operand=o, pos=pos):
-            return Unary(op, need(o, "num", f"unary {op!r}"), pos), "num"
-        case Binary(op=op, left=a, right=b, pos=pos):
-            return Binary(op, need(a, "num", f"{op!r}"), need(b, "num", f"{op!r}"), pos), "num"
         case Compare(operands=xs, ops=ops, pos=pos):
             return Compare(tuple(need(x, "num", "a comparison") for x in xs), ops, pos), "bool"
-        case BoolOp(op=op, values=xs, pos=pos):
-            return BoolOp(op, tuple(need(x, "bool", f"{op!r}") for x in xs), pos), "bool"
-        case Not(operand=o, pos=pos):
-            return Not(need(o, "bool", "'not'"), pos), "bool"
-        case Call(func=func, args=xs, pos=pos):
-            op = FUNCTIONS[func]
-            return Call(func, tuple(need(x, op.args, f"{func}()") for x in xs), pos), op.result
+        case Apply(op=name, args=xs, call=call, pos=pos):
+            op = node.entry
+            what = f"{name}()" if call else {"neg": "unary '-'", "pos": "unary '+'"}.get(
+                name, repr(name))
+            return Apply(name, tuple(need(x, op.args, what) for x in xs), call, pos), op.result
     raise TypeError(f"not a guard node: {node!r}")  # pragma: no cover
 
 
@@ -773,8 +737,6 @@ def _closure(node: Node, lookup: Callable[[Node], str]) -> Fn:
         case Name() | KeyedRead():
             k = lookup(node)
             return lambda env, k=k: env[k]
-        case Unary(op="+", operand=o):
-            return _closure(o, lookup)
         case Compare(operands=xs, ops=ops):
             fs = [_closure(x, lookup) for x in xs]
             pairs = tuple(zip((OPERATORS[o].python for o in ops), fs[1:]))
@@ -790,14 +752,14 @@ def _closure(node: Node, lookup: Callable[[Node], str]) -> Fn:
                 return True
 
             return chain
-        case BoolOp(op="and", values=xs):
+        case Apply(op="and", call=False, args=xs):
             fs = tuple(_closure(x, lookup) for x in xs)
             return lambda env: all(f(env) for f in fs)
-        case BoolOp(values=xs):
+        case Apply(op="or", call=False, args=xs):
             fs = tuple(_closure(x, lookup) for x in xs)
             return lambda env: any(f(env) for f in fs)
-    op, args = _op_of(node)
-    fs = tuple(_closure(x, lookup) for x in args)
+    op = node.entry  # type: ignore[union-attr]
+    fs = tuple(_closure(x, lookup) for x in node.args)  # type: ignore[union-attr]
     fn = op.python
     if len(fs) == 1 and op.arity[1] is None:  # a variadic op of one argument is that argument
         return fs[0]
@@ -808,22 +770,6 @@ def _closure(node: Node, lookup: Callable[[Node], str]) -> Fn:
         fa, fb = fs
         return lambda env: fn(fa(env), fb(env))
     return lambda env: fn(*[f(env) for f in fs])
-
-
-def _op_of(node: Node) -> tuple[Op, tuple[Node, ...]]:
-    """The table entry applied at ``node`` and its argument trees."""
-    match node:
-        case Unary(operand=o):
-            return OPERATORS["neg"], (o,)
-        case Binary(op=op, left=a, right=b):
-            return OPERATORS[op], (a, b)
-        case BoolOp(op=op, values=xs):
-            return OPERATORS[op], xs
-        case Not(operand=o):
-            return OPERATORS["not"], (o,)
-        case Call(func=func, args=xs):
-            return FUNCTIONS[func], xs
-    raise TypeError(f"not an operator node: {node!r}")  # pragma: no cover
 
 
 class Printer:
@@ -899,11 +845,9 @@ class Printer:
                 return "True" if v else "False"
             case Name() | KeyedRead():
                 return self.leaf(node)
-            case Unary(op="+", operand=o):
-                return self.expr(o)
             case Compare(operands=xs, ops=ops):
                 return self.compare([self.expr(x) for x in xs], ops)
-        op, args = _op_of(node)
+        op, args = node.entry, node.args  # type: ignore[union-attr]
         atomic = all(isinstance(x, (Name, KeyedRead, Num)) for x in args)
         return self.apply(op, [self.expr(x) for x in args], atomic)
 

@@ -33,7 +33,7 @@ from typing import Any
 from petri.codegen import cascade, outcome_table
 from petri.engine import Machine, compile as compile_net
 from petri.errors import BackendError, RunError
-from petri.guards import Binary, Node, Printer, walk
+from petri.guards import Apply, Node, Printer, walk
 from petri.model import FlatNet, Net
 
 __all__ = ["JitSource", "JitNet", "net_source", "load_module", "cache_dir", "available",
@@ -147,7 +147,7 @@ class NumbaPrinter(Printer):
 
 
 def _has_division(tree: Node | None) -> bool:
-    return tree is not None and any(isinstance(n, Binary) and n.op == "/" for n in walk(tree))
+    return tree is not None and any(isinstance(n, Apply) and n.op == "/" and not n.call for n in walk(tree))
 
 
 @dataclass(frozen=True)

@@ -144,7 +144,7 @@ def _op_guard(name: str) -> str:
         return f"{name}({args}) > p"
     if name in ("+", "-", "*", "/"):
         return f"(x {name} y) > z"
-    return {"neg": "-x > z", "and": "x > y and y > z", "or": "x > y or y > z",
+    return {"neg": "-x > z", "pos": "+x > z", "and": "x > y and y > z", "or": "x > y or y > z",
             "not": "not x > y"}.get(name, f"x {name} y")
 
 
