@@ -45,7 +45,7 @@ _EXPORTS: dict[str, str] = {
     # running
     "compile": "engine", "Machine": "engine", "RunResult": "engine", "Simulator": "engine",
     "DEFAULT_MAX_STEPS": "engine", "BoundMachine": "codegen",
-    "BatchMachine": "batch", "BatchResult": "batch",
+    "BatchMachine": "batch", "BatchResult": "batch", "Runs": "batch", "run_many": "batch",
     "Trace": "trace", "Step": "trace",
     "is_enabled": "semantics", "fire": "semantics", "CHOICES": "semantics",
     # tools
