@@ -9,8 +9,7 @@ from __future__ import annotations
 
 import dataclasses
 import random
-from collections.abc import Callable, Iterator, Mapping, Sequence
-from contextlib import contextmanager
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -232,9 +231,11 @@ class Machine:
         ``random``. Without those, the run is the code of :mod:`petri.codegen` (same results,
         same errors).
         """
-        with _limits(self):
+        try:
             return self._run({} if values is None else values, params, trace, max_steps,
                              choice, seed)
+        except (MemoryError, RecursionError) as exc:
+            raise _limit_error(self, exc) from None
 
     def _run(self, values, params, trace, max_steps, choice, seed) -> RunResult:
         if trace or max_steps not in (None, self.max_steps) or \
@@ -319,21 +320,21 @@ class Machine:
                   max_steps: int | None = None, choice: str | None = None,
                   seed: int | None = None) -> RunResult:
         """Run on the reference interpreter (the semantics the generated code follows)."""
-        with _limits(self):
+        try:
             sim = Simulator(self, values, params, choice=choice,
                             seed=self.seed if seed is None else seed, record=trace)
             return sim.run(max_steps=self.max_steps if max_steps is None else max_steps)
+        except (MemoryError, RecursionError) as exc:
+            raise _limit_error(self, exc) from None
 
     def _param_values(self, params: Mapping[str, Any] | None) -> tuple[float, ...]:
         """All param values in :attr:`params` order, ``params`` overriding the defaults: an
         InputError for an unknown name, a value not a number, or one outside its range."""
-        if params is None or not isinstance(params, Mapping):
-            if params is None:
-                return self._defaults
+        if params is None or (type(params) is dict and not params):
+            return self._defaults
+        if not isinstance(params, Mapping):
             raise InputError(f"params must be a mapping of name -> number, got "
                              f"{type(params).__name__}")
-        if not params:
-            return self._defaults
         env = dict(self.params)
         for name, value in params.items():
             if name not in self.params:
@@ -427,16 +428,12 @@ class Machine:
             steps=bound, cycle=tuple(cycle))
 
 
-@contextmanager
-def _limits(machine: Machine) -> Iterator[None]:
-    """Python's memory and recursion limits met while running, as a RunError."""
-    try:
-        yield
-    except MemoryError:
-        raise RunError(f"out of memory running net {machine.net.name!r}") from None
-    except RecursionError:
-        raise RunError(f"net {machine.net.name!r} is nested too deeply to run (Python's "
-                       "recursion limit)") from None
+def _limit_error(machine: Machine, exc: BaseException) -> RunError:
+    """Python's memory or recursion limit met while running, as a RunError."""
+    if isinstance(exc, MemoryError):
+        return RunError(f"out of memory running net {machine.net.name!r}")
+    return RunError(f"net {machine.net.name!r} is nested too deeply to run (Python's "
+                    "recursion limit)")
 
 
 def _move(m: list[int], t: TransitionTable) -> None:
