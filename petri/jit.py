@@ -24,7 +24,7 @@ import stat
 import sys
 import tempfile
 import threading
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from types import ModuleType
@@ -33,7 +33,7 @@ from typing import Any
 from petri.codegen import cascade, outcome_table
 from petri.engine import Machine, compile as compile_net
 from petri.errors import BackendError, RunError
-from petri.guards import Apply, Node, Printer, walk
+from petri.guards import Apply, Node, Printer, argmax_chain, argmax_floor, walk
 from petri.model import FlatNet, Net
 
 __all__ = ["JitSource", "JitNet", "net_source", "load_module", "cache_dir", "available",
@@ -137,6 +137,19 @@ class NumbaPrinter(Printer):
 
     backend = "numba"
 
+    def __init__(self, prefix: str) -> None:
+        super().__init__(prefix=prefix)
+        self.shared: dict[str, str] | None = None
+
+    def wrap(self, text: str) -> str:
+        """While :attr:`shared` is a dict (the guards of one place), each distinct call of an
+        ``argmax`` helper becomes a local computed once before them (``argmax`` is pure;
+        calls with a division stay in place, so the division-by-zero check keeps its guard)."""
+        if (self.shared is None or not text.startswith(f"{self.prefix}_argmax")
+                or f"{self.prefix}_div(" in text):
+            return text
+        return self.shared.setdefault(text, f"a{len(self.shared)}")
+
     def number(self, value: float) -> str:
         value = float(value)
         if math.isfinite(value):
@@ -146,8 +159,25 @@ class NumbaPrinter(Printer):
         return "math.inf" if value > 0 else "(-math.inf)"
 
 
+def _argmax_arities(trees: Sequence[Node | None]) -> list[int]:
+    """The numbers of values (after ``eps``) of the ``argmax`` calls in ``trees``."""
+    return sorted({len(n.args) - 1 for t in trees if t is not None for n in walk(t)
+                   if isinstance(n, Apply) and n.call and n.op == "argmax"})
+
+
+def _argmax_helper(em: NumbaPrinter, k: int) -> str:
+    """``<prefix>_argmax<k>(e, x0, ..., x<k-1>)`` (``e`` the tolerance), the target of the numba spelling of
+    ``argmax`` (:mod:`petri.guards`), from the same :func:`~petri.guards.argmax_floor` and
+    :func:`~petri.guards.argmax_chain` the other backends spell inline; the floor once."""
+    xs = [f"x{i}" for i in range(k)]
+    return (f"{DECORATOR}\ndef {em.prefix}_argmax{k}(e, {', '.join(xs)}):\n"
+            f"    f = {argmax_floor(em, 'e', xs)}\n"
+            f"    return {argmax_chain(em, xs, 'f', 'f')}\n")
+
+
 def _has_division(tree: Node | None) -> bool:
-    return tree is not None and any(isinstance(n, Apply) and n.op == "/" and not n.call for n in walk(tree))
+    return tree is not None and any(isinstance(n, Apply) and n.op == "/" and not n.call
+                                    for n in walk(tree))
 
 
 @dataclass(frozen=True)
@@ -186,6 +216,7 @@ def net_source(machine: Machine, name: str = "net") -> JitSource | None:
     body += [f"    place = {plan.start}", "    node = 0", "    n = 0"]
     for p in plan.order:
         body += [f"    if place == {p}:", "        k = -1"]
+        em.shared, start = {}, len(body)
         for depth, level in enumerate(plan.levels[p]):
             ind = "        " if depth == 0 else "            "
             if depth:
@@ -202,6 +233,8 @@ def net_source(machine: Machine, name: str = "net") -> JitSource | None:
                 if pos:
                     body += [f"{ind}    if k >= 0:", f"{ind}        {bad}"]
                 body.append(f"{ind}    k = {int(t.k)}")
+        body[start:start] = [f"        {local} = {call}" for call, local in em.shared.items()]
+        em.shared = None
         nodes = plan.nodes_at[p]
         for pos, t in enumerate(t for level in plan.levels[p] for t in level):
             to = t.outputs[0][0] if t.outputs else len(tables.initial)
@@ -222,6 +255,7 @@ def net_source(machine: Machine, name: str = "net") -> JitSource | None:
         f"{INLINE}\ndef {name}_div(a, b, bad):\n    if b == 0.0:\n        bad[0] = 1\n"
         "        return 0.0\n    return a / b\n",
     ]
+    helpers += [_argmax_helper(em, k) for k in _argmax_arities([t.guard for t in tables.transitions])]
     if any(len(plan.nodes_at[p]) > 1 for p in plan.order):
         helpers.append(f"{name}_T = np.array({list(plan.next)!r}, dtype=np.int64)\n")
     source = "\n".join(helpers) + f"\n{DECORATOR}\n" + "\n".join(body) + "\n"
