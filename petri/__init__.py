@@ -1,13 +1,8 @@
 """A small, generic Petri-net engine: YAML nets with safe guards, sub-nets, traces.
 
-One module per concern: ``model`` (value objects), ``semantics`` (the firing rule on markings),
-``guards`` (the guard language),
-``yamlio`` + ``loader`` (safe YAML with line marks, JSON Schema, sub-net resolution),
-``flatten``, ``engine`` (the interpreter and its compiled fast path), ``batch`` (numpy),
-``analysis`` (``check``), ``render`` (Graphviz), ``pnml`` (export), ``testing`` (YAML net
-tests and the pytest plugin). Names are imported on first use, so ``import petri`` (and the
-pytest plugin) stays cheap. Nothing here knows DSmT: keyed reads such as ``m(Sp&Pa)`` are
-resolved by the caller's binder.
+One module per concern (docs/internals.md); names are imported on first use, so ``import
+petri`` (and the pytest plugin) stays cheap. Nothing here knows DSmT: keyed reads such as
+``m(Sp&Pa)`` are resolved by the caller's binder.
 
 >>> import petri
 >>> machine = petri.compile(petri.load('''

@@ -408,15 +408,14 @@ def run_many(machine: Machine, rows: Any, *, params: Mapping[str, Any] | None = 
         return Runs(tuple(out), backend)
     if backend == "numpy":
         batch = BatchMachine(machine, params).run(v, errors=errors)
+        paths, codes = batch.paths, batch.path
     else:
         from petri import jit
 
         if not jit.available():
             raise BackendError("the numba backend needs numba, which is not installed")
         net = jit.JitNet(machine)
-        outcome, path = net.run(v, params, errors=errors)
+        codes = net.run(v, params, errors=errors)[1]
         paths = tuple(tuple(machine.net.transitions[k].path for k in f) for f in net.paths)
-        batch = BatchResult(outcome, np.zeros(len(v), dtype=np.int16), path, net.outcomes,
-                            (None,), paths, errors, machine)
-    return Runs(tuple(errors[i] if i in errors else batch.result(i) for i in range(len(v))),
-                backend)
+    return Runs(tuple(errors[i] if i in errors else machine.replay(paths[codes[i]])
+                      for i in range(len(v))), backend)

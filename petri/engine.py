@@ -155,7 +155,9 @@ class Machine:
                                if p.outcome is not None)
         self.choice = net.choice
         capacity = capacities(net)
-        ts = tuple(self._table(k, t, index, capacity) for k, t in enumerate(net.transitions))
+        slot = ({key: ("p", i) for i, key in enumerate(self.params)}  # an env key's leaf
+                | {key: ("v", i) for i, key in enumerate(self.inputs)})
+        ts = tuple(self._table(k, t, index, capacity, slot) for k, t in enumerate(net.transitions))
         self._transitions = ts
         self._path_index = {t.path: t for t in ts}
         self._order = tuple(sorted(ts, key=lambda t: (t.priority, t.k)))
@@ -166,18 +168,16 @@ class Machine:
         self._bound: dict[tuple[float, ...], BoundMachine] = {}
 
     def _table(self, k: int, t: FlatTransition, index: Mapping[str, int],
-               capacity: Mapping[str, int]) -> TransitionTable:
+               capacity: Mapping[str, int], slot: Mapping[str, tuple[str, int]]
+               ) -> TransitionTable:
         lookup = {text: self.net.data[flat].key if flat in self.net.data else flat
                   for text, flat in t.names.items()}
-        inputs = {key: i for i, key in enumerate(self.inputs)}
-        params = {key: i for i, key in enumerate(self.params)}
         g = t.guard
         operands = tuple((o, lookup[o]) for o in g.operands()) if g else ()
         return TransitionTable(
             k, t.priority, tuple((index[p], w) for p, w in t.inputs.items()),
             tuple((index[p], w) for p, w in t.outputs.items()), None if g is None else g.tree,
-            {text: ("v", inputs[key]) if key in inputs else ("p", params[key])
-             for text, key in operands},
+            {text: slot[key] for text, key in operands},
             tuple((index[p], op, b) for p, op, b in conditions(t, capacity)),
             t.path, t.stage, None if g is None else g.compile(lookup),
             None if g is None else g.text, operands, f" ({t.loc})" if t.loc else "")
@@ -355,10 +355,11 @@ class Machine:
         env = dict(zip(self.params, self._param_values(params)))
         values = values or {}
         for key in self.inputs:
-            if key not in values:
+            try:
+                env[key] = number(values[key], f"input {key!r}")
+            except KeyError:
                 raise InputError(f"missing input value {key!r} for net {self.net.name!r}; "
-                                 f"expected values for: {', '.join(self.inputs)}")
-            env[key] = number(values[key], f"input {key!r}")
+                                 f"expected values for: {', '.join(self.inputs)}") from None
         return env
 
     def _candidates(self, m: list[int], env: Mapping[str, float], cache: list[bool | None],

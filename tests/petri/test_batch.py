@@ -77,3 +77,28 @@ def test_the_path_table_and_stage_table_describe_the_rows():
     assert r.paths[r.path[1]][-1] == "decision/D_Sp" and r.stages[r.stage[1]] == "D"
     with pytest.raises(petri.InputError, match="shape"):
         BatchMachine(machine).run(np.zeros((2, 3)))
+
+
+@pytest.mark.parametrize("name", ["decision.yaml", "core_loop.yaml", "ext_conflict.yaml"])
+def test_many_runs_are_one_runs_value_equal_on_every_backend(name):
+    machine = MACHINES[name]
+    rows = np.random.default_rng(3).choice(np.array(EDGES), size=(30, len(machine.inputs)))
+    want = [(r.outcome, r.fired, r.end) if isinstance(r, petri.RunResult) else str(r)
+            for r in (_run(machine, row) for row in rows)]
+    backends = ["interpreter", "compiled", "numpy"] + (["numba"] if name == "decision.yaml" else [])
+    for backend in backends:
+        runs = petri.run_many(machine, rows, backend=backend)
+        assert isinstance(runs, petri.Runs) and runs.backend == backend and len(runs) == len(rows)
+        got = [(r.outcome, r.fired, r.end) if isinstance(r, petri.RunResult) else str(r)
+               for r in runs]
+        assert got == want, backend
+        assert runs.outcomes == tuple(w[0] if isinstance(w, tuple) else None for w in want)
+        assert runs.paths == tuple(w[1] if isinstance(w, tuple) else None for w in want)
+        assert sorted(runs.errors) == [i for i, w in enumerate(want) if isinstance(w, str)]
+
+
+def _run(machine, row):
+    try:
+        return machine.interpret(dict(zip(machine.inputs, row.tolist())))
+    except petri.RunError as exc:
+        return exc
