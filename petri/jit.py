@@ -1,28 +1,18 @@
 """Compile a net into numba source: ``net(v, p) -> (outcome code, path code)`` per row.
 
-The numba backend of the batch path (issue 5). Like :mod:`petri.codegen`, the source is
-emitted only from the validated guard tree's node types and from numbers and identifiers of
-our own (``v0`` inputs, ``p0`` params, ``k`` the chosen transition, ``place``, ``node``);
-user text (names, paths, labels) never enters it: it stays in the tables of
-:class:`JitNet`.
+The numba backend of the batch path. As in :mod:`petri.codegen`, the source is printed from
+the checked guard tree and identifiers of our own; user text stays in :class:`JitNet`'s
+tables. Only a :func:`~petri.codegen.cascade` compiles: the function walks its places in
+topological order, evaluating at the token's place the guards of each priority level once;
+the path code is the trie node, indexing :attr:`JitNet.paths`. Anything unusual (a conflict,
+the step bound, no outcome, a division by zero) returns ``(-1, -1)``, and the row is re-run on
+the single-run path, which gives its result or its :class:`~petri.errors.RunError`.
 
-For an :func:`~petri.codegen.acyclic_state_machine` (one token visiting each place at most
-once, such as the shipped cascade) the generated function walks the places in topological
-order; at the token's place the guards of each priority level are evaluated once, in
-order; the first true one fires, a second true one at the same level is a conflict. The
-path code is the node of the trie of fired sequences (:func:`~petri.codegen.token_trie`),
-so it indexes :attr:`JitNet.paths`. Anything unusual (a conflict at equal priority, the
-step bound, zero outcomes, a division by zero) returns the sentinel ``(-1, -1)``: the
-caller re-runs that row on the reference path, which gives the result or the proper
-:class:`~petri.errors.RunError`. Other nets are not compiled (:func:`net_source` gives
-``None``); use :class:`petri.batch.BatchMachine`.
-
-numba is imported lazily, only when a function is loaded. The source is written to
-``$XDG_CACHE_HOME/dsmt-grasp/jit/<sha256>.py`` (default ``~/.cache``) and imported from
-there, so numba's ``cache=True`` keeps the machine code in the ``__pycache__`` beside it
-across processes. That folder is trusted: it is used only when it belongs to the current user
-and no one else can write to it; otherwise (or when it is not writable) each process uses a
-fresh private ``tempfile.mkdtemp`` folder (see :func:`cache_dir`).
+numba is imported only when a function is loaded. The source is written to
+``$XDG_CACHE_HOME/dsmt-grasp/jit/<sha256>.py`` (default ``~/.cache``) and imported from there,
+so numba's ``cache=True`` keeps the machine code beside it across processes. That folder is
+trusted, so it is used only when it belongs to the current user and no one else can write
+to it; otherwise each process uses a fresh private folder (:func:`cache_dir`).
 """
 from __future__ import annotations
 
@@ -40,13 +30,10 @@ from pathlib import Path
 from types import ModuleType
 from typing import Any
 
-from petri.codegen import (
-    NetTables, TransitionTable, acyclic_state_machine, outcome_table, place_order,
-    token_trie, transitions_by_place,
-)
+from petri.codegen import cascade, outcome_table
 from petri.engine import Machine, compile as compile_net
 from petri.errors import BackendError, RunError
-from petri.guards import Binary, Call, Name, Node, Printer, argmax_chain, argmax_floor, walk
+from petri.guards import Apply, Node, Printer, argmax_chain, argmax_floor, walk
 from petri.model import FlatNet, Net
 
 __all__ = ["JitSource", "JitNet", "net_source", "load_module", "cache_dir", "available",
@@ -151,8 +138,7 @@ class NumbaPrinter(Printer):
     backend = "numba"
 
     def __init__(self, prefix: str) -> None:
-        super().__init__(self._leaf, prefix)
-        self.table: Mapping[str, tuple[str, int]] = {}
+        super().__init__(prefix=prefix)
         self.shared: dict[str, str] | None = None
 
     def wrap(self, text: str) -> str:
@@ -172,15 +158,11 @@ class NumbaPrinter(Printer):
             return "math.nan"
         return "math.inf" if value > 0 else "(-math.inf)"
 
-    def _leaf(self, node: Node) -> str:
-        kind, i = self.table[node.id if isinstance(node, Name) else node.text]  # type: ignore[union-attr]
-        return f"{'v' if kind == 'v' else 'p'}{int(i)}"
-
 
 def _argmax_arities(trees: Sequence[Node | None]) -> list[int]:
     """The numbers of values (after ``eps``) of the ``argmax`` calls in ``trees``."""
     return sorted({len(n.args) - 1 for t in trees if t is not None for n in walk(t)
-                   if isinstance(n, Call) and n.func == "argmax"})
+                   if isinstance(n, Apply) and n.call and n.op == "argmax"})
 
 
 def _argmax_helper(em: NumbaPrinter, k: int) -> str:
@@ -194,7 +176,8 @@ def _argmax_helper(em: NumbaPrinter, k: int) -> str:
 
 
 def _has_division(tree: Node | None) -> bool:
-    return tree is not None and any(isinstance(n, Binary) and n.op == "/" for n in walk(tree))
+    return tree is not None and any(isinstance(n, Apply) and n.op == "/" and not n.call
+                                    for n in walk(tree))
 
 
 @dataclass(frozen=True)
@@ -215,84 +198,56 @@ class JitSource:
 
 
 def net_source(machine: Machine, name: str = "net") -> JitSource | None:
-    """The numba source of ``machine`` as ``name(v, p)``; ``None`` unless it is an acyclic
-    state machine with at most :data:`MAX_PATHS` fired sequences."""
+    """The numba source of ``machine`` as ``name(v, p)``; ``None`` unless it is a
+    :func:`~petri.codegen.cascade` with at most :data:`MAX_PATHS` fired sequences."""
     if not name.isidentifier():
         raise ValueError(f"not an identifier: {name!r}")  # pragma: no cover
-    tables: NetTables = machine.codegen_tables()
-    if not acyclic_state_machine(tables) or not machine.net.outcome_places:
+    tables = machine.codegen_tables()
+    plan = cascade(tables, MAX_PATHS) if machine.net.outcome_places else None
+    if plan is None:
         return None
-    trie = token_trie(tables, MAX_PATHS)
-    if trie is None:
-        return None
-    nodes, nxt = trie
-    flat = machine.net
-    outcomes, outcome_of = outcome_table([flat.places[p].outcome for p in machine.places])
-    em = NumbaPrinter(name)
-    by_place = transitions_by_place(tables)
-    order = [p for p in place_order(tables) if by_place.get(p)]
-    at_place: dict[int, list[int]] = {}
-    for i, (p, _) in enumerate(nodes):
-        at_place.setdefault(p, []).append(i)
-    k1 = len(tables.transitions)
-    division = any(_has_division(t.guard) for t in tables.transitions)
+    outcomes, outcome_of = outcome_table([machine.net.places[p].outcome for p in machine.places])
+    em = NumbaPrinter(prefix=name)
     bad = f"return ({SENTINEL}, {SENTINEL})"
-    body = [f"def {name}(v, p):"]
-    for i in range(tables.n_inputs):
-        body.append(f"    v{i} = v[{i}]")
-    for j in range(tables.n_params):
-        body.append(f"    p{j} = p[{j}]")
-    if division:
+    body = [f"def {name}(v, p):", *(f"    v{i} = v[{i}]" for i in range(tables.n_inputs)),
+            *(f"    p{j} = p[{j}]" for j in range(tables.n_params))]
+    if any(_has_division(t.guard) for t in tables.transitions):
         body.append("    bad = np.zeros(1, np.uint8)")
-    body += [f"    place = {tables.initial.index(1)}", "    node = 0", "    n = 0"]
-    for p in order:
-        body.append(f"    if place == {p}:")
-        body.append("        k = -1")
+    body += [f"    place = {plan.start}", "    node = 0", "    n = 0"]
+    for p in plan.order:
+        body += [f"    if place == {p}:", "        k = -1"]
         em.shared, start = {}, len(body)
-        levels: dict[int, list[TransitionTable]] = {}
-        for t in by_place[p]:
-            levels.setdefault(t.priority, []).append(t)
-        for depth, level in enumerate(levels.values()):
+        for depth, level in enumerate(plan.levels[p]):
             ind = "        " if depth == 0 else "            "
             if depth:
                 body.append("        if k < 0:")
             for pos, t in enumerate(level):
-                em.table = t.leaf
-                guard = "True" if t.guard is None else em.expr(t.guard)
+                guard = em.guard(t)
                 if _has_division(t.guard):
-                    body.append(f"{ind}g = {guard}")
-                    body.append(f"{ind}if bad[0] != 0:")
-                    body.append(f"{ind}    {bad}")
+                    body += [f"{ind}g = {guard}", f"{ind}if bad[0] != 0:", f"{ind}    {bad}"]
                     guard = "g"
                 body.append(f"{ind}if {guard}:")
                 if pos and tables.choice == "first":
-                    body.append(f"{ind}    if k < 0:")
-                    body.append(f"{ind}        k = {int(t.k)}")
+                    body += [f"{ind}    if k < 0:", f"{ind}        k = {int(t.k)}"]
                     continue
                 if pos:
-                    body.append(f"{ind}    if k >= 0:")
-                    body.append(f"{ind}        {bad}")
+                    body += [f"{ind}    if k >= 0:", f"{ind}        {bad}"]
                 body.append(f"{ind}    k = {int(t.k)}")
         body[start:start] = [f"        {local} = {call}" for call, local in em.shared.items()]
         em.shared = None
-        unique = len(at_place[p]) == 1
-        for pos, t in enumerate(by_place[p]):
+        nodes = plan.nodes_at[p]
+        for pos, t in enumerate(t for level in plan.levels[p] for t in level):
             to = t.outputs[0][0] if t.outputs else len(tables.initial)
-            body.append(f"        {'if' if pos == 0 else 'elif'} k == {int(t.k)}:")
-            body.append(f"            place = {int(to)}")
-            if unique:
-                body.append(f"            node = {int(nxt[(at_place[p][0], t.k)])}")
-            else:
-                body.append(f"            node = {name}_T[node * {k1} + {int(t.k)}]")
-            body.append("            n += 1")
-    body.append(f"    if n > {int(tables.max_steps)}:")
-    body.append(f"        {bad}")
-    first = True
-    for place, code in enumerate(outcome_of):
-        if code >= 0:
-            body.append(f"    {'if' if first else 'elif'} place == {int(place)}:")
-            body.append(f"        return ({int(code)}, node)")
-            first = False
+            step = (plan.next[nodes[0] * plan.n_transitions + t.k] if len(nodes) == 1
+                    else f"{name}_T[node * {plan.n_transitions} + {int(t.k)}]")
+            body += [f"        {'if' if pos == 0 else 'elif'} k == {int(t.k)}:",
+                     f"            place = {int(to)}", f"            node = {step}",
+                     "            n += 1"]
+    body += [f"    if n > {int(tables.max_steps)}:", f"        {bad}"]
+    ends = [(place, code) for place, code in enumerate(outcome_of) if code >= 0]
+    for pos, (place, code) in enumerate(ends):
+        body += [f"    {'if' if pos == 0 else 'elif'} place == {int(place)}:",
+                 f"        return ({int(code)}, node)"]
     body.append(f"    {bad}")
     helpers = [
         f"{INLINE}\ndef {name}_mx(a, b):\n    return b if b > a else a\n",
@@ -301,14 +256,10 @@ def net_source(machine: Machine, name: str = "net") -> JitSource | None:
         "        return 0.0\n    return a / b\n",
     ]
     helpers += [_argmax_helper(em, k) for k in _argmax_arities([t.guard for t in tables.transitions])]
-    if not all(len(at_place[p]) == 1 for p in order):
-        table = [0] * (len(nodes) * k1)
-        for (node, k), to in nxt.items():
-            table[node * k1 + k] = to
-        helpers.append(f"{name}_T = np.array({table!r}, dtype=np.int64)\n")
+    if any(len(plan.nodes_at[p]) > 1 for p in plan.order):
+        helpers.append(f"{name}_T = np.array({list(plan.next)!r}, dtype=np.int64)\n")
     source = "\n".join(helpers) + f"\n{DECORATOR}\n" + "\n".join(body) + "\n"
-    return JitSource(name, source, outcomes, tuple(f for _, f in nodes), machine.inputs,
-                     tuple(machine.params))
+    return JitSource(name, source, outcomes, plan.paths, machine.inputs, tuple(machine.params))
 
 
 _ROWS = """
@@ -322,10 +273,8 @@ def run_rows(values, p, outcome, path):
 class JitNet:
     """A net compiled with numba: ``run(values)`` -> outcome and path codes per row.
 
-    Rows the generated code cannot decide (the sentinel) are re-run on
-    ``Machine.bind(params).run_vector``, so they get its result or its
-    :class:`~petri.errors.RunError` (naming the row). Raises ``ValueError`` when the net is
-    not an acyclic state machine (use :class:`petri.batch.BatchMachine`).
+    Rows the generated code cannot decide are re-run on ``Machine.bind(params).run_vector``
+    (:func:`petri.batch.rerun`); a net that is not a cascade is a BackendError.
     """
 
     def __init__(self, net: Machine | Net | FlatNet) -> None:
@@ -345,6 +294,9 @@ class JitNet:
             errors: dict[int, RunError] | None = None):
         """``(outcome codes, path codes)`` of every row of ``values`` ``(N, inputs)``."""
         import numpy as np
+
+        from petri.batch import rerun
+
         v = np.ascontiguousarray(values, dtype=np.float64)
         if v.ndim != 2 or v.shape[1] != len(self.machine.inputs):
             raise ValueError(f"values must have shape (rows, {len(self.machine.inputs)}); "
@@ -355,23 +307,8 @@ class JitNet:
         path = np.empty(len(v), dtype=np.int32)
         if len(v):
             self.module.run_rows(v, p, outcome, path)
-        self.redo(np.flatnonzero(outcome < 0), v, bound, outcome, path, errors)
-        return outcome, path
-
-    def redo(self, rows: Sequence[int], values: Any, bound: Any, outcome: Any, path: Any,
-             errors: dict[int, RunError] | None = None) -> None:
-        """Re-run the sentinel ``rows`` of ``values`` on ``bound.run_vector`` (a RunError
-        names its row, or goes into ``errors``)."""
         k_of = {t.path: k for k, t in enumerate(self.machine.net.transitions)}
         index = {f: i for i, f in enumerate(self.paths)}
-        for i in rows:
-            try:
-                label, fired, _ = bound.run_vector([float(x) for x in values[i]])
-            except RunError as exc:
-                if errors is None:
-                    raise type(exc)(f"row {int(i)}: {exc}") from None
-                errors[int(i)] = exc
-                outcome[i], path[i] = -1, 0
-                continue
-            outcome[i] = self.outcomes.index(label)
-            path[i] = index[tuple(k_of[f] for f in fired)]
+        rerun(bound, np.flatnonzero(outcome < 0), v.__getitem__, outcome, path, self.outcomes,
+              lambda fired: index[tuple(k_of[f] for f in fired)], errors)
+        return outcome, path
