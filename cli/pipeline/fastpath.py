@@ -112,10 +112,11 @@ class FrameDecider:
 
 
 class BatchOutput:
-    """What :func:`run_batch` returns: per-frame indices, the mass arrays, the backend used."""
+    """What :func:`run_batch` returns: per-frame indices, the mass arrays (``None`` when
+    asked for decisions only), the backend used."""
 
-    def __init__(self, outcome: np.ndarray, path: np.ndarray, observers: np.ndarray,
-                 fused: np.ndarray, backend: str) -> None:
+    def __init__(self, outcome: np.ndarray, path: np.ndarray, observers: np.ndarray | None,
+                 fused: np.ndarray | None, backend: str) -> None:
         self.outcome = outcome
         self.path = path
         self.observers = observers
@@ -125,12 +126,15 @@ class BatchOutput:
 
 def run_batch(decider: FrameDecider, batch: BatchMachine, truths: np.ndarray,
               backend: str = "auto", threads: int | None = None,
-              chunk: int = CHUNK) -> BatchOutput:
+              chunk: int = CHUNK, masses: bool = True) -> BatchOutput:
     """Decide ``truths`` ``(F, O, n)`` (a NaN row is a missing observer) in chunks.
 
     ``backend`` is one of :data:`BATCH_BACKENDS`; ``numba`` raises ``RuntimeError`` when
     numba or the net cannot serve, ``auto`` then takes ``numpy``. Bad truths raise
-    ``ValueError`` naming the first bad frame and observer.
+    ``ValueError`` naming the first bad frame and observer. ``masses`` False: the caller
+    needs only the outcome and path (the observer and fused masses come back ``None``); the
+    numba program then stores no mass (much less memory traffic for n = 4), the numpy
+    backend computes them and drops them.
     """
     if backend not in BATCH_BACKENDS:
         raise ValueError(f"unknown batch backend {backend!r}; expected one of: "
@@ -139,10 +143,13 @@ def run_batch(decider: FrameDecider, batch: BatchMachine, truths: np.ndarray,
         program = NumbaProgram.of(decider, batch)
         reason = program if isinstance(program, str) else program.unsupported(decider, truths)
         if reason is None:
-            return program.run(decider, batch, truths, chunk)
+            return program.run(decider, batch, truths, chunk, masses)
         if backend == "numba":
             raise RuntimeError(f"the numba batch backend cannot run this: {reason}")
-    return _run_numpy(decider, batch, truths, threads, chunk)
+    out = _run_numpy(decider, batch, truths, threads, chunk)
+    if not masses:
+        out.observers = out.fused = None
+    return out
 
 
 def _run_numpy(decider: FrameDecider, batch: BatchMachine, truths: np.ndarray,
@@ -246,12 +253,10 @@ def observe(truths, i, o, rel, c_total, c_pair, observers):
         r = rel[o]
         if r != 1.0:
             m = discount(m, r)
-        for j in range(@K@):
-            observers[i, o, j] = m[j]
+@OBS_STORE@
         return 0, m
     if @ALLNAN@:
-        for j in range(@K@):
-            observers[i, o, j] = math.nan
+@OBS_NAN@
         return 0, @VACUOUS@
     return 1, @ZEROS@
 
@@ -316,11 +321,29 @@ _NET = """\
 """
 
 
+#: The stores of the observer masses (a present observer, then a missing one), left out of
+#: the decision-only variant (``masses=False``), whose masses stay in registers.
+_OBS_STORE = """\
+        for j in range(@K@):
+            observers[i, o, j] = m[j]"""
+_OBS_NAN = """\
+        for j in range(@K@):
+            observers[i, o, j] = math.nan"""
+
+
 def _loop_source(n: int, k: int, n_out: int, read_index: Sequence[int | None],
-                 with_net: bool = True) -> str:
+                 with_net: bool = True, masses: bool = True) -> str:
+    """The batch loop for frames of ``n`` hypotheses, ``k`` observer and ``n_out`` fused
+    elements; ``masses`` False (only with the net) stores no mass: the outcome and path only,
+    each frame's masses kept in local values (LLVM drops the fused sums the net never reads).
+    """
+    if not (masses or with_net):
+        raise ValueError("a decision-only loop needs the net")
     ts = [f"t{h}" for h in range(n)]
     values = {
         "@NET@": _NET if with_net else "",
+        "@OBS_STORE@": _OBS_STORE if masses else "",
+        "@OBS_NAN@": _OBS_NAN if masses else "",
         "@LOADS@": "\n".join(f"    t{h} = truths[i, o, {h}]" for h in range(n)),
         # the numba spelling of dsmt.neutro.is_truth: NaN fails both comparisons
         "@INSIDE@": " and ".join(f"{t} >= 0.0 and {t} <= 1.0" for t in ts),
@@ -331,7 +354,7 @@ def _loop_source(n: int, k: int, n_out: int, read_index: Sequence[int | None],
         "@E@": str(n_out),
         "@VACUOUS@": "(" + "0.0, " * (k - 1) + "1.0)",
         "@ZEROS@": "(" + "0.0, " * k + ")",
-        "@STORE@": "\n".join(f"    fused[i, {e}] = f[{e}]" for e in range(n_out)),
+        "@STORE@": "\n".join(f"    fused[i, {e}] = f[{e}]" for e in range(n_out)) if masses else "",
         "@READS@": ", ".join(f"f[{int(i)}]" if i is not None else "0.0" for i in read_index)
                    + ("," if len(read_index) == 1 else ""),
     }
@@ -366,11 +389,13 @@ class NumbaProgram:
             net = src.source
         n_out = len(k.out_elements)
         n_obs = len(k.obs_elements)
-        self.source = (jit.HEADER + numba_source(k.rule, decider.frame)
-                       + NUMBA_DECORATOR + "\n" + discount_source(n_obs) + "\n"
-                       + net + _loop_source(k.n, n_obs, n_out, decider.read_index,
-                                            self.with_net))
+        self._head = (jit.HEADER + numba_source(k.rule, decider.frame)
+                      + NUMBA_DECORATOR + "\n" + discount_source(n_obs) + "\n" + net)
+        self._loop = lambda masses: _loop_source(k.n, n_obs, n_out, decider.read_index,
+                                                 self.with_net, masses)
+        self.source = self._head + self._loop(True)
         self.module = jit.load_module(self.source)
+        self._decisions_module: Any = None
         self.n_out = n_out
         self.n_obs = n_obs
         self.params = np.array(list(batch.bound.params.values()), dtype=np.float64)
@@ -413,22 +438,36 @@ class NumbaProgram:
             return "fewer reliabilities than observers"
         return None
 
+    def decisions_module(self) -> Any:
+        """The decision-only variant (:func:`_loop_source` with ``masses=False``: the same
+        template, no mass stores), generated and compiled on first use."""
+        if self._decisions_module is None:
+            from petri import jit
+
+            self._decisions_module = jit.load_module(self._head + self._loop(False))
+        return self._decisions_module
+
     def run(self, decider: FrameDecider, batch: BatchMachine, truths: np.ndarray,
-            chunk: int) -> BatchOutput:
+            chunk: int, masses: bool = True) -> BatchOutput:
+        """The frames of ``truths`` (see :func:`run_batch`); ``masses`` False (with the net)
+        runs the decision-only variant and returns no mass arrays."""
+        masses = masses or not self.with_net  # the numpy net reads the fused masses
         frames, count, _ = truths.shape
         t = np.ascontiguousarray(truths, dtype=np.float64)
         rel = np.ones(count) if decider.reliability is None else np.array(
             decider.reliability[:count], dtype=np.float64)
-        observers = np.empty((frames, count, self.n_obs))
-        fused = np.empty((frames, self.n_out))
+        rows = frames if masses else 0  # the decision-only loop never touches its mass arrays
+        observers = np.empty((rows, count, self.n_obs))
+        fused = np.empty((rows, self.n_out))
         outcome = np.empty(frames, dtype=np.int32)
         path = np.empty(frames, dtype=np.int32)
         chunk = max(1, int(chunk))
         bad = np.full((frames + chunk - 1) // chunk, -1, dtype=np.int64)
         c_total, c_pair = self.constants(decider)
+        module = self.module if masses else self.decisions_module()
         if frames:
-            self.module.run(t, rel, c_total, c_pair, self.params,
-                            observers, fused, outcome, path, bad, chunk)
+            module.run(t, rel, c_total, c_pair, self.params,
+                       observers, fused, outcome, path, bad, chunk)
         hit = np.flatnonzero(bad >= 0)
         if len(hit):
             i, o = divmod(int(bad[hit[0]]), count)
@@ -438,11 +477,16 @@ class NumbaProgram:
             return BatchOutput(outcome, path, observers, fused, "numba")
         redo = np.flatnonzero(outcome < 0)
         if len(redo):  # unusual rows (a conflict, a division by zero): the numpy machine
-            zeros = np.zeros(frames)
-            cols = [fused[:, i] if i is not None else zeros for i in decider.read_index]
-            for i in redo.tolist():
-                o, p = batch.run_columns([c[i:i + 1] for c in cols], offset=i)
+            # over their fused masses (the decision-only run computes those rows again)
+            again = fused[redo] if masses else self.run(
+                decider, batch, truths[redo], chunk).fused
+            zeros = np.zeros(1)
+            for j, i in enumerate(redo.tolist()):
+                cols = [again[j, e:e + 1] if e is not None else zeros for e in decider.read_index]
+                o, p = batch.run_columns(cols, offset=i)
                 outcome[i], path[i] = o[0], p[0]
+        if not masses:
+            return BatchOutput(outcome, path, None, None, "numba")
         return BatchOutput(outcome, path, observers, fused, "numba")
 
 

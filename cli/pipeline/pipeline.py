@@ -185,7 +185,8 @@ class FrameResults:
     """The results of :meth:`Pipeline.run_frames`, one entry per frame.
 
     ``observers`` is ``(F, O, 7)`` over :attr:`Pipeline.observer_elements` (NaN for a missing
-    observer); ``fused`` is ``(F, E)`` over :attr:`Pipeline.fused_elements`. The label columns
+    observer); ``fused`` is ``(F, E)`` over :attr:`Pipeline.fused_elements` (both ``None``
+    from ``run_frames(masses=False)`` on the batch path). The label columns
     are sequences (on the batch path :class:`cli.sequence.LabelColumn`, codes into a table,
     so a million frames cost one int array each until iterated).
     """
@@ -194,8 +195,8 @@ class FrameResults:
     decision: SequenceABC[str | None]
     step: SequenceABC[str | None]
     fired: SequenceABC[tuple[str, ...]]
-    observers: np.ndarray
-    fused: np.ndarray
+    observers: np.ndarray | None
+    fused: np.ndarray | None
     observer_elements: tuple[str, ...]
     fused_elements: tuple[str, ...]
 
@@ -554,8 +555,9 @@ class Pipeline:
                 dict(zip(fused_elements, fused))))
         return decisions
 
-    def _run_batch(self, truths: np.ndarray) -> BatchOutput:
-        """The one batch path: truths ``(F, O, n)`` through the pipeline's backend."""
+    def _run_batch(self, truths: np.ndarray, masses: bool = True) -> BatchOutput:
+        """The one batch path: truths ``(F, O, n)`` through the pipeline's backend
+        (``masses`` False: decisions only, see :func:`~cli.pipeline.fastpath.run_batch`)."""
         if self._batch is None:
             self._batch = petri_batch.BatchMachine(self.machine, self._net_params)
         if self.reliability is not None and len(self.reliability) < truths.shape[1]:
@@ -565,7 +567,8 @@ class Pipeline:
         if batch == "auto" and self.spec.n > NUMBA_AUTO_MAX_N:
             batch = "numpy"  # numba takes minutes to compile the large kernels: ask for it by name
         try:
-            out = run_batch(self._fast, self._batch, truths, backend=batch)  # type: ignore[arg-type]
+            out = run_batch(self._fast, self._batch, truths, backend=batch,  # type: ignore[arg-type]
+                            masses=masses)
         except petri.RunError:
             raise  # the net's own run error (a conflict, the step bound), as on every path
         except (ValueError, RuntimeError) as exc:
@@ -573,10 +576,13 @@ class Pipeline:
         self.last_backend = out.backend
         return out
 
-    def run_frames(self, truths: np.ndarray, dwell: int | None = None) -> FrameResults:
+    def run_frames(self, truths: np.ndarray, dwell: int | None = None,
+                   masses: bool = True) -> FrameResults:
         """Decide ``truths`` of shape ``(F, O, n)`` in order with the sequence semantics; a
         row of NaN is a missing observer. Runs on the batch path for the ``paper`` and
-        ``classic`` rules; the results equal :meth:`sequence` frame by frame."""
+        ``classic`` rules; the results equal :meth:`sequence` frame by frame. ``masses``
+        False: the caller needs no mass, the batch path stores none (``observers`` and
+        ``fused`` are then ``None``; the labels are the same)."""
         try:
             array = np.asarray(truths, dtype=float)
         except (TypeError, ValueError, OverflowError):
@@ -591,7 +597,7 @@ class Pipeline:
             raise PipelineError(str(exc)) from None
         if self._fast is None:
             return self._run_frames_single(array, dwell)
-        out = self._run_batch(array)
+        out = self._run_batch(array, masses)
         result = self._batch.result_of(out.outcome, out.path)  # type: ignore[union-attr]
         labels = result.outcomes
         shape = np.array([self.is_shape(x) for x in labels], dtype=bool)

@@ -1,0 +1,73 @@
+"""The decision-only batch path (issue 10, speed of n = 4): ``run_batch(masses=False)``
+stores no mass yet gives every frame the outcome and path of the full path, on both
+backends, for the shipped frame and the four-shape frame."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from cli.pipeline import Pipeline
+from cli.pipeline.fastpath import _loop_source, run_batch
+
+FOUR = "docs/examples/four-shapes/frame.yaml"
+EDGES = np.array([0.0, 1.0, 0.5, 0.25, 0.125, 0.375, 0.625, 0.3, 0.75])
+
+
+def _truths(n: int, count: int = 2, frames: int = 3000, seed: int = 0) -> np.ndarray:
+    rng = np.random.default_rng(seed + n)
+    t = rng.random((frames, count, n))
+    t[: frames // 3] = rng.choice(EDGES, size=(frames // 3, count, n))  # ties, edges
+    t[frames // 3: frames // 2, :, 1] = t[frames // 3: frames // 2, :, 0]  # equal truths
+    t[frames // 2: frames // 2 + 20] = 0.0
+    t[-30:, 0] = np.nan  # a missing observer
+    t[-10:, 1] = np.nan  # no observer at all
+    return t
+
+
+def _runs(frame: str | None, rule: str | None, backend: str, truths: np.ndarray):
+    p = Pipeline(frame=frame, rule=rule, backend=backend)
+    p.run_frames(truths[:10])  # builds the batch machine
+    name = {"compiled": "numpy", "numba": "numba"}[backend]
+    full = run_batch(p._fast, p._batch, truths, backend=name)
+    slim = run_batch(p._fast, p._batch, truths, backend=name, masses=False)
+    return p, full, slim
+
+
+CASES = [(None, None, 3), (None, "classic", 3), (FOUR, None, 4)]
+
+
+@pytest.mark.parametrize("backend", ["compiled", "numba"])
+@pytest.mark.parametrize("frame, rule, n", CASES)
+def test_decisions_only_gives_the_outcome_and_path_of_the_full_path(frame, rule, n, backend):
+    if backend == "numba":
+        pytest.importorskip("numba")
+    truths = _truths(n)
+    p, full, slim = _runs(frame, rule, backend, truths)
+    assert slim.observers is None and slim.fused is None
+    assert full.observers.shape == (len(truths), 2, len(p.observer_elements))
+    assert np.array_equal(slim.outcome, full.outcome)
+    assert np.array_equal(slim.path, full.path)
+    assert slim.backend == full.backend == {"compiled": "numpy", "numba": "numba"}[backend]
+
+
+@pytest.mark.parametrize("frame, rule, n", CASES)
+def test_run_frames_without_masses_has_the_same_labels(frame, rule, n):
+    truths = _truths(n, count=3, frames=800, seed=1)
+    p = Pipeline(frame=frame, rule=rule)
+    full, slim = p.run_frames(truths, dwell=2), p.run_frames(truths, dwell=2, masses=False)
+    assert slim.observers is None and slim.fused is None
+    for column in ("outcome", "decision", "step", "fired"):
+        assert list(getattr(slim, column)) == list(getattr(full, column))
+
+
+def test_the_decision_only_loop_is_the_template_without_the_stores():
+    with_masses = _loop_source(3, 7, 18, [0, 1, None])
+    without = _loop_source(3, 7, 18, [0, 1, None], masses=False)
+    assert "observers[i, o, j] = m[j]" in with_masses and "fused[i, 0] = f[0]" in with_masses
+    assert "observers[i, o, j]" not in without and "fused[i," not in without
+    kept = [line for line in with_masses.splitlines()
+            if "observers[i, o, j]" not in line and "fused[i," not in line
+            and line.strip() not in ("for j in range(7):", "")]
+    assert [line for line in without.splitlines() if line.strip()] == kept
+    with pytest.raises(ValueError, match="needs the net"):
+        _loop_source(3, 7, 18, [0, 1, None], with_net=False, masses=False)
