@@ -391,9 +391,9 @@ class NumbaProgram:
         n_obs = len(k.obs_elements)
         self._head = (jit.HEADER + numba_source(k.rule, decider.frame)
                       + NUMBA_DECORATOR + "\n" + discount_source(n_obs) + "\n" + net)
-        self._loop = lambda masses: _loop_source(k.n, n_obs, n_out, decider.read_index,
+        self._loop_of = lambda masses: _loop_source(k.n, n_obs, n_out, decider.read_index,
                                                  self.with_net, masses)
-        self.source = self._head + self._loop(True)
+        self.source = self._head + self._loop_of(True)
         self.module = jit.load_module(self.source)
         self._decisions_module: Any = None
         self.n_out = n_out
@@ -444,7 +444,7 @@ class NumbaProgram:
         if self._decisions_module is None:
             from petri import jit
 
-            self._decisions_module = jit.load_module(self._head + self._loop(False))
+            self._decisions_module = jit.load_module(self._head + self._loop_of(False))
         return self._decisions_module
 
     def run(self, decider: FrameDecider, batch: BatchMachine, truths: np.ndarray,
@@ -452,22 +452,12 @@ class NumbaProgram:
         """The frames of ``truths`` (see :func:`run_batch`); ``masses`` False (with the net)
         runs the decision-only variant and returns no mass arrays."""
         masses = masses or not self.with_net  # the numpy net reads the fused masses
-        frames, count, _ = truths.shape
         t = np.ascontiguousarray(truths, dtype=np.float64)
+        count = t.shape[1]
         rel = np.ones(count) if decider.reliability is None else np.array(
             decider.reliability[:count], dtype=np.float64)
-        rows = frames if masses else 0  # the decision-only loop never touches its mass arrays
-        observers = np.empty((rows, count, self.n_obs))
-        fused = np.empty((rows, self.n_out))
-        outcome = np.empty(frames, dtype=np.int32)
-        path = np.empty(frames, dtype=np.int32)
         chunk = max(1, int(chunk))
-        bad = np.full((frames + chunk - 1) // chunk, -1, dtype=np.int64)
-        c_total, c_pair = self.constants(decider)
-        module = self.module if masses else self.decisions_module()
-        if frames:
-            module.run(t, rel, c_total, c_pair, self.params,
-                       observers, fused, outcome, path, bad, chunk)
+        outcome, path, observers, fused, bad = self._loop(decider, t, rel, chunk, masses)
         hit = np.flatnonzero(bad >= 0)
         if len(hit):
             i, o = divmod(int(bad[hit[0]]), count)
@@ -478,8 +468,7 @@ class NumbaProgram:
         redo = np.flatnonzero(outcome < 0)
         if len(redo):  # unusual rows (a conflict, a division by zero): the numpy machine
             # over their fused masses (the decision-only run computes those rows again)
-            again = fused[redo] if masses else self.run(
-                decider, batch, truths[redo], chunk).fused
+            again = fused[redo] if masses else self._loop(decider, t[redo], rel, chunk, True)[3]
             zeros = np.zeros(1)
             for j, i in enumerate(redo.tolist()):
                 cols = [again[j, e:e + 1] if e is not None else zeros for e in decider.read_index]
@@ -488,6 +477,25 @@ class NumbaProgram:
         if not masses:
             return BatchOutput(outcome, path, None, None, "numba")
         return BatchOutput(outcome, path, observers, fused, "numba")
+
+    def _loop(self, decider: FrameDecider, t: np.ndarray, rel: np.ndarray, chunk: int,
+              masses: bool) -> tuple[np.ndarray, ...]:
+        """One run of the program's loop (with the mass stores or the decision-only
+        variant): ``(outcome, path, observers, fused, bad)``, bad the first bad truth of
+        each chunk (flat index) or -1."""
+        frames, count, _ = t.shape
+        rows = frames if masses else 0  # the decision-only loop never touches its mass arrays
+        observers = np.empty((rows, count, self.n_obs))
+        fused = np.empty((rows, self.n_out))
+        outcome = np.empty(frames, dtype=np.int32)
+        path = np.empty(frames, dtype=np.int32)
+        bad = np.full((frames + chunk - 1) // chunk, -1, dtype=np.int64)
+        c_total, c_pair = self.constants(decider)
+        module = self.module if masses else self.decisions_module()
+        if frames:
+            module.run(t, rel, c_total, c_pair, self.params,
+                       observers, fused, outcome, path, bad, chunk)
+        return outcome, path, observers, fused, bad
 
 
 class FrameKernel:

@@ -6,6 +6,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+import petri
+
 from cli.pipeline import Pipeline
 from cli.pipeline.fastpath import _loop_source, run_batch
 
@@ -71,3 +73,21 @@ def test_the_decision_only_loop_is_the_template_without_the_stores():
     assert [line for line in without.splitlines() if line.strip()] == kept
     with pytest.raises(ValueError, match="needs the net"):
         _loop_source(3, 7, 18, [0, 1, None], with_net=False, masses=False)
+
+
+def test_an_unusual_row_is_decided_from_its_masses_computed_again(tmp_path):
+    pytest.importorskip("numba")
+    from tests.cli.test_numba_backend import CONFLICT
+
+    path = tmp_path / "clash.yaml"
+    path.write_text(CONFLICT)
+    p = Pipeline(net=path, backend="numba")
+    t = np.array([[[0.0, 0.0, 0.0]], [[1.0, 0.0, 0.0]]] * 3)
+    assert list(p.run_frames(t, masses=False).outcome) == list(p.run_frames(t).outcome)
+    t = np.concatenate([t, [[[0.6, 0.5, 0.5]]]])  # both guards enabled: the numpy machine's error
+    errors = []
+    for masses in (True, False):
+        with pytest.raises(petri.RunError) as exc:
+            p.run_frames(t, masses=masses)
+        errors.append(str(exc.value))
+    assert errors[0] == errors[1] and errors[0].startswith("row 6: conflict")
