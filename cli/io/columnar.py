@@ -85,8 +85,11 @@ class BlockDecider:
     """Decides blocks in order for one input (one sequence, SPEC section 12)."""
 
     def __init__(self, pipeline: Any, dwell: int = 1, previous: str | None = None,
-                 tolerance: float = 1e-6) -> None:
+                 tolerance: float = 1e-6, masses: bool = True) -> None:
         self.pipeline = pipeline
+        #: False: the writer reads no mass, so a block all on the batch path runs decisions
+        #: only (its ResultBlock's ``observers`` and ``fused`` are then ``None``)
+        self.masses = masses
         self.dwell = dwell
         self.tolerance = tolerance
         self.shapes: tuple[str, ...] = tuple(pipeline.grasps)
@@ -137,7 +140,7 @@ class BlockDecider:
         t = block.t.copy()
         errors: dict[int, str] = {}
         if len(batch) == count and wide == width:  # all rows on the batch path: no copies
-            results = self.pipeline.run_frames(block.truths, dwell=1)
+            results = self.pipeline.run_frames(block.truths, dwell=1, masses=self.masses)
             outcome = _codes(results.outcome, self.outcomes)
             step = _codes(results.step, self.stages)
             fired = _codes(results.fired, self.paths)

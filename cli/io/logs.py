@@ -122,7 +122,10 @@ def decide_log(pipeline: Any, source: str, target: str, options: LogOptions = Lo
     if out_fmt == "parquet" and target == "-":
         raise UsageError("--output -: Parquet cannot go to stdout; give a file name")
     hypotheses = pipeline.hypotheses
-    decider = BlockDecider(pipeline, options.dwell, options.previous, options.tolerance)
+    # CSV/Parquet with the slim columns (SPEC section 12) show no mass: decisions only
+    masses = out_fmt == "jsonl" or options.columns != "decision" or viewer is not None
+    decider = BlockDecider(pipeline, options.dwell, options.previous, options.tolerance,
+                           masses=masses)
     with _source(source, name) as raw:
         in_fmt = input_format(source if source != "-" else "", _head(raw))
         with contextlib.ExitStack() as stack:

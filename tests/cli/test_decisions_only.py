@@ -91,3 +91,33 @@ def test_an_unusual_row_is_decided_from_its_masses_computed_again(tmp_path):
             p.run_frames(t, masses=masses)
         errors.append(str(exc.value))
     assert errors[0] == errors[1] and errors[0].startswith("row 6: conflict")
+
+
+@pytest.mark.parametrize("frame", [None, FOUR])
+def test_a_log_with_the_slim_columns_is_decided_without_masses(frame, tmp_path, monkeypatch):
+    import csv
+
+    from cli.io.logs import LogOptions, decide_log
+
+    p = Pipeline(frame=frame)
+    ids = p.hypotheses
+    truths = _truths(len(ids), frames=400, seed=2)
+    source = tmp_path / "log.csv"
+    header = ["t"] + [f"obs{k + 1}.{h}" for k in range(2) for h in ids]
+    rows = [[f"{i * 0.01:.2f}"] + ["" if x != x else repr(float(x)) for x in frame_t.ravel()]
+            for i, frame_t in enumerate(truths)]
+    source.write_text("\n".join(",".join(r) for r in [header] + rows) + "\n")
+    asked = []
+    run_frames = Pipeline.run_frames
+    monkeypatch.setattr(Pipeline, "run_frames", lambda self, t, dwell=None, masses=True: (
+        asked.append(masses), run_frames(self, t, dwell, masses))[1])
+    outputs = {}
+    for columns in ("decision", "masses"):
+        target = tmp_path / f"{columns}.csv"
+        decide_log(p, str(source), str(target), LogOptions(columns=columns), progress=False)
+        with open(target, newline="") as f:
+            outputs[columns] = list(csv.DictReader(f))
+    assert asked[0] is False and all(asked[1:]) and len(asked) >= 2
+    slim = outputs["decision"]
+    assert len(slim) == len(truths)
+    assert slim == [{k: row[k] for k in slim[0]} for row in outputs["masses"]]
