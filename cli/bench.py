@@ -8,7 +8,11 @@
 - the hand-written baseline (:mod:`cli.bench_baseline`) on the same frames, so the ratios
   come from one run;
 - for n = 4 beside n = 3 (SPEC section 10, rule ``classic``): batch frames per second
-  (``batch_frames_per_s_n4``) and the single-frame median, on a generated four-shape cascade;
+  (``batch_frames_per_s_n4``: ``run_frames`` with the observer and fused mass arrays) and the
+  single-frame median, on a generated four-shape cascade; and the decision-only batch path
+  (``run_frames(masses=False)``, what ``decide --input`` with the slim CSV/Parquet columns
+  runs) on the same frames: ``batch_decisions_per_s_n3``, ``batch_decisions_per_s_n4`` and
+  their ratio ``batch_n4_over_n3_time_per_decision``;
 - ``scale``: ``classic`` fusion of 10 sources on n = 4 and n = 5 (5 focal elements per
   source, drawn seeded from the unions of hypotheses) and the hyper-power set n = 5.
 
@@ -95,6 +99,17 @@ def baseline_latency(calls: int = 20_000) -> tuple[float, float]:
     return _stats(_timed(decide_baseline, items))
 
 
+def _best(run: Callable[[Any], Any], item: Any, repeats: int) -> float:
+    """The least wall time (s) of ``repeats`` calls ``run(item)``, the least disturbed by
+    other load (as ``timeit`` advises)."""
+    best = float("inf")
+    for _ in range(repeats):
+        start = time.perf_counter()
+        run(item)
+        best = min(best, time.perf_counter() - start)
+    return best
+
+
 def batch_throughput(frames: int = 1_000_000, repeats: int = 3,
                      frame: Any = None) -> tuple[float, str]:
     """Frames per second of ``Pipeline.run_frames`` over ``frames`` scenario frames (the
@@ -103,12 +118,7 @@ def batch_throughput(frames: int = 1_000_000, repeats: int = 3,
     p = Pipeline(frame=frame)
     p.run_frames(scenario_truths(1000, p.spec.n))  # compile (or load the numba cache) once
     truths = scenario_truths(frames, p.spec.n)
-    best = float("inf")
-    for _ in range(repeats):
-        start = time.perf_counter()
-        p.run_frames(truths)
-        best = min(best, time.perf_counter() - start)
-    return frames / best, p.last_backend or "numpy"
+    return frames / _best(p.run_frames, truths, repeats), p.last_backend or "numpy"
 
 
 def four_shape_pipeline(backend: str = "auto") -> Pipeline:
@@ -137,21 +147,23 @@ def n4_figures(frames: int = 200_000, calls: int = 5_000, repeats: int = 3) -> d
     t = (np.arange(frames, dtype=np.float64) % 1001) * 0.01
     runs = ((3, "n3_classic", Pipeline(rule="classic")), (4, "n4", four_shape_pipeline()),
             (3, "n3_classic_compiled", Pipeline(rule="classic", backend="compiled")))
+    decisions = {"n3_classic": "n3", "n4": "n4"}  # the decision-only figures' keys
     for n, key, pipe in runs:
         truths = scenario_observers(t, n)
         pipe.run_frames(truths[:1000])
-        best = float("inf")
-        for _ in range(repeats):
-            start = time.perf_counter()
-            pipe.run_frames(truths)
-            best = min(best, time.perf_counter() - start)
+        out[f"batch_frames_per_s_{key}"] = frames / _best(pipe.run_frames, truths, repeats)
+        out[f"batch_backend_{key}"] = pipe.last_backend
+        if key in decisions:
+            pipe.run_frames(truths[:1000], masses=False)  # compile the decision-only variant
+            seconds = _best(lambda x: pipe.run_frames(x, masses=False), truths, repeats)
+            out[f"batch_decisions_per_s_{decisions[key]}"] = frames / seconds
         items = [[tuple(map(float, o)) for o in row] for row in truths[:calls]]
         _timed(pipe.decide, items[:100])
-        out[f"batch_frames_per_s_{key}"] = frames / best
-        out[f"batch_backend_{key}"] = pipe.last_backend
         out[f"single_us_median_{key}"] = _stats(_timed(pipe.decide, items))[0]
     out["batch_n4_over_n3_time_per_frame"] = (out["batch_frames_per_s_n3_classic"]
                                               / out["batch_frames_per_s_n4"])
+    out["batch_n4_over_n3_time_per_decision"] = (out["batch_decisions_per_s_n3"]
+                                                 / out["batch_decisions_per_s_n4"])
     out["batch_n4_over_n3_compiled_time_per_frame"] = (
         out["batch_frames_per_s_n3_classic_compiled"] / out["batch_frames_per_s_n4"])
     out["single_n4_over_n3_time_per_frame"] = (out["single_us_median_n4"]

@@ -121,3 +121,16 @@ def test_a_log_with_the_slim_columns_is_decided_without_masses(frame, tmp_path, 
     slim = outputs["decision"]
     assert len(slim) == len(truths)
     assert slim == [{k: row[k] for k in slim[0]} for row in outputs["masses"]]
+
+
+def test_bench_reports_the_decision_only_figures_beside_the_ones_with_masses():
+    from cli import bench
+
+    out = bench.n4_figures(frames=2000, calls=20, repeats=1)
+    for key in ("batch_frames_per_s_n4", "batch_frames_per_s_n3_classic",
+                "batch_decisions_per_s_n3", "batch_decisions_per_s_n4"):
+        assert out[key] > 0
+    assert out["batch_n4_over_n3_time_per_decision"] == pytest.approx(
+        out["batch_decisions_per_s_n3"] / out["batch_decisions_per_s_n4"])
+    assert out["batch_n4_over_n3_time_per_frame"] == pytest.approx(
+        out["batch_frames_per_s_n3_classic"] / out["batch_frames_per_s_n4"])
