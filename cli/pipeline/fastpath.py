@@ -389,11 +389,16 @@ class NumbaProgram:
             net = src.source
         n_out = len(k.out_elements)
         n_obs = len(k.obs_elements)
-        self._head = (jit.HEADER + numba_source(k.rule, decider.frame)
-                      + NUMBA_DECORATOR + "\n" + discount_source(n_obs) + "\n" + net)
-        self._loop_of = lambda masses: _loop_source(k.n, n_obs, n_out, decider.read_index,
-                                                 self.with_net, masses)
-        self.source = self._head + self._loop_of(True)
+        def source(masses: bool) -> str:
+            # decisions only: the kernels inlined into the loop, so LLVM sees which of the
+            # fused sums the net reads (a 166-tuple returned by a call is computed whole)
+            decorator = NUMBA_DECORATOR if masses else NUMBA_DECORATOR[:-1] + ", inline='always')"
+            return (jit.HEADER + numba_source(k.rule, decider.frame, decorator)
+                    + decorator + "\n" + discount_source(n_obs) + "\n" + net
+                    + _loop_source(k.n, n_obs, n_out, decider.read_index, self.with_net, masses))
+
+        self._source_of = source
+        self.source = source(True)
         self.module = jit.load_module(self.source)
         self._decisions_module: Any = None
         self.n_out = n_out
@@ -440,11 +445,12 @@ class NumbaProgram:
 
     def decisions_module(self) -> Any:
         """The decision-only variant (:func:`_loop_source` with ``masses=False``: the same
-        template, no mass stores), generated and compiled on first use."""
+        template, no mass stores; the kernels inlined), generated and compiled on first use
+        (for n = 4 about 15-20 s of CPU once, then from the cache)."""
         if self._decisions_module is None:
             from petri import jit
 
-            self._decisions_module = jit.load_module(self._head + self._loop_of(False))
+            self._decisions_module = jit.load_module(self._source_of(False))
         return self._decisions_module
 
     def run(self, decider: FrameDecider, batch: BatchMachine, truths: np.ndarray,
