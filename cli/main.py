@@ -27,6 +27,14 @@ def _version() -> str:
         return "0+unknown"
 
 
+class _Version(argparse.Action):
+    """``--version``, its number looked up only when asked (importlib.metadata is slow to load)."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        print(f"{parser.prog} {_version()}")
+        parser.exit()
+
+
 class _Parser(argparse.ArgumentParser):
     """argparse with exit status 2 and a one-line message for bad flags.
 
@@ -45,18 +53,19 @@ class _Parser(argparse.ArgumentParser):
         raise CliError(f"{command}: {message}" if command else message)
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The parser of ``dsmt-grasp`` with one sub-parser per command module."""
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The parser of ``dsmt-grasp`` with one sub-parser per command module, or only
+    ``command``'s (its module alone is imported, so a command starts without the others')."""
     parser = _Parser(
         prog=PROG,
         description="DSmT fusion of shape sensors and a Petri-net grasp decision cascade.",
         epilog="example:\n  dsmt-grasp simulate --out simulation\n  dsmt-grasp decide --obs 0.9,0.1,0.2 --obs 0.8,0.2,0.1 --json\n",
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    parser.add_argument("--version", action="version", version=f"%(prog)s {_version()}")
+    parser.add_argument("--version", action=_Version, nargs=0, help="show the version and exit")
     parser.add_argument("--debug", action="store_true", help="show tracebacks instead of one-line errors")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
-    for name in commands.COMMANDS:
+    for name in (command,) if command in commands.COMMANDS else commands.COMMANDS:
         try:
             module = commands.load(name)
         except ModuleNotFoundError as exc:  # a command not built yet
@@ -85,7 +94,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     _SIGNALLED["count"] = 0
     previous = _on_sigterm(_terminate)
     try:
-        parser = build_parser()
+        parser = build_parser(_command(argv))
         args = parser.parse_args(argv)
         if not getattr(args, "_run", None):
             parser.print_help()
@@ -107,6 +116,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         return exc.exit_status if isinstance(exc, CliError) else EXIT_FAILED
     finally:
         _on_sigterm(previous)
+
+
+def _command(argv: Sequence[str]) -> str | None:
+    """The command ``argv`` names (its first word that is not an option), if any."""
+    return next((a for a in argv if not a.startswith("-")), None)
 
 
 class _Terminated(BaseException):
