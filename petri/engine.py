@@ -452,6 +452,16 @@ class Machine:
             f"{' -> '.join(cycle)}; expected a run that ends (check the cycle's guards and arcs)",
             steps=bound, cycle=tuple(cycle))
 
+    # -- for petri.statespace (added by its owner; a public accessor, not engine logic) ------
+
+    def guard_values(self, values: Mapping[str, Any] | None = None,
+                     params: Mapping[str, Any] | None = None) -> tuple[bool, ...]:
+        """Each transition's guard at ``values`` and ``params``, in file order (a guard reads
+        only data places and params, so for given inputs it is a constant; a guard that
+        fails is a :class:`~petri.errors.RunError`, as in a run)."""
+        env = self._env(values, params)
+        return tuple(self._guard(t, env) for t in self._transitions)
+
 
 class Simulator:
     """One run, step by step (the style of SNAKES and pm4py), on the rule of

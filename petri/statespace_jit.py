@@ -1,29 +1,27 @@
 """The compiled explorer behind :mod:`petri.statespace`: breadth-first search over packed markings.
 
-One table-driven kernel serves every net (so numba compiles it once and caches the machine
-code; nothing is generated per net): markings are packed into ``W`` ``uint64`` words (a bit
-field per place, its width chosen by :mod:`petri.statespace`), states are stored in BFS order
-in one growing array (the array *is* the queue), an open-addressing hash table maps a packed
-marking to its state number, and the successors of each state are written as one CSR row
-(``row[s]:row[s+1]`` in ``dst``/``via``), which gives the graph, its counts and reversibility.
+One table-driven kernel serves every net, so numba compiles it once and caches the machine
+code (``cache=True``). A marking is packed into ``W`` ``uint64`` words, a bit field per place
+(widths chosen by :mod:`petri.statespace`; the all-ones field is ω, unpacked :data:`OMEGA`).
+States are stored in BFS order (the array is the queue), an open-addressing hash table maps a
+packed marking to its number, and each state's successors are one CSR row (``row[s]:row[s+1]``
+of ``dst`` and ``via``). The firing rule is :mod:`petri.semantics`' as tabulated by
+:func:`petri.statespace.rule`: per transition its token conditions as ranges
+``low <= m[p] <= high`` and its effect. Guards are constant for given inputs: a mask.
 
-The field value ``2**bits - 1`` stands for ω (Karp-Miller: a place that grows without
-bound); unpacked, it is :data:`OMEGA`. With ``accelerate`` set, a new marking that strictly
-covers an ancestor on its BFS-tree path, where that growth provably repeats (the grown places
-have no capacity, no inhibitor arc, and no consumer of a lower priority number than the steps
-that grew them), gets ω on the grown places, as in Murata's coverability tree.
+With ``accelerate``, a new marking that strictly covers an ancestor on its BFS-tree path, where
+that growth provably repeats (the grown places have no upper test and no consumer of a lower
+priority number than the steps that grew them), gets ω on the grown places (Karp-Miller).
 
-The firing rule is :mod:`petri.semantics`' (one definition): its token conditions and
-effects are tabulated by :func:`petri.statespace.rule_array`, which the kernel's enabling
-test and :func:`fire` below only read; guards are constant for given inputs and arrive as a mask. The module is one source run two
-ways: imported normally its functions are numba-compiled (``cache=True``); loaded by
-:func:`plain` they stay Python (the fallback, and the reference the tests compare against).
+:func:`walk` never allocates, so its hot loop does no reference counting; when its arrays are
+full it returns and :func:`explore` grows them. Loaded by :func:`plain`, the module runs as
+plain Python: the fallback without numba, and the reference the tests compare with.
 """
 from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["OMEGA", "STATUS", "TESTS", "fire", "explore_kernel", "reverse_kernel", "plain"]
+__all__ = ["OMEGA", "explore", "reaches_start", "plain"]
 
 PLAIN = globals().get("PLAIN", False)
 """True in the copy :func:`plain` loads: no numba."""
@@ -32,48 +30,42 @@ if PLAIN:
     def _jit(f):
         return f
 else:
-    from numba import njit as _njit
+    from numba import njit
 
-    _jit = _njit(cache=True, nogil=True)
+    _jit = njit(cache=True, nogil=True)
 
 OMEGA = np.int64(1) << np.int64(62)
 """The unpacked token count that stands for ω (more than any place can hold)."""
 
-STATUS = {0: "complete", 1: "max-states", 2: "overflow"}
-"""What ``explore_kernel``'s status code means."""
-
-_EMPTY = -1
-_NO_PRIORITY = np.int64(1) << np.int64(62)
-_NEVER = np.uint64(0xFFFFFFFFFFFFFFFF)
-_HEADER = 4
-"""Entries before the per-transition segments in a rule array."""
-TESTS = (">=", "<", "<=")
-"""The token tests of :data:`petri.semantics.TOKEN_TESTS`, numbered as the rule array has them."""
+_SEED = np.uint64(0x9E3779B97F4A7C15)
+COMPLETE, MAX_STATES, OVERFLOW, FULL = 0, 1, 2, 3
+"""What :func:`walk` ends with: done, ``max_states`` reached, a field too small, arrays full."""
 
 
 @_jit
-def fire(m, k, rule):
-    """Fire transition ``k`` on ``m`` in place: add :func:`petri.semantics.effect` (a place
-    at ω stays ω)."""
-    base = _HEADER + 4 * k
-    at = rule[3]
-    for e in range(rule[base + 2], rule[base + 3]):
-        p = rule[at + 2 * e]
-        if m[p] != OMEGA:
-            m[p] += rule[at + 2 * e + 1]
+def mix(h, x):
+    """``h`` with the word ``x`` mixed in (a splitmix64 step): hashing a packed marking."""
+    z = h ^ x
+    z = (z ^ (z >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
+    z = (z ^ (z >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
+    return z ^ (z >> np.uint64(31))
 
 
 @_jit
-def mix(a, r):
-    """A 64-bit hash of row ``r`` of the packed markings ``a`` (splitmix64 steps). Rows are
-    named by index, never sliced: a view in the hot loop costs reference counting."""
-    h = np.uint64(0x9E3779B97F4A7C15)
-    for w in range(a.shape[1]):
-        z = h ^ a[r, w]
-        z = (z ^ (z >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
-        z = (z ^ (z >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
-        h = z ^ (z >> np.uint64(31))
-    return h
+def rehash(states, count, size):
+    """A table of ``size`` rows (a power of two; column 0 the state + 1, then its packed
+    marking) holding the first ``count`` states."""
+    table = np.zeros((size, states.shape[1] + 1), np.uint64)
+    for s in range(count):
+        h = _SEED
+        for w in range(states.shape[1]):
+            h = mix(h, states[s, w])
+        i = np.int64(h & np.uint64(size - 1))
+        while table[i, 0] != 0:
+            i = (i + 1) & (size - 1)
+        table[i, 0] = s + 1
+        table[i, 1:] = states[s]
+    return table
 
 
 @_jit
@@ -85,293 +77,182 @@ def unpack(a, r, word, shift, fmask, m):
 
 
 @_jit
-def pack(m, word, shift, fmask, a, r):
-    """Pack ``m`` into row ``r`` of ``a``; returns the first place too big for its field,
-    else -1."""
+def pack(m, c, word, shift, fmask, a, r):
+    """Row ``c`` of ``m`` packed into row ``r`` of ``a``; the first place too big for its
+    field, else -1."""
     for w in range(a.shape[1]):
         a[r, w] = 0
-    for p in range(m.shape[0]):
-        v = m[p]
-        if v == OMEGA:
-            f = fmask[p]
-        else:
-            if v >= np.int64(fmask[p]):
-                return p
-            f = np.uint64(v)
-        a[r, word[p]] |= f << np.uint64(shift[p])
+    for p in range(m.shape[1]):
+        v = m[c, p]
+        if v != OMEGA and v >= np.int64(fmask[p]):
+            return p
+        a[r, word[p]] |= (fmask[p] if v == OMEGA else np.uint64(v)) << np.uint64(shift[p])
     return -1
 
 
 @_jit
-def find(table, a, r, h):
-    """The slot of row ``r`` of ``a`` in ``table``: the row holding it (column 0: its state
-    + 1, then the key's words), or the empty row (column 0 is 0) where it belongs."""
-    n = table.shape[0] - 1
-    i = np.int64(h & np.uint64(n))
-    w = a.shape[1]
-    while True:
-        if table[i, 0] == 0:
-            return i
-        same = True
-        for j in range(w):
-            if table[i, j + 1] != a[r, j]:
-                same = False
-                break
-        if same:
-            return i
-        i = (i + 1) & n
-
-
-@_jit
-def store(table, slot, state, a, r):
-    """Put row ``r`` of ``a`` into ``table`` at ``slot`` as state ``state``."""
-    table[slot, 0] = np.uint64(state + 1)
-    for j in range(a.shape[1]):
-        table[slot, j + 1] = a[r, j]
-
-
-@_jit
-def rehash(states, count, size):
-    """A table of ``size`` rows (a power of two) holding the first ``count`` states."""
-    table = np.zeros((size, states.shape[1] + 1), np.uint64)
-    for s in range(count):
-        store(table, find(table, states, s, mix(states, s)), s, states, s)
-    return table
-
-
-@_jit
-def explore_kernel(m0, word, shift, fmask, nwords, rule, prio, order, guard_ok,
-                   grow_ok, consumer_prio, accelerate, max_states, dword):
-    n_places = m0.shape[0]
-    n_trans = prio.shape[0]
-    cond_at = rule[2]
-    eff_at = rule[3]
-    size = 1024
-    states = np.zeros((size, nwords), np.uint64)
-    tree = size if accelerate else 1  # the BFS tree is only walked to accelerate
-    parent = np.full(tree, -1, np.int32)
-    parent_t = np.full(tree, -1, np.int32)
-    table = np.zeros((2 * size, nwords + 1), np.uint64)
-    row = np.zeros(size + 1, np.int64)
-    edge_size = 4096
-    dst = np.zeros(edge_size, np.int32)
-    via = np.zeros(edge_size, np.int32)
-    bounds = np.zeros(n_places, np.int64)
-    fired = np.zeros(n_trans, np.bool_)
+def walk(cur, states, table, row, dst, via, tree, word, shift, fmask, cond, cstart, eff,
+         estart, dword, prio, order, guard, grow_ok, consumer_prio, accelerate, max_states):
+    """Explore from state ``cur[1]`` on; ``cur`` holds the state count, the head, the edge
+    count and, after :data:`OVERFLOW`, the place. Returns what it ended with."""
+    n_places, n_trans, n_words = word.shape[0], prio.shape[0], states.shape[1]
     m = np.zeros(n_places, np.int64)
     anc = np.zeros(n_places, np.int64)
-    chosen = np.zeros(n_trans, np.int64)
-    succ = np.zeros((n_trans, nwords), np.uint64)
-    m2buf = np.zeros((n_trans, n_places), np.int64)
+    m2 = np.zeros((n_trans, n_places), np.int64)
+    succ = np.zeros((n_trans, n_words), np.uint64)
     hs = np.zeros(n_trans, np.uint64)
-    deadlocks = 0
-    n_edges = 0
-    status = 0
-    bad_place = -1
-    conflict = -1
-
-    over = pack(m0, word, shift, fmask, succ, 0)
-    if over >= 0:
-        return (2, over, states[:0], row[:1], dst[:0], via[:0], bounds, fired, 0, 0, -1)
-    for w in range(nwords):
-        states[0, w] = succ[0, w]
-    store(table, find(table, succ, 0, mix(succ, 0)), 0, succ, 0)
-    for p in range(n_places):
-        bounds[p] = m0[p]
-    count = 1
-    head = 0
-    while head < count:
+    chosen = np.zeros(n_trans, np.int64)
+    count, head, n_edges = cur[0], cur[1], cur[2]
+    status = COMPLETE
+    while head < count and status == COMPLETE:
+        if (count + n_trans > states.shape[0] or n_edges + n_trans > dst.shape[0]
+                or 2 * (count + n_trans) > table.shape[0]):
+            status = FULL
+            break
         unpack(states, head, word, shift, fmask, m)
-        fast = not accelerate
-        if fast:
-            for p in range(n_places):
-                if m[p] == OMEGA:
-                    fast = False
-                    break
-        n_chosen = 0
-        best = _NO_PRIORITY
-        for j in range(n_trans):
+        n = 0
+        best = OMEGA
+        for j in range(n_trans):  # the enabled transitions of the lowest priority number
             k = order[j]
             if prio[k] > best:
                 break
-            g = guard_ok[k]
-            if g == 0:
-                continue
-            # Token conditions of petri.semantics.conditions, tabulated as (place, test,
-            # bound) with the tests numbered as in TESTS: >=, <, <=. ω passes >= and fails
-            # < and <= (no ω place has those). Written here, not called: the hot loop.
-            ok = True
-            for cc in range(rule[_HEADER + 4 * k], rule[_HEADER + 4 * k + 1]):
-                v = m[rule[cond_at + 3 * cc]]
-                test = rule[cond_at + 3 * cc + 1]
-                bound = rule[cond_at + 3 * cc + 2]
-                if test == 0:
-                    if v < bound:
-                        ok = False
-                        break
-                elif test == 1:
-                    if v >= bound:
-                        ok = False
-                        break
-                elif v > bound:
-                    ok = False
-                    break
+            ok, c = guard[k] != 0, cstart[k]
+            while ok and c < cstart[k + 1]:  # ω passes every lower bound
+                ok = cond[c, 1] <= m[cond[c, 0]] <= cond[c, 2]
+                c += 1
             if ok:
-                chosen[n_chosen] = k
-                n_chosen += 1
-                if g == 1:  # certainly fires: nothing of a higher number can
+                chosen[n] = k
+                n += 1
+                if guard[k] == 1:  # certainly fires (not MAYBE): pre-empts higher numbers
                     best = prio[k]
-        if n_chosen == 0:
-            deadlocks += 1
-        elif n_chosen > 1 and conflict < 0:
-            conflict = head
-        for c in range(n_chosen):  # the successors: keys, then their hashes
+        for c in range(n):  # the successors' keys and hashes
             k = chosen[c]
-            over = -1
-            if fast:
-                # No ω here and no acceleration, so every place is bounded (P-invariants,
-                # capacities) within its field: add k's packed effect, nothing can overflow.
-                for w in range(nwords):
+            if not accelerate:  # every place bounded within its field: add the packed effect
+                for w in range(n_words):
                     succ[c, w] = states[head, w] + dword[k, w]
             else:
-                m2 = m2buf[c]
-                m2[:] = m
-                fire(m2, k, rule)
-                if accelerate:
-                    a = head
-                    step_prio = prio[k]
-                    while a >= 0:
-                        unpack(states, a, word, shift, fmask, anc)
-                        covers = True
-                        strict = False
-                        for p in range(n_places):
-                            if m2[p] < anc[p]:
-                                covers = False
-                                break
-                            if m2[p] > anc[p]:
-                                strict = True
-                        if covers and strict:
-                            sound = True
-                            for p in range(n_places):
-                                if m2[p] > anc[p] and m2[p] != OMEGA and (
-                                        not grow_ok[p] or consumer_prio[p] < step_prio):
-                                    sound = False
-                                    break
-                            if sound:
-                                for p in range(n_places):
-                                    if m2[p] > anc[p]:
-                                        m2[p] = OMEGA
-                        if parent_t[a] >= 0 and prio[parent_t[a]] > step_prio:
-                            step_prio = prio[parent_t[a]]
-                        a = parent[a]
-                over = pack(m2, word, shift, fmask, succ, c)
-            if over >= 0:
-                status = 2
-                bad_place = over
-                break
-            hs[c] = mix(succ, c)
-        if status != 0:
-            break
-        sink = np.uint64(0)
-        mask = np.uint64(table.shape[0] - 1)
-        for c in range(n_chosen):  # touch their slots: the misses overlap
-            sink += table[np.int64(hs[c] & mask), 0]
-        if sink == _NEVER:
-            status = 3
-        for c in range(n_chosen):
-            k = chosen[c]
-            h = hs[c]
-            slot = find(table, succ, c, h)
-            target = np.int64(table[slot, 0]) - 1
-            if target == _EMPTY:
-                if count >= max_states:
-                    status = 1
-                    break
-                if count == size:
-                    size *= 2
-                    grown = np.zeros((size, nwords), np.uint64)
-                    grown[:count] = states[:count]
-                    states = grown
-                    if accelerate:
-                        g1 = np.full(size, -1, np.int32)
-                        g1[:count] = parent[:count]
-                        parent = g1
-                        g2 = np.full(size, -1, np.int32)
-                        g2[:count] = parent_t[:count]
-                        parent_t = g2
-                    g3 = np.zeros(size + 1, np.int64)
-                    g3[:count + 1] = row[:count + 1]
-                    row = g3
-                target = count
-                for w in range(nwords):
-                    states[count, w] = succ[c, w]
-                if accelerate:
-                    parent[count] = head
-                    parent_t[count] = k
-                if fast:
-                    for e in range(rule[_HEADER + 4 * k + 2], rule[_HEADER + 4 * k + 3]):
-                        p = rule[eff_at + 2 * e]
-                        if m[p] + rule[eff_at + 2 * e + 1] > bounds[p]:
-                            bounds[p] = m[p] + rule[eff_at + 2 * e + 1]
-                else:
+                for p in range(n_places):
+                    m2[c, p] = m[p]
+                for e in range(estart[k], estart[k + 1]):
+                    if m2[c, eff[e, 0]] != OMEGA:
+                        m2[c, eff[e, 0]] += eff[e, 1]
+                a, step_prio = head, prio[k]
+                while a >= 0:  # Karp-Miller: the ancestors it strictly covers
+                    unpack(states, a, word, shift, fmask, anc)
+                    covers, strict, sound = True, False, True
                     for p in range(n_places):
-                        if m2buf[c, p] > bounds[p]:
-                            bounds[p] = m2buf[c, p]
+                        covers = covers and m2[c, p] >= anc[p]
+                        if m2[c, p] > anc[p]:
+                            strict = True
+                            sound = sound and (m2[c, p] == OMEGA or (
+                                grow_ok[p] and consumer_prio[p] >= step_prio))
+                    if covers and strict and sound:
+                        for p in range(n_places):
+                            if m2[c, p] > anc[p]:
+                                m2[c, p] = OMEGA
+                    if tree[a, 1] >= 0:
+                        step_prio = max(step_prio, prio[tree[a, 1]])
+                    a = tree[a, 0]
+                bad = pack(m2, c, word, shift, fmask, succ, c)
+                if bad >= 0:
+                    cur[3] = bad
+                    status = OVERFLOW
+            hs[c] = _SEED
+            for w in range(n_words):
+                hs[c] = mix(hs[c], succ[c, w])
+        mask = table.shape[0] - 1
+        for c in range(n if status == COMPLETE else 0):  # look them up (written here: a call
+            slot = np.int64(hs[c] & np.uint64(mask))     # would count references)
+            while table[slot, 0] != 0:
+                w = 0
+                while w < n_words and table[slot, w + 1] == succ[c, w]:
+                    w += 1
+                if w == n_words:
+                    break
+                slot = (slot + 1) & mask
+            target = np.int64(table[slot, 0]) - 1
+            if target < 0:
+                if count >= max_states:
+                    status = MAX_STATES
+                    break
+                target = count
+                table[slot, 0] = count + 1
+                for w in range(n_words):
+                    table[slot, w + 1] = states[count, w] = succ[c, w]
+                if accelerate:
+                    tree[count, 0], tree[count, 1] = head, chosen[c]
                 count += 1
-                if 2 * count > table.shape[0]:
-                    table = rehash(states, count, 2 * table.shape[0])
-                else:
-                    store(table, slot, target, succ, c)
-            if n_edges == edge_size:
-                edge_size *= 2
-                d2 = np.zeros(edge_size, np.int32)
-                d2[:n_edges] = dst[:n_edges]
-                dst = d2
-                v2 = np.zeros(edge_size, np.int32)
-                v2[:n_edges] = via[:n_edges]
-                via = v2
-            dst[n_edges] = np.int32(target)
-            via[n_edges] = k
+            dst[n_edges], via[n_edges] = target, chosen[c]
             n_edges += 1
-            fired[k] = True
-        if status != 0:
-            break
-        head += 1
-        row[head] = n_edges
-    return (status, bad_place, states[:count], row[:head + 1], dst[:n_edges],
-            via[:n_edges], bounds, fired, deadlocks, head, conflict)
+        if status == COMPLETE:
+            head += 1
+            row[head] = n_edges
+    cur[0], cur[1], cur[2] = count, head, n_edges
+    return status
+
 
 @_jit
-def reverse_kernel(row, dst, count):
-    """Whether state 0 is reachable from every state (the reverse graph from 0 reaches all)."""
-    indeg = np.zeros(count + 1, np.int64)
+def _doubled(a):
+    return np.concatenate((a, np.zeros_like(a)))
+
+
+@_jit
+def explore(m0, word, shift, fmask, n_words, cond, cstart, eff, estart, dword, prio, order,
+            guard, grow_ok, consumer_prio, accelerate, max_states):
+    """The graph from ``m0``: ``(status, place that overflowed or -1, states, row, dst, via)``."""
+    states = np.zeros((1024, n_words), np.uint64)
+    tree = np.full((1024 if accelerate else 1, 2), -1, np.int32)
+    row = np.zeros(1025, np.int64)
+    dst = np.zeros(4096, np.int32)
+    via = np.zeros(4096, np.int32)
+    cur = np.array([1, 0, 0, -1], np.int64)
+    cur[3] = pack(m0.reshape(1, m0.shape[0]), 0, word, shift, fmask, states, 0)
+    cur[0] = 1 if cur[3] < 0 else 0
+    table = rehash(states, cur[0], 2048)
+    status = FULL if cur[3] < 0 else OVERFLOW
+    while status == FULL:
+        status = walk(cur, states, table, row, dst, via, tree, word, shift, fmask, cond, cstart,
+                      eff, estart, dword, prio, order, guard, grow_ok, consumer_prio, accelerate,
+                      max_states)
+        need = cur[0] + prio.shape[0]
+        while status == FULL and states.shape[0] < need:
+            states, row = _doubled(states), _doubled(row)
+            if accelerate:
+                tree = _doubled(tree)
+        while status == FULL and dst.shape[0] < cur[2] + prio.shape[0]:
+            dst, via = _doubled(dst), _doubled(via)
+        if status == FULL and table.shape[0] < 2 * need:
+            size = table.shape[0]
+            while size < 2 * need:
+                size *= 2
+            table = rehash(states, cur[0], size)
+    return (status, cur[3] if status == OVERFLOW else -1, states[:cur[0]], row[:cur[1] + 1], dst[:cur[2]], via[:cur[2]])
+
+
+@_jit
+def reaches_start(row, dst, count):
+    """Whether state 0 is reachable from every state (the reversed graph from 0 reaches all)."""
+    start = np.zeros(count + 1, np.int64)  # the reversed graph, by a counting sort of dst
     for e in range(dst.shape[0]):
-        indeg[dst[e] + 1] += 1
-    for s in range(count):
-        indeg[s + 1] += indeg[s]
+        start[dst[e] + 1] += 1
+    start = np.cumsum(start)
     src = np.zeros(dst.shape[0], np.int64)
-    fill = indeg[:count].copy()
-    for s in range(count):
+    fill = start[:count].copy()
+    for s in range(row.shape[0] - 1):
         for e in range(row[s], row[s + 1]):
-            d = dst[e]
-            src[fill[d]] = s
-            fill[d] += 1
+            src[fill[dst[e]]] = s
+            fill[dst[e]] += 1
     seen = np.zeros(count, np.bool_)
     queue = np.zeros(count, np.int64)
-    seen[0] = True
-    n = 1
-    h = 0
+    seen[0], n, h = True, 1, 0
     while h < n:
-        s = queue[h]
-        h += 1
-        for e in range(indeg[s], indeg[s + 1]):
-            u = src[e]
-            if not seen[u]:
-                seen[u] = True
-                queue[n] = u
+        for e in range(start[queue[h]], start[queue[h] + 1]):
+            if not seen[src[e]]:
+                seen[src[e]] = True
+                queue[n] = src[e]
                 n += 1
+        h += 1
     return n == count
-
 
 
 def plain():
