@@ -380,7 +380,7 @@ def statespace(
     accelerate = len(known) < len(places)
     while True:
         layout = _layout(bits)
-        with np.errstate(over="ignore"):  # plain Python: uint64 arithmetic wraps on purpose
+        with np.errstate(over="ignore"), jit.without_scipy():  # plain: uint64 wraps on purpose
             status, bad, words, row, dst, via = kernel.explore(
                 m0, *layout, r.cond, r.cstart, r.eff, r.estart, _packed_effects(r, layout),
                 r.prio, r.order, guard, r.grow_ok, r.consumer_prio, accelerate, max_states)

@@ -19,9 +19,31 @@ plain Python: the fallback without numba, and the reference the tests compare wi
 """
 from __future__ import annotations
 
+import sys
+from contextlib import contextmanager
+
 import numpy as np
 
-__all__ = ["OMEGA", "explore", "reaches_start", "plain"]
+__all__ = ["OMEGA", "explore", "reaches_start", "plain", "without_scipy"]
+
+
+@contextmanager
+def without_scipy():
+    """numba imports scipy when it is imported (to check its version) and scipy.linalg when it
+    first loads or compiles code (to pick ``np.correlate``'s inner product; ``np.dot`` and
+    numba's linalg import it themselves when used), a third of a second that the explorer
+    does not need: unless they are loaded already, they stay hidden meanwhile."""
+    hidden = next((m for m in ("scipy", "scipy.linalg") if m not in sys.modules), None)
+    if hidden is None or "numba.np.arraymath" in sys.modules:
+        yield
+        return
+    sys.modules[hidden] = None  # importing it fails at once
+    try:
+        yield
+    finally:
+        if sys.modules.get(hidden, 0) is None:
+            del sys.modules[hidden]
+
 
 PLAIN = globals().get("PLAIN", False)
 """True in the copy :func:`plain` loads: no numba."""
@@ -30,7 +52,8 @@ if PLAIN:
     def _jit(f):
         return f
 else:
-    from numba import njit
+    with without_scipy():
+        from numba import njit
 
     _jit = njit(cache=True, nogil=True)
 
