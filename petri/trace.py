@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import json
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from typing import Any
 
 from petri.model import Marking, frozen_map
@@ -11,16 +11,43 @@ from petri.model import Marking, frozen_map
 __all__ = ["Step", "Trace"]
 
 
-def _floats(m: Mapping[str, Any]) -> Mapping[str, float]:
-    return frozen_map({str(k): float(v) for k, v in m.items()})
+def _plain(value: Any) -> Any:
+    """``value`` as JSON-ready data (markings and read-only maps as dicts, steps as objects)."""
+    if isinstance(value, Marking):
+        return value.to_dict()
+    if isinstance(value, Mapping):
+        return dict(value)
+    if isinstance(value, tuple):
+        return [_plain(v) for v in value]
+    return value.to_dict() if isinstance(value, Step) else value
 
 
-def _ints(m: Mapping[str, Any]) -> Mapping[str, int]:
-    return frozen_map({str(k): int(v) for k, v in m.items()})
+class _Record:
+    """Equality, JSON data and construction from it, by the dataclass fields."""
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain JSON-ready data."""
+        return {f.name: _plain(getattr(self, f.name)) for f in fields(self)}
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]):
+        """The record of :meth:`to_dict`'s data (absent keys take their defaults)."""
+        return cls(**{f.name: d[f.name] for f in fields(cls) if f.name in d})
+
+    def _set(self, name: str, value: Any) -> None:
+        object.__setattr__(self, name, value)
+
+
+def _numbers(m: Mapping[str, Any], kind: type) -> Mapping[str, Any]:
+    return frozen_map({str(k): kind(v) for k, v in m.items()})
+
+
+def _marking(m: Mapping[str, int]) -> Marking:
+    return m if isinstance(m, Marking) else Marking(m)
 
 
 @dataclass(frozen=True)
-class Step:
+class Step(_Record):
     """One firing.
 
     ``operands`` holds the guard's operand values keyed by the operand text as written
@@ -38,49 +65,19 @@ class Step:
     marking: Marking = field(default_factory=Marking)
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "operands", _floats(self.operands))
-        object.__setattr__(self, "consumed", _ints(self.consumed))
-        object.__setattr__(self, "produced", _ints(self.produced))
-        if not isinstance(self.marking, Marking):
-            object.__setattr__(self, "marking", Marking(self.marking))
-
-    def __eq__(self, other: object) -> bool:
-        if not isinstance(other, Step):
-            return NotImplemented
-        return self.to_dict() == other.to_dict()
+        self._set("index", int(self.index))
+        self._set("transition", str(self.transition))
+        self._set("operands", _numbers(self.operands, float))
+        self._set("consumed", _numbers(self.consumed, int))
+        self._set("produced", _numbers(self.produced, int))
+        self._set("marking", _marking(self.marking))
 
     def __hash__(self) -> int:
         return hash((self.index, self.transition, self.marking))
 
-    def to_dict(self) -> dict[str, Any]:
-        """Plain JSON-ready data."""
-        return {
-            "index": self.index,
-            "transition": self.transition,
-            "stage": self.stage,
-            "guard": self.guard,
-            "operands": dict(self.operands),
-            "consumed": dict(self.consumed),
-            "produced": dict(self.produced),
-            "marking": self.marking.to_dict(),
-        }
-
-    @classmethod
-    def from_dict(cls, d: Mapping[str, Any]) -> "Step":
-        return cls(
-            index=int(d["index"]),
-            transition=str(d["transition"]),
-            stage=d.get("stage"),
-            guard=d.get("guard"),
-            operands=d.get("operands", {}),
-            consumed=d.get("consumed", {}),
-            produced=d.get("produced", {}),
-            marking=Marking(d.get("marking", {})),
-        )
-
 
 @dataclass(frozen=True)
-class Trace:
+class Trace(_Record):
     """A whole run: the net, its inputs and params, the steps, the outcome.
 
     Examples
@@ -94,7 +91,7 @@ class Trace:
     """
 
     net: str
-    steps: tuple[Step, ...]
+    steps: tuple[Step, ...] = ()
     outcome: str | None = None
     outcome_place: str | None = None
     inputs: Mapping[str, float] = field(default_factory=frozen_map)
@@ -102,16 +99,12 @@ class Trace:
     initial: Marking = field(default_factory=Marking)
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "steps", tuple(self.steps))
-        object.__setattr__(self, "inputs", _floats(self.inputs))
-        object.__setattr__(self, "params", _floats(self.params))
-        if not isinstance(self.initial, Marking):
-            object.__setattr__(self, "initial", Marking(self.initial))
-
-    def __eq__(self, other: object) -> bool:
-        if not isinstance(other, Trace):
-            return NotImplemented
-        return self.to_dict() == other.to_dict()
+        self._set("net", str(self.net))
+        self._set("steps", tuple(s if isinstance(s, Step) else Step.from_dict(s)
+                                 for s in self.steps))
+        self._set("inputs", _numbers(self.inputs, float))
+        self._set("params", _numbers(self.params, float))
+        self._set("initial", _marking(self.initial))
 
     def __hash__(self) -> int:
         return hash((self.net, self.steps, self.outcome))
@@ -126,33 +119,9 @@ class Trace:
         """The final marking."""
         return self.steps[-1].marking if self.steps else self.initial
 
-    def to_dict(self) -> dict[str, Any]:
-        """Plain JSON-ready data."""
-        return {
-            "net": self.net,
-            "outcome": self.outcome,
-            "outcome_place": self.outcome_place,
-            "inputs": dict(self.inputs),
-            "params": dict(self.params),
-            "initial": self.initial.to_dict(),
-            "steps": [s.to_dict() for s in self.steps],
-        }
-
     def to_json(self, indent: int | None = None) -> str:
         """The trace as JSON text."""
         return json.dumps(self.to_dict(), indent=indent)
-
-    @classmethod
-    def from_dict(cls, d: Mapping[str, Any]) -> "Trace":
-        return cls(
-            net=str(d["net"]),
-            steps=tuple(Step.from_dict(s) for s in d.get("steps", ())),
-            outcome=d.get("outcome"),
-            outcome_place=d.get("outcome_place"),
-            inputs=d.get("inputs", {}),
-            params=d.get("params", {}),
-            initial=Marking(d.get("initial", {})),
-        )
 
     @classmethod
     def from_json(cls, data: str | bytes | Mapping[str, Any]) -> "Trace":
