@@ -1,20 +1,12 @@
 """Incidence matrix, and the minimal semi-positive P- and T-invariants of a flat net.
 
-A P-invariant is a weighting ``y >= 0`` of the places with ``y · C = 0``, ``C`` the
-incidence matrix (places x transitions, ``C[p, t] = out(t, p) - in(t, p)``): the weighted
-token sum ``y · M`` is the same in every reachable marking ``M`` (for a mutex,
-``crit1 + crit2 + lock = 1``). A T-invariant is ``x >= 0`` with ``C · x = 0``: firing each
-transition ``x[t]`` times leads back to the same marking. Read arcs of data places and
-inhibitor arcs do not move tokens, so they are not part of the matrix.
-
-The invariants are computed with the Farkas algorithm (Martinez and Silva, 1982) on integer
-rows: the columns of ``C`` are eliminated one at a time, cheapest first, by positive
-combinations of a row with a positive and a row with a negative entry, each scaled down by
-its gcd, and a combination is kept only when its support contains no other row's support
-(so every result is a minimal support invariant). Work is bounded: more than
-:data:`MAX_ROWS` intermediate rows, or an incidence matrix of more than :data:`MAX_CELLS`
-entries (the elimination works on dense rows, so its cost grows with the cube of the net's
-size), is an :class:`InvariantLimit`, a one-line refusal.
+A P-invariant is a weighting ``y >= 0`` of the places with ``y · C = 0`` (``C[p, t] = out(t,
+p) - in(t, p)``): the weighted token sum ``y · M`` is the same in every reachable marking (for
+a mutex ``crit1 + crit2 + lock = 1``). A T-invariant is ``x >= 0`` with ``C · x = 0``: firing
+each transition ``x[t]`` times leads back to the same marking. Read and inhibitor arcs move no
+tokens, so they are not in ``C``. Computed by the Farkas algorithm (Martinez and Silva 1982)
+on integer rows, keeping only minimal supports; the work is bounded (:data:`MAX_ROWS`,
+:data:`MAX_CELLS`), beyond which :class:`InvariantLimit` is a one-line refusal.
 """
 from __future__ import annotations
 
@@ -31,20 +23,17 @@ __all__ = ["incidence_matrix", "farkas", "p_invariants", "t_invariants", "invari
 MAX_ROWS = 20_000
 """Most intermediate rows the Farkas algorithm keeps before it refuses."""
 MAX_CELLS = 250_000
-"""Largest incidence matrix (rows x columns, e.g. 500 places x 500 transitions) whose
-invariants are computed; a larger net is refused before any work (a chain of 1,500
-transitions took two minutes without this bound)."""
+"""Largest incidence matrix (e.g. 500 places x 500 transitions) whose invariants are computed
+(the elimination works on dense rows; a chain of 1,500 transitions took two minutes)."""
 
 
 class InvariantLimit(PetriError, ValueError):
-    """The invariants would take more than :data:`MAX_ROWS` intermediate rows to compute."""
+    """The invariants would take more work than :data:`MAX_ROWS` or :data:`MAX_CELLS` allow."""
 
 
 def incidence_matrix(flat: FlatNet | Net) -> tuple[tuple[str, ...], tuple[str, ...], np.ndarray]:
-    """The incidence matrix of ``flat``: ``(places, transitions, C)``.
-
-    Rows follow ``flat.places`` order, columns ``flat.transitions`` order; entries are
-    integers (tokens produced minus tokens consumed).
+    """The incidence matrix of ``flat``: ``(places, transitions, C)``, rows and columns in
+    file order, entries tokens produced minus tokens consumed.
 
     Examples
     --------
@@ -69,11 +58,10 @@ def incidence_matrix(flat: FlatNet | Net) -> tuple[tuple[str, ...], tuple[str, .
 
 
 def farkas(matrix: np.ndarray, *, max_rows: int = MAX_ROWS) -> list[dict[int, int]]:
-    """The minimal-support semi-positive solutions ``y >= 0`` of ``y @ matrix = 0``.
-
-    Each solution is ``{row index: weight}`` with coprime positive integer weights, sorted
-    by support. Rows are numpy ``int64`` while the numbers stay small and Python integers
-    (``object``) beyond, so weights never overflow.
+    """The minimal-support semi-positive solutions ``y >= 0`` of ``y @ matrix = 0``, each
+    ``{row index: weight}`` with coprime weights, sorted by support. Columns are eliminated
+    cheapest first by positive combinations of rows (``int64`` while the numbers stay small,
+    Python integers beyond, so weights never overflow).
 
     Examples
     --------
@@ -109,22 +97,16 @@ def farkas(matrix: np.ndarray, *, max_rows: int = MAX_ROWS) -> list[dict[int, in
                 if any((s & ~support) == 0 for k, s in enumerate(supports) if k != i and k != j):
                     continue  # contains another row's support: not minimal
                 pairs.append((i, j, support))
-        if pairs:
-            i_s = np.array([p[0] for p in pairs])
-            j_s = np.array([p[1] for p in pairs])
-            fi = -rest[j_s, col][:, None]
-            fj = rest[i_s, col][:, None]
-            new_rest = fi * rest[i_s] + fj * rest[j_s]
-            new_w = fi * weights[i_s] + fj * weights[j_s]
-            g = np.gcd.reduce(np.concatenate([new_rest, new_w], axis=1), axis=1)[:, None]
-            g[g == 0] = 1
-            new_rest, new_w = new_rest // g, new_w // g
-            rest = np.concatenate([rest[keep], new_rest])
-            weights = np.concatenate([weights[keep], new_w])
-            supports = [supports[k] for k in keep] + [p[2] for p in pairs]
-        else:
-            rest, weights = rest[keep], weights[keep]
-            supports = [supports[k] for k in keep]
+        i_s = np.array([p[0] for p in pairs], np.int64)
+        j_s = np.array([p[1] for p in pairs], np.int64)
+        fi, fj = -rest[j_s, col][:, None], rest[i_s, col][:, None]
+        new_rest = fi * rest[i_s] + fj * rest[j_s]
+        new_w = fi * weights[i_s] + fj * weights[j_s]
+        g = np.gcd.reduce(np.concatenate([new_rest, new_w], axis=1), axis=1)[:, None]
+        g[g == 0] = 1
+        rest = np.concatenate([rest[keep], new_rest // g])
+        weights = np.concatenate([weights[keep], new_w // g])
+        supports = [supports[k] for k in keep] + [p[2] for p in pairs]
         order = _minimal(supports, len(keep))
         rest, weights = rest[order], weights[order]
         supports = [supports[k] for k in order]
@@ -140,11 +122,8 @@ def farkas(matrix: np.ndarray, *, max_rows: int = MAX_ROWS) -> list[dict[int, in
 
 
 def _minimal(supports: list[int], old: int) -> list[int]:
-    """Indices of the supports that contain no other (one of each equal support), in order.
-
-    The first ``old`` supports are already minimal among themselves; only pairs with one of
-    the others are compared (the work stays linear in the rows per new row).
-    """
+    """Indices of the supports that contain no other (one of each equal support), in order;
+    the first ``old`` are minimal among themselves, so only pairs with a new one are compared."""
     fresh: list[int] = []
     for k in sorted(range(old, len(supports)), key=lambda k: (supports[k].bit_count(), k)):
         s = supports[k]
@@ -192,10 +171,8 @@ def t_invariants(flat: FlatNet | Net, *, max_rows: int = MAX_ROWS) -> list[dict[
 
 def invariant_text(invariant: Mapping[str, int], marking: Mapping[str, int] | None = None,
                    names: Sequence[str] | None = None) -> str:
-    """A P-invariant as an equation with the token count it keeps: ``crit1 + crit2 + lock = 1``.
-
-    ``marking`` (place -> tokens, default none) gives the right-hand side; without it the
-    sum is shown alone.
+    """A P-invariant as an equation with the token count it keeps in ``marking`` (place ->
+    tokens): ``crit1 + crit2 + lock = 1``; without a marking the sum alone.
 
     >>> invariant_text({"crit1": 1, "crit2": 1, "lock": 1}, {"lock": 1})
     'crit1 + crit2 + lock = 1'
