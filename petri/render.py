@@ -1,22 +1,19 @@
 """Graphviz pictures of a net and of a firing trace over it, drawn for a person to read.
 
-The net picture draws control places as circles (outcome places double-circled, initial
-tokens as dots), transitions as boxes labelled with their guard, sub-nets as clusters, the
-data places apart, as notes in a dashed "data" cluster inside the (sub-)net that declares
-them, the params with their values in a note of their own, and a legend. The dashed read
-arcs from the data places to the guards that read them are left out unless asked for
-(``show_reads=True``): on a cascade they cross everything. The trace picture is the same
-net with the fired transitions highlighted and numbered in firing order, the others greyed,
-every sub-net in which nothing fired collapsed into one box, the final marking as token dots,
-and the values read shown on the data places.
+A net: control places as circles (outcome places double, tokens as dots), transitions as boxes
+labelled with their guard, sub-nets as clusters, data places as notes in a dashed cluster of
+the (sub-)net that declares them, the params with their values, a legend; the read arcs of
+guards only when asked (``show_reads``: on a cascade they cross everything). A trace: the
+same net with the fired transitions numbered in firing order, the others grey, each sub-net in
+which nothing fired collapsed into one box, the final marking and the values read.
 
-Every node carries a Graphviz ``id`` (:func:`element_ids`) and a ``class`` (``place``,
-``transition``, ``data``, ``subnet``, ``params``, ``legend``), and every arc the class
-``arc arc-<id of its transition>``, so an SVG of the picture can be scripted (the trace
-viewer of SPEC section 13 does).
+Every node has a Graphviz ``id`` (:func:`element_ids`) and a ``class`` (``place``,
+``transition``, ``data``, ``subnet``, ``params``, ``legend``), every arc the class ``arc
+arc-<id of its transition>``, so an SVG of the picture can be scripted (SPEC section 13).
 """
 from __future__ import annotations
 
+import html
 import os
 import textwrap
 from collections.abc import Iterable, Mapping, Sequence
@@ -60,9 +57,8 @@ class RenderError(PetriError, RuntimeError):
 
 @dataclass(frozen=True)
 class ElementIds:
-    """The Graphviz node ids of a flat net's elements (the SVG ``<g id=...>`` of each):
-    ``places`` by place name, ``transitions`` by transition path, ``data`` by data-place name,
-    ``subnets`` by sub-net path (``sub_p2``, ``sub_p2/inner``; used when it is collapsed)."""
+    """The node ids (SVG ``<g id=...>``) by place, transition path, data place and sub-net
+    path (``sub_p2/inner``; the id of its box when collapsed)."""
 
     places: Mapping[str, str]
     transitions: Mapping[str, str]
@@ -70,15 +66,15 @@ class ElementIds:
     subnets: Mapping[str, str]
 
 
+def _prefixes(names: Iterable[str]) -> set[tuple[str, ...]]:
+    """The sub-nets (``("sub_p2", "inner")``) that hold the elements of these local names."""
+    return {c[:k] for c in map(_cluster_of, names) for k in range(1, len(c) + 1)}
+
+
 def _clusters(flat: FlatNet) -> list[tuple[str, ...]]:
-    """Every sub-net prefix of the flat net (``("sub_p2",)``, ...), outermost first."""
+    """Every sub-net of the flat net, outermost first."""
     names = [*flat.places, *(local_name(flat, t.path) for t in flat.transitions), *flat.data]
-    found: dict[tuple[str, ...], None] = {}
-    for name in names:
-        parts = tuple(name.split("/")[:-1])
-        for k in range(1, len(parts) + 1):
-            found.setdefault(parts[:k], None)
-    return sorted(found, key=lambda c: (len(c), c))
+    return sorted(_prefixes(names), key=lambda c: (len(c), c))
 
 
 def element_ids(net_or_flat: Net | FlatNet) -> ElementIds:
@@ -103,8 +99,7 @@ def element_ids(net_or_flat: Net | FlatNet) -> ElementIds:
 
 
 def _esc(text: Any) -> str:
-    """``text`` for a DOT string: a backslash is a backslash, not an escape (a label ending
-    in ``\\`` would otherwise swallow the closing quote)."""
+    """``text`` for a DOT string, a backslash kept as one (else a final one eats the quote)."""
     return str(text).replace("\\", "\\\\")
 
 
@@ -114,13 +109,7 @@ def _label(lines: Iterable[Any]) -> str:
 
 
 def _dots(n: int) -> str:
-    if n <= 0:
-        return ""
-    return _TOKEN * n if n <= 4 else f"{n}{_TOKEN}"
-
-
-def _weight(w: int) -> dict[str, str]:
-    return {"label": str(w)} if w > 1 else {}
+    return "" if n <= 0 else _TOKEN * n if n <= 4 else f"{n}{_TOKEN}"
 
 
 def _tail(name: str) -> str:
@@ -161,24 +150,13 @@ class _Picture:
         self.ids = element_ids(flat)
         self.transitions = {t.path: t for t in flat.transitions}
 
-    # -- which cluster holds what
-
-    def _hidden_in(self, name: str) -> tuple[str, ...] | None:
-        """The collapsed sub-net that hides the node ``name`` (local name), if any."""
-        cluster = _cluster_of(name)
-        for c in self.collapsed:
-            if cluster[: len(c)] == c:
-                return c
-        return None
-
     def _node(self, kind: str, name: str) -> str:
-        """The id an arc to ``name`` goes to: its own, or its collapsed sub-net's."""
-        local = local_name(self.flat, name) if kind == "t" else name
-        hidden = self._hidden_in(local)
+        """The id an arc to ``name`` goes to: its own, or that of a collapsed sub-net hiding it."""
+        cluster = _cluster_of(local_name(self.flat, name) if kind == "t" else name)
+        hidden = next((c for c in self.collapsed if cluster[:len(c)] == c), None)
         if hidden is not None:
             return self.ids.subnets["/".join(hidden)]
-        table = {"p": self.ids.places, "t": self.ids.transitions, "d": self.ids.data}[kind]
-        return table[name]
+        return {"p": self.ids.places, "t": self.ids.transitions, "d": self.ids.data}[kind][name]
 
     def build(self) -> graphviz.Digraph:
         flat = self.flat
@@ -189,15 +167,11 @@ class _Picture:
         g.attr("node", fontname=_FONT, fontsize="10")
         g.attr("edge", fontname=_FONT, fontsize="9", arrowsize="0.7")
 
-        tree: dict[tuple[str, ...], list[tuple[str, str]]] = {}
-        for name in flat.places:
-            tree.setdefault(_cluster_of(name), []).append(("p", name))
-        for t in flat.transitions:
-            tree.setdefault(_cluster_of(local_name(flat, t.path)), []).append(("t", t.path))
-        for name, data in flat.data.items():
-            tree.setdefault(_cluster_of(name), []).append(("d", name))
-        for c in _clusters(flat):
-            tree.setdefault(c, [])
+        tree: dict[tuple[str, ...], list[tuple[str, str]]] = {c: [] for c in _clusters(flat)}
+        members = [*(("p", n, n) for n in flat.places), *(("d", n, n) for n in flat.data),
+                   *(("t", t.path, local_name(flat, t.path)) for t in flat.transitions)]
+        for kind, name, local in members:
+            tree.setdefault(_cluster_of(local), []).append((kind, name))
         self._emit_cluster(g, (), tree)
         self._emit_arcs(g)
         if self.params:
@@ -258,9 +232,8 @@ class _Picture:
         lines = [_tail(name)]
         if place.outcome is not None and place.outcome != lines[0]:
             lines.append(f"\u2192 {place.outcome}")
-        dots = _dots(tokens)
-        if dots:
-            lines.append(dots)
+        if tokens:
+            lines.append(_dots(tokens))
         attrs = {"shape": "doublecircle" if place.outcome is not None else "circle",
                  "label": _label(lines), "width": "0.5", "margin": "0.02",
                  "tooltip": _label([name]), "id": self.ids.places[name], "class": "place"}
@@ -322,7 +295,7 @@ class _Picture:
         if not self.show_reads and self.flat.data:
             rows.append(("white", "read arcs hidden"))
         cells = "".join(
-            f'<TR><TD BGCOLOR="{colour}" ALIGN="LEFT">{_html(text)}</TD></TR>'
+            f'<TR><TD BGCOLOR="{colour}" ALIGN="LEFT">{html.escape(text)}</TD></TR>'
             for colour, text in rows)
         table = (f'<<TABLE BORDER="0" CELLBORDER="1" CELLSPACING="0" CELLPADDING="3">'
                  f'<TR><TD><B>legend</B></TD></TR>{cells}</TABLE>>')
@@ -356,28 +329,12 @@ class _Picture:
 
     @staticmethod
     def _arc(g, drawn, tail: str, head: str, own: bool, weight: int, style, css) -> None:
-        if tail == head:
-            return  # both ends inside one collapsed sub-net
-        if not own:  # an arc of a collapsed sub-net: drawn once per pair of ends
-            if (tail, head) in drawn:
-                return
-            drawn.add((tail, head))
-            g.edge(tail, head, **style, **css)
-            return
-        g.edge(tail, head, **_weight(weight), **style, **css)
-
-
-def _html(text: str) -> str:
-    return (text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
-            .replace('"', "&quot;"))
-
-
-def _subnet_paths(flat: FlatNet, paths: Iterable[str]) -> set[tuple[str, ...]]:
-    return {c for p in paths for c in _prefixes(_cluster_of(local_name(flat, p)))}
-
-
-def _prefixes(cluster: tuple[str, ...]) -> list[tuple[str, ...]]:
-    return [cluster[:k] for k in range(1, len(cluster) + 1)]
+        """One arc; one of a collapsed sub-net only once per pair of ends, unweighted."""
+        if tail == head or (not own and (tail, head) in drawn):
+            return  # both ends inside one collapsed sub-net, or drawn already
+        drawn.add((tail, head))
+        label = {"label": str(weight)} if weight > 1 and own else {}
+        g.edge(tail, head, **label, **style, **css)
 
 
 def _outermost(clusters: Iterable[tuple[str, ...]]) -> list[tuple[str, ...]]:
@@ -391,11 +348,9 @@ def _outermost(clusters: Iterable[tuple[str, ...]]) -> list[tuple[str, ...]]:
 def render_net(net_or_flat: Net | FlatNet, *, show_reads: bool = False,
                collapse: bool | Iterable[str] = False, legend: bool = True,
                params: Mapping[str, Any] | None = None) -> graphviz.Digraph:
-    """A Graphviz picture of the net (flattened): sub-nets as clusters, guards as labels,
-    the params with their values (``params`` overrides the net's defaults), a legend.
-
-    ``show_reads`` draws the dashed read arcs; ``collapse`` draws sub-nets as one box each
-    (``True``: every sub-net; or the sub-net paths to collapse, e.g. ``["sub_p3"]``).
+    """A Graphviz picture of the net (flattened) with the params' values (``params``
+    overrides the defaults); ``show_reads`` draws the dashed read arcs, ``collapse`` draws
+    sub-nets as one box each (``True``: every one; or their paths, e.g. ``["sub_p3"]``).
 
     Examples
     --------
@@ -422,17 +377,6 @@ def render_net(net_or_flat: Net | FlatNet, *, show_reads: bool = False,
                     params=params).build()
 
 
-def _trace_facts(obj: Any) -> tuple[Sequence[str], Mapping[str, int], Mapping[str, Any],
-                                    Mapping[str, Any]]:
-    """Fired paths, final marking, input values and params of a ``RunResult`` or a ``Trace``."""
-    from petri.trace import Trace
-
-    trace = obj if isinstance(obj, Trace) else getattr(obj, "trace", None)
-    values = dict(trace.inputs) if trace is not None else {}
-    params = dict(trace.params) if trace is not None else {}
-    return tuple(obj.fired), obj.marking, values, params
-
-
 def render_trace(
     net_or_flat: Net | FlatNet,
     result_or_trace: Any,
@@ -442,13 +386,10 @@ def render_trace(
     collapse_unfired: bool = True,
     legend: bool = True,
 ) -> graphviz.Digraph:
-    """A picture of a run over the net: fired transitions numbered in firing order, the
-    others grey, every sub-net in which nothing fired collapsed into one box (unless
-    ``collapse_unfired`` is false), the params the run used.
-
-    ``result_or_trace`` is a ``RunResult`` (from ``Machine.run``) or a ``Trace``; ``values``
-    (input key -> value) adds or overrides the values shown on the data places;
-    ``show_reads`` draws the read arcs of the fired transitions.
+    """A picture of a run (a ``RunResult`` or a ``Trace``) over the net: fired transitions
+    numbered in firing order, the others grey, every sub-net in which nothing fired one box
+    (unless ``collapse_unfired`` is false), the params the run used; ``values`` (input key ->
+    value) adds to the values shown, ``show_reads`` draws the fired transitions' read arcs.
 
     Examples
     --------
@@ -460,17 +401,21 @@ def render_trace(
     >>> "1. go" in render_trace(flat, run).source
     True
     """
+    from petri.trace import Trace
+
     flat = as_flat(net_or_flat)
-    fired, marking, seen, params = _trace_facts(result_or_trace)
+    run = result_or_trace
+    trace = run if isinstance(run, Trace) else getattr(run, "trace", None)
     order: dict[str, list[int]] = {t.path: [] for t in flat.transitions}
-    for step, path in enumerate(fired, start=1):
+    for step, path in enumerate(run.fired, start=1):
         order.setdefault(path, []).append(step)
-    entered = _subnet_paths(flat, fired)
+    entered = _prefixes(local_name(flat, p) for p in run.fired)
     collapse = (_outermost(c for c in _clusters(flat) if c not in entered)
                 if collapse_unfired else [])
-    shown = {**seen, **(values or {})}
-    return _Picture(flat, order=order, marking=marking, values=shown, params=params,
-                    show_reads=show_reads, collapse=collapse, legend=legend).build()
+    shown = {**(trace.inputs if trace else {}), **(values or {})}
+    return _Picture(flat, order=order, marking=run.marking, values=shown,
+                    params=dict(trace.params) if trace else {}, show_reads=show_reads,
+                    collapse=collapse, legend=legend).build()
 
 
 def write(graph: graphviz.Digraph, path: str | os.PathLike[str]) -> Path:
