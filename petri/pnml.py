@@ -1,29 +1,25 @@
-"""PNML (ISO/IEC 15909-2 place/transition nets) in both directions.
+"""PNML (ISO/IEC 15909-2 place/transition nets) in both directions (SPEC section 9).
 
-Export: the flattened net as a plain P/T net that other Petri-net tools open: one ``<page>``
-with places (name, initial marking), transitions and weighted arcs. What a P/T net cannot
-say (guards and the names they read, priorities, stage and outcome labels, trace paths,
-capacities, inhibitor arcs, ``choice``, params and data places) is kept in
-``<toolspecific tool="dsmt-grasp">`` elements, which other tools ignore and :func:`from_pnml`
-reads back.
-
-Import: :func:`from_pnml` / :func:`read_pnml` read P/T nets as pm4py, SNAKES, TAPAAL and the
-Model Checking Contest write them; what cannot be represented is a one-line error.
+Export: the flattened net as a P/T net other tools open (one ``<page>``: places with their
+initial marking, transitions, weighted arcs); what a P/T net cannot say (guards and the names
+they read, priorities, stages, outcomes, capacities, inhibitor arcs, ``choice``, params, data
+places) goes into ``<toolspecific tool="dsmt-grasp">`` blocks, which other tools ignore and
+:func:`from_pnml` reads back. Import: P/T nets as pm4py, SNAKES, TAPAAL and the Model Checking
+Contest write them; what cannot be represented is a one-line error.
 """
 from __future__ import annotations
 
 import os
 import re
-import tempfile
+import stat
 import xml.etree.ElementTree as ET
 from pathlib import Path
-
 from typing import Any
 
 from petri._common import as_flat, guard_text, tool_version
 from petri.errors import LoadError
 from petri.guards import compile_guard, split_keyed_read
-from petri.model import DataPlace, FlatNet, FlatTransition, Net, Place, frozen_map
+from petri.model import DataPlace, FlatNet, FlatTransition, Net, ParamRange, Place, frozen_map
 
 __all__ = ["PNML_NS", "PTNET_TYPE", "TOOL", "MAX_BYTES", "to_pnml", "write_pnml", "from_pnml",
            "read_pnml", "xml_id"]
@@ -31,8 +27,12 @@ __all__ = ["PNML_NS", "PTNET_TYPE", "TOOL", "MAX_BYTES", "to_pnml", "write_pnml"
 PNML_NS = "http://www.pnml.org/version-2009/grammar/pnml"
 PTNET_TYPE = "http://www.pnml.org/version-2009/grammar/ptnet"
 TOOL = "dsmt-grasp"
+MAX_BYTES = 16 * 1024 * 1024
+"""Largest PNML file read (a larger one is refused, not parsed)."""
 
 _NOT_NCNAME = re.compile(r"[^A-Za-z0-9_.\-]")
+_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+_PT_TYPES = ("ptnet", "pnmlcoremodel", "placetransition")
 
 
 def xml_id(prefix: str, name: str, taken: set[str]) -> str:
@@ -59,22 +59,26 @@ def _unique(base: str, taken: set[str], sep: str) -> str:
     return candidate
 
 
-def _q(tag: str) -> str:
-    return f"{{{PNML_NS}}}{tag}"
+# --------------------------------------------------------------------------- export
 
 
-def _sub(parent: ET.Element, tag: str, **attrs: str) -> ET.Element:
-    return ET.SubElement(parent, _q(tag), attrs)
-
-
-def _text(parent: ET.Element, tag: str, value: str) -> ET.Element:
-    element = _sub(parent, tag)
-    _sub(element, "text").text = value
+def _sub(parent: ET.Element, tag: str, text: str | None = None, **attrs: str) -> ET.Element:
+    element = ET.SubElement(parent, f"{{{PNML_NS}}}{tag}", attrs)
+    element.text = text
     return element
+
+
+def _text(parent: ET.Element, tag: str, value: str) -> None:
+    """A PNML label: ``<tag><text>value</text></tag>``."""
+    _sub(_sub(parent, tag), "text", value)
 
 
 def _tool(parent: ET.Element) -> ET.Element:
     return _sub(parent, "toolspecific", tool=TOOL, version=tool_version())
+
+
+def _floats(**values: float | None) -> dict[str, str]:
+    return {k: repr(float(v)) for k, v in values.items() if v is not None}
 
 
 def to_pnml(net_or_flat: Net | FlatNet) -> str:
@@ -93,32 +97,25 @@ def to_pnml(net_or_flat: Net | FlatNet) -> str:
     """
     flat = as_flat(net_or_flat)
     ET.register_namespace("", PNML_NS)
-    root = ET.Element(_q("pnml"))
+    root = ET.Element(f"{{{PNML_NS}}}pnml")
     taken: set[str] = set()
     net = _sub(root, "net", id=xml_id("net", flat.name, taken), type=PTNET_TYPE)
     _text(net, "name", flat.name)
     extra = _tool(net)
-    if getattr(flat, "choice", "error") != "error":
-        _sub(extra, "choice").text = flat.choice
+    if flat.choice != "error":
+        _sub(extra, "choice", flat.choice)
     for name, value in flat.params.items():
-        attrs = {"name": name, "value": repr(float(value))}
         span = flat.param_ranges.get(name)
-        if span is not None:
-            attrs.update(min=repr(float(span.low)), max=repr(float(span.high)))
-        _sub(extra, "param", **attrs)
+        _sub(extra, "param", name=name, **_floats(value=value, min=span and span.low,
+                                                  max=span and span.high))
     for data in flat.data.values():
-        attrs = {"name": data.name, "key": data.key}
-        if data.read is not None:
-            attrs["read"] = data.read
-        for side in ("low", "high"):
-            if getattr(data, side, None) is not None:
-                attrs[side] = repr(float(getattr(data, side)))
-        _sub(extra, "data", **attrs)
+        _sub(extra, "data", name=data.name, key=data.key,
+             **({"read": data.read} if data.read is not None else {}),
+             **_floats(low=data.low, high=data.high))
     page = _sub(net, "page", id=xml_id("page", flat.name, taken))
-
-    place_ids: dict[str, str] = {}
+    ids: dict[str, str] = {}
     for name, place in flat.places.items():
-        pid = place_ids[name] = xml_id("p", name, taken)
+        pid = ids[name] = xml_id("p", name, taken)
         element = _sub(page, "place", id=pid)
         _text(element, "name", name)
         if place.tokens:
@@ -126,63 +123,65 @@ def to_pnml(net_or_flat: Net | FlatNet) -> str:
         if place.outcome is not None or place.capacity is not None:
             info = _tool(element)
             if place.outcome is not None:
-                _sub(info, "outcome").text = place.outcome
+                _sub(info, "outcome", place.outcome)
             if place.capacity is not None:
-                _sub(info, "capacity").text = str(place.capacity)
-
+                _sub(info, "capacity", str(place.capacity))
     arcs: list[tuple[str, str, int]] = []
     for t in flat.transitions:
         tid = xml_id("t", t.path, taken)
         element = _sub(page, "transition", id=tid)
         _text(element, "name", t.path)
         info = _tool(element)
-        _sub(info, "path").text = t.path
-        _sub(info, "priority").text = str(t.priority)
+        _sub(info, "path", t.path)
+        _sub(info, "priority", str(t.priority))
         if t.stage is not None:
-            _sub(info, "stage").text = t.stage
-        guard = guard_text(t)
-        if guard is not None:
-            _sub(info, "guard").text = guard
+            _sub(info, "stage", t.stage)
+        if guard_text(t) is not None:
+            _sub(info, "guard", guard_text(t))
             for local, flat_name in t.names.items():
                 _sub(info, "name", local=local, flat=flat_name)
         for p, n in t.inhibit.items():
             _sub(info, "inhibit", place=p, below=str(n))
-        arcs += [(place_ids[p], tid, w) for p, w in t.inputs.items()]
-        arcs += [(tid, place_ids[p], w) for p, w in t.outputs.items()]
+        arcs += [(ids[p], tid, w) for p, w in t.inputs.items()]
+        arcs += [(tid, ids[p], w) for p, w in t.outputs.items()]
     for source, target, weight in arcs:
         element = _sub(page, "arc", id=xml_id("a", f"{source}-{target}", taken),
                        source=source, target=target)
         _text(element, "inscription", str(weight))
-
     ET.indent(root, space="  ")
     return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
 
 
 def write_pnml(net_or_flat: Net | FlatNet, path: str | os.PathLike[str]) -> Path:
-    """Write :func:`to_pnml` of the net to ``path`` atomically (temporary file, then rename)."""
-    target = Path(path)
+    """Write :func:`to_pnml` of the net to ``path``: a file atomically (a temporary file beside
+    it, then a rename; an existing file's mode kept, a new one's from the umask), through a
+    symlink to the file it names (the link stays a link); a device or FIFO is written into,
+    never replaced (as the command-line writers do)."""
     text = to_pnml(net_or_flat)
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent or ".")
+    target = Path(os.path.realpath(path))
+    mode = target.stat().st_mode if target.exists() else None
+    if mode is not None and not stat.S_ISREG(mode):
+        with open(target, "w", encoding="utf-8") as handle:  # a folder: IsADirectoryError
+            handle.write(text)
+        return Path(path)
+    tmp = target.with_name(f".{target.name}.{os.getpid()}-{os.urandom(4).hex()}.tmp")
+    fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)  # the umask applies
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as handle:
             handle.write(text)
             handle.flush()
             os.fsync(handle.fileno())
+        if mode is not None:
+            os.chmod(tmp, stat.S_IMODE(mode))
         os.replace(tmp, target)
     except BaseException:
         if os.path.exists(tmp):
             os.unlink(tmp)
         raise
-    return target
+    return Path(path)
 
 
 # --------------------------------------------------------------------------- import
-
-MAX_BYTES = 16 * 1024 * 1024
-"""Largest PNML file read (a larger one is refused, not parsed)."""
-
-_PT_TYPES = ("ptnet", "pnmlcoremodel", "placetransition")
-_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 
 
 def _local(tag: str) -> str:
@@ -190,37 +189,30 @@ def _local(tag: str) -> str:
     return tag.rsplit("}", 1)[-1]
 
 
-def _child(element: ET.Element, tag: str) -> ET.Element | None:
-    return next((c for c in element if _local(c.tag) == tag), None)
+def _children(element: ET.Element | None, tag: str) -> list[ET.Element]:
+    return [c for c in (() if element is None else element) if _local(c.tag) == tag]
 
 
-def _children(element: ET.Element, tag: str) -> list[ET.Element]:
-    return [c for c in element if _local(c.tag) == tag]
+def _child(element: ET.Element | None, *path: str) -> ET.Element | None:
+    """The first element down ``path`` (tags without namespace), or ``None``."""
+    for tag in path:
+        element = next(iter(_children(element, tag)), None)
+    return element
 
 
-def _label(element: ET.Element, tag: str) -> str | None:
-    """The ``<tag><text>..</text></tag>`` label of ``element`` (stripped), or ``None``."""
-    node = _child(element, tag)
-    if node is None:
-        return None
-    text = _child(node, "text")
-    if text is not None and text.text is not None:
-        return text.text.strip()
-    return None
+def _text_of(element: ET.Element | None, *path: str) -> str | None:
+    """The stripped text at the end of ``path`` (a label is ``tag, "text"``), or ``None``."""
+    node = _child(element, *path)
+    return None if node is None or node.text is None else node.text.strip()
 
 
 def _tool_of(element: ET.Element) -> ET.Element | None:
-    for node in _children(element, "toolspecific"):
-        if node.get("tool") == TOOL:
-            return node
-    return None
+    return next((n for n in _children(element, "toolspecific") if n.get("tool") == TOOL), None)
 
 
-def _tool_text(info: ET.Element | None, tag: str) -> str | None:
-    if info is None:
-        return None
-    node = _child(info, tag)
-    return None if node is None or node.text is None else node.text.strip()
+def _black(obj: ET.Element | None) -> bool:
+    """Whether a SNAKES ``<object>`` is a black token."""
+    return obj is not None and "BlackToken" in (obj.get("class") or "") + (obj.get("type") or "")
 
 
 class _Reader:
@@ -251,75 +243,88 @@ class _Reader:
         return _unique(base, self.taken.setdefault(prefix, set()), "_")
 
     def marking(self, node: ET.Element, pid: str) -> int:
-        """The initial marking of a place: ``<initialMarking><text>N`` (PNML), or a
-        SNAKES-style ``<multiset>`` of black tokens."""
+        """A place's initial marking: ``<initialMarking><text>N`` (PNML), or a SNAKES-style
+        ``<multiset>`` of black tokens."""
         label = _child(node, "initialMarking")
-        if label is None:
-            return 0
-        text = _child(label, "text")
-        if text is not None:
-            return self.whole(text.text, f"place {pid!r}: initial marking")
-        multiset = _child(label, "multiset")
-        if multiset is not None:
-            total = 0
-            for item in _children(multiset, "item"):
-                value = _child(item, "value")
-                obj = _child(value, "object") if value is not None else None
-                if obj is None or obj.get("type") not in ("BlackToken", "dot") and \
-                        "BlackToken" not in (obj.get("class") or "") + (obj.get("type") or ""):
-                    raise self.error(f"place {pid!r}: a token that is not a black token "
-                                     "(a colored marking) cannot be represented in a P/T net")
-                total += self.whole(_tool_text(item, "multiplicity") or "1",
-                                    f"place {pid!r}: token multiplicity", low=1)
-            return total
-        return 0
+        if _child(label, "text") is not None:
+            return self.whole(_text_of(label, "text"), f"place {pid!r}: initial marking")
+        total = 0
+        for item in _children(_child(label, "multiset"), "item"):
+            obj = _child(item, "value", "object")
+            if obj is None or obj.get("type") not in ("BlackToken", "dot") and not _black(obj):
+                raise self.error(f"place {pid!r}: a token that is not a black token "
+                                 "(a colored marking) cannot be represented in a P/T net")
+            total += self.whole(_text_of(item, "multiplicity") or "1",
+                                f"place {pid!r}: token multiplicity", low=1)
+        return total
 
     def weight(self, node: ET.Element, aid: str) -> int:
         """An arc's weight: ``<inscription><text>N`` (PNML; absent: 1), or SNAKES' value."""
         label = _child(node, "inscription")
-        if label is None:
+        obj = _child(label, "value", "object")
+        if label is None or (_child(label, "text") is None and _black(obj)):
             return 1
-        text = _child(label, "text")
-        if text is not None:
-            return self.whole(text.text, f"arc {aid!r}: inscription", low=1)
-        value = _child(label, "value")
-        if value is not None:
-            obj = _child(value, "object")
-            if obj is not None and obj.get("type") == "int":
-                return self.whole(obj.text, f"arc {aid!r}: inscription", low=1)
-            if obj is not None and "BlackToken" in (obj.get("class") or "") + (obj.get("type") or ""):
-                return 1
+        if _child(label, "text") is not None:
+            return self.whole(_text_of(label, "text"), f"arc {aid!r}: inscription", low=1)
+        if obj is not None and obj.get("type") == "int":
+            return self.whole(obj.text, f"arc {aid!r}: inscription", low=1)
         raise self.error(f"arc {aid!r}: an inscription that is not a number (a colored or "
                          "symbolic one) cannot be represented in a P/T net")
+
+    def document(self, text: str | bytes) -> ET.Element:
+        """The one ``<net>`` of a P/T net document."""
+        if isinstance(text, bytes):
+            try:
+                text = text.decode("utf-8-sig")
+            except UnicodeDecodeError as exc:
+                raise self.error(f"not UTF-8 text (byte {exc.start}): expected a PNML (XML) "
+                                 "file") from None
+        if "<!ENTITY" in text:
+            raise self.error("XML entity declarations are not read (a PNML file needs none)")
+        try:
+            root = ET.fromstring(text)
+        except ET.ParseError as exc:
+            line, column = getattr(exc, "position", (None, None))
+            raise LoadError(f"not XML: {str(exc).split(':')[0]}; expected a PNML document",
+                            file=self.file, line=line,
+                            column=None if column is None else column + 1) from None
+        nets = _children(root, "net")
+        if _local(root.tag) != "pnml" or not nets:
+            raise self.error("not a PNML document: expected <pnml> with a <net>")
+        if len(nets) > 1:
+            raise self.error(f"{len(nets)} nets in one file: expected one (split the file)")
+        kind = nets[0].get("type") or ""
+        if kind and kind.rstrip("/#").rsplit("/", 1)[-1].lower() not in _PT_TYPES \
+                and kind.strip().lower() != "p/t net":
+            raise self.error(f"net type {kind!r} is not a place/transition net (a colored or "
+                             f"high-level net cannot be represented); expected {PTNET_TYPE}")
+        return nets[0]
 
 
 def read_pnml(path: str | os.PathLike[str], *, binder: Any = None) -> FlatNet:
     """Read a ``.pnml`` file (see :func:`from_pnml`); a file over :data:`MAX_BYTES`, one that
     cannot be read or is not UTF-8 is a one-line :class:`~petri.errors.LoadError`."""
-    name = str(path)
     try:
         with open(path, "rb") as handle:
             raw = handle.read(MAX_BYTES + 1)
     except OSError as exc:
-        raise LoadError(f"cannot read: {exc.strerror or exc}", file=name) from None
+        raise LoadError(f"cannot read: {exc.strerror or exc}", file=str(path)) from None
     if len(raw) > MAX_BYTES:
-        raise LoadError(f"PNML file too large: more than {MAX_BYTES} bytes", file=name)
-    return from_pnml(raw, filename=name, binder=binder)
+        raise LoadError(f"PNML file too large: more than {MAX_BYTES} bytes", file=str(path))
+    return from_pnml(raw, filename=str(path), binder=binder)
 
 
 def from_pnml(text: str | bytes, *, filename: str = "<pnml>", binder: Any = None) -> FlatNet:
     """Read a PNML place/transition net as a :class:`~petri.model.FlatNet`.
 
-    Reads ISO/IEC 15909-2 P/T nets as pm4py, SNAKES, TAPAAL and the Model Checking Contest
-    write them (with or without the PNML namespace): every page flattened (reference nodes
-    followed), arc inscriptions as weights, initial markings, TAPAAL's inhibitor arcs; ids
-    become place names and transition ids, made valid where needed (``p-1`` -> ``p_1``).
-    A file our own :func:`to_pnml` wrote comes back whole: names, guards (parsed and checked
-    again, keyed reads through ``binder``), priorities, stages, outcomes, capacities,
-    inhibitor arcs, params, data places and ``choice``; another tool's net gets
-    ``choice: random`` (a P/T net leaves conflicts open). What a P/T net cannot say (a colored
-    net, a symbolic inscription, reset or transport arcs, several nets in one file) is a
-    one-line :class:`~petri.errors.LoadError`, never dropped in silence.
+    Reads P/T nets as pm4py, SNAKES, TAPAAL and the Model Checking Contest write them (with or
+    without the PNML namespace): every page flattened (reference nodes followed), arc
+    inscriptions as weights, initial markings, TAPAAL's inhibitor arcs; ids become names, made
+    valid where needed (``p-1`` -> ``p_1``). A file :func:`to_pnml` wrote comes back whole
+    (guards parsed and checked again, keyed reads through ``binder``); another tool's net gets
+    ``choice: random`` (a P/T net leaves conflicts open). What a P/T net cannot say (colors,
+    symbolic inscriptions, reset or transport arcs, several nets) is a one-line
+    :class:`~petri.errors.LoadError`, never dropped in silence.
 
     Examples
     --------
@@ -329,139 +334,90 @@ def from_pnml(text: str | bytes, *, filename: str = "<pnml>", binder: Any = None
     >>> dict(net.initial_marking), [t.path for t in net.transitions]
     ({'p_1': 2}, ['n1/t1'])
     """
-    from petri.model import ParamRange
-
     reader = _Reader(filename)
-    if isinstance(text, bytes):
-        try:
-            text = text.decode("utf-8-sig")
-        except UnicodeDecodeError as exc:
-            raise reader.error(f"not UTF-8 text (byte {exc.start}): expected a PNML (XML) file") from None
-    if "<!ENTITY" in text:
-        raise reader.error("XML entity declarations are not read (a PNML file needs none)")
-    try:
-        root = ET.fromstring(text)
-    except ET.ParseError as exc:
-        line, column = getattr(exc, "position", (None, None))
-        reason = str(exc).split(":")[0]
-        raise LoadError(f"not XML: {reason}; expected a PNML document", file=filename,
-                        line=line, column=None if column is None else column + 1) from None
-    nets = _children(root, "net")
-    if _local(root.tag) != "pnml" or not nets:
-        raise reader.error("not a PNML document: expected <pnml> with a <net>")
-    if len(nets) > 1:
-        raise reader.error(f"{len(nets)} nets in one file: expected one (split the file)")
-    net = nets[0]
-    kind = (net.get("type") or "").rstrip("/#").rsplit("/", 1)[-1].lower()
-    if kind and kind not in _PT_TYPES and (net.get("type") or "").strip().lower() != "p/t net":
-        raise reader.error(f"net type {net.get('type')!r} is not a place/transition net "
-                           f"(a colored or high-level net cannot be represented); expected "
-                           f"{PTNET_TYPE}")
+    net = reader.document(text)
     extra = _tool_of(net)
     ours = extra is not None
-    name = _label(net, "name") if ours else None
-    name = name or reader.name(net.get("id") or _label(net, "name") or "net", "net")
-    params: dict[str, float] = {}
-    ranges: dict[str, ParamRange] = {}
-    data: dict[str, DataPlace] = {}
-    # Another tool's P/T net has no conflict rule: nondeterminism is part of the net, so a run
-    # picks at random (what pm4py's and SNAKES' simulators do); our own files say theirs.
-    choice = "random"
-    if extra is not None:
-        choice = _tool_text(extra, "choice") or "error"
-        for node in _children(extra, "param"):
-            pname = node.get("name", "")
-            params[pname] = float(node.get("value", "0"))
-            if node.get("min") is not None:
-                ranges[pname] = ParamRange(float(node.get("min")), float(node.get("max")))
-        for node in _children(extra, "data"):
-            dname = node.get("name", "")
-            low, high = node.get("low"), node.get("high")
-            data[dname] = DataPlace(dname, node.get("read"), node.get("key", dname),
-                                    low=None if low is None else float(low),
-                                    high=None if high is None else float(high))
+    name = (_text_of(net, "name", "text") if ours else None) \
+        or reader.name(net.get("id") or _text_of(net, "name", "text") or "net", "net")
+    params = {n.get("name", ""): float(n.get("value", "0")) for n in _children(extra, "param")}
+    ranges = {n.get("name", ""): ParamRange(float(n.get("min")), float(n.get("max")))
+              for n in _children(extra, "param") if n.get("min") is not None}
+    data = {n.get("name", ""): DataPlace(
+        n.get("name", ""), n.get("read"), n.get("key", n.get("name", "")),
+        low=None if n.get("low") is None else float(n.get("low")),
+        high=None if n.get("high") is None else float(n.get("high")))
+        for n in _children(extra, "data")}
 
     nodes: list[ET.Element] = []
 
     def walk(element: ET.Element) -> None:
         for child in element:
-            tag = _local(child.tag)
-            if tag == "page":
+            if _local(child.tag) == "page":
                 walk(child)
-            elif tag in ("place", "transition", "arc", "referencePlace", "referenceTransition"):
+            elif _local(child.tag) in ("place", "transition", "arc", "referencePlace",
+                                       "referenceTransition"):
                 nodes.append(child)
 
     walk(net)
     refs = {n.get("id"): n.get("ref") for n in nodes if _local(n.tag).startswith("reference")}
-    ids = [n.get("id") for n in nodes]
     seen: set[str] = set()
-    for nid in ids:
-        if not nid:
+    for node in nodes:
+        if not node.get("id"):
             raise reader.error("a node without an id: every place, transition and arc needs one")
-        if nid in seen:
-            raise reader.error(f"id {nid!r} is used twice: expected unique ids")
-        seen.add(nid)
+        if node.get("id") in seen:
+            raise reader.error(f"id {node.get('id')!r} is used twice: expected unique ids")
+        seen.add(node.get("id"))
 
     def target(nid: str | None) -> str | None:
-        hops = 0
-        while nid in refs and hops <= len(refs):
-            nid, hops = refs[nid], hops + 1
+        for _ in range(len(refs) + 1):
+            nid = refs.get(nid, nid)
         return nid
 
     places: dict[str, Place] = {}
     place_names: dict[str, str] = {}
     transitions: dict[str, dict[str, Any]] = {}
     for node in nodes:
-        nid, tag = node.get("id", ""), _local(node.tag)
-        info = _tool_of(node)
+        nid, tag, info = node.get("id", ""), _local(node.tag), _tool_of(node)
         if tag == "place":
-            pname = (_label(node, "name") if ours else None) or reader.name(nid, "p")
-            capacity = _tool_text(info, "capacity")
-            places[pname] = Place(pname, reader.marking(node, nid), _tool_text(info, "outcome"),
+            pname = (_text_of(node, "name", "text") if ours else None) or reader.name(nid, "p")
+            capacity = _text_of(info, "capacity")
+            places[pname] = Place(pname, reader.marking(node, nid), _text_of(info, "outcome"),
                                   capacity=None if capacity is None else int(capacity))
             place_names[nid] = pname
         elif tag == "transition":
-            path = _tool_text(info, "path") or f"{name}/{reader.name(nid, 't')}"
-            guard = _tool_text(info, "guard")
-            foreign_guard = _label(node, "condition")
-            if foreign_guard is not None and guard is None:
+            guard = _text_of(info, "guard")
+            if guard is None and _text_of(node, "condition", "text") is not None:
                 raise reader.error(f"transition {nid!r}: a guard (condition) written by another "
                                    "tool cannot be read; only guards in the dsmt-grasp block are")
             transitions[nid] = {
-                "path": path,
-                "priority": int(_tool_text(info, "priority") or 0),
-                "stage": _tool_text(info, "stage"),
-                "guard": guard,
-                "names": {n.get("local", ""): n.get("flat", "") for n in _children(info, "name")}
-                if info is not None else {},
+                "path": _text_of(info, "path") or f"{name}/{reader.name(nid, 't')}",
+                "priority": int(_text_of(info, "priority") or 0),
+                "stage": _text_of(info, "stage"), "guard": guard,
+                "names": {n.get("local", ""): n.get("flat", "") for n in _children(info, "name")},
                 "inhibit": {n.get("place", ""): int(n.get("below", "1"))
-                            for n in _children(info, "inhibit")} if info is not None else {},
-                "inputs": {}, "outputs": {},
-            }
-    for node in nodes:
-        if _local(node.tag) != "arc":
-            continue
-        aid = node.get("id", "")
+                            for n in _children(info, "inhibit")},
+                "inputs": {}, "outputs": {}}
+    for node in (n for n in nodes if _local(n.tag) == "arc"):
+        aid, kind = node.get("id", ""), (node.get("type") or "normal").lower()
         source, dest = target(node.get("source")), target(node.get("target"))
-        kind = (node.get("type") or "normal").lower()
         weight = reader.weight(node, aid)
         if kind not in ("normal", "inhibitor"):
             raise reader.error(f"arc {aid!r}: a {kind} arc cannot be represented (expected "
                                "normal or inhibitor arcs)")
         if source in place_names and dest in transitions:
-            side = "inhibit" if kind == "inhibitor" else "inputs"
-            arcs = transitions[dest][side]
-            arcs[place_names[source]] = arcs.get(place_names[source], 0) + weight
+            arcs, place = transitions[dest]["inhibit" if kind == "inhibitor" else "inputs"], source
         elif source in transitions and dest in place_names and kind == "normal":
-            arcs = transitions[source]["outputs"]
-            arcs[place_names[dest]] = arcs.get(place_names[dest], 0) + weight
+            arcs, place = transitions[source]["outputs"], dest
         else:
-            raise reader.error(f"arc {aid!r} joins {node.get('source')!r} -> {node.get('target')!r}: "
-                               "expected a place and a transition that the file declares")
+            raise reader.error(f"arc {aid!r} joins {node.get('source')!r} -> "
+                               f"{node.get('target')!r}: expected a place and a transition "
+                               "that the file declares")
+        arcs[place_names[place]] = arcs.get(place_names[place], 0) + weight
     functions = {split_keyed_read(d.read)[0] for d in data.values()
                  if d.read is not None and split_keyed_read(d.read) is not None}
     flat_transitions = []
-    for nid, t in transitions.items():
+    for t in transitions.values():
         guard = None
         if t["guard"] is not None:
             allowed = {k for k in t["names"] if split_keyed_read(k) is None}
@@ -471,13 +427,17 @@ def from_pnml(text: str | bytes, *, filename: str = "<pnml>", binder: Any = None
             except LoadError as exc:
                 raise reader.error(f"transition {t['path']!r}: guard {t['guard']!r}: "
                                    f"{exc.message}") from None
-        for p in t["inhibit"]:
-            if p not in places:
-                raise reader.error(f"transition {t['path']!r}: inhibitor arc from unknown place {p!r}")
+        unknown = [p for p in t["inhibit"] if p not in places]
+        if unknown:
+            raise reader.error(f"transition {t['path']!r}: inhibitor arc from unknown place "
+                               f"{unknown[0]!r}")
         flat_transitions.append(FlatTransition(
             t["path"], frozen_map(t["inputs"]), frozen_map(t["outputs"]), guard, t["priority"],
             t["stage"], names=frozen_map(t["names"] or {n: n for n in (guard.names() if guard else ())}),
             inhibit=frozen_map(t["inhibit"])))
+    # Another tool's P/T net has no conflict rule: nondeterminism is part of the net, so a run
+    # picks at random (what pm4py's and SNAKES' simulators do); our own files say theirs.
+    choice = (_text_of(extra, "choice") or "error") if ours else "random"
     return FlatNet(name, frozen_map(places), tuple(flat_transitions), frozen_map(params),
                    frozen_map(data), source=filename, param_ranges=frozen_map(ranges),
                    choice=choice)

@@ -1,6 +1,7 @@
 """PNML export (ISO/IEC 15909-2 P/T net) and the reader back to a skeleton net."""
 from __future__ import annotations
 
+import os
 import re
 import xml.etree.ElementTree as ET
 
@@ -106,6 +107,23 @@ def test_write_pnml_replaces_the_file_and_leaves_no_temporary(tmp_path):
     write_pnml(load(fixture("cascade")), target)
     assert ET.parse(target).getroot().tag == f"{{{PNML_NS}}}pnml"
     assert [p.name for p in tmp_path.iterdir()] == ["net.pnml"]
+
+
+def test_write_pnml_follows_a_symlink_and_keeps_the_file_mode(tmp_path):
+    real = tmp_path / "real.pnml"
+    real.write_text("old")
+    real.chmod(0o640)
+    link = tmp_path / "link.pnml"
+    link.symlink_to(real)
+    write_pnml(load(fixture("cascade")), link)
+    assert link.is_symlink() and ET.parse(real).getroot().tag == f"{{{PNML_NS}}}pnml"
+    assert real.stat().st_mode & 0o777 == 0o640
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["link.pnml", "real.pnml"]
+
+
+def test_write_pnml_writes_into_a_device_instead_of_replacing_it():
+    assert write_pnml(load(fixture("cascade")), "/dev/null").name == "null"
+    assert os.path.exists("/dev/null") and not os.path.isfile("/dev/null")
 
 
 def test_reading_something_that_is_not_pnml_is_a_load_error():
