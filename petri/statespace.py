@@ -32,13 +32,13 @@ import json
 import os
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any, NamedTuple
+from typing import Any
 
 from petri._common import as_flat
 from petri.errors import InputError, PetriError
 from petri.model import FlatNet, Net
 
-__all__ = ["StateSpace", "StateSpaceError", "DEFAULT_MAX_STATES", "MAYBE", "Rule", "rule",
+__all__ = ["StateSpace", "StateSpaceError", "DEFAULT_MAX_STATES", "MAYBE", "rule",
            "guard_mask", "statespace"]
 
 
@@ -69,30 +69,18 @@ class StateSpaceError(PetriError, ValueError):
     """A state space that cannot be computed (a net the explorer cannot represent)."""
 
 
-class Rule(NamedTuple):
-    """The firing rule as the explorer reads it: transition ``k``'s token conditions are
-    ``cond[cstart[k]:cstart[k + 1]]`` (``place, low, high``), its effect likewise
-    ``eff``/``estart`` (``place, change``); ``order`` is by (priority, file order); per place,
-    ``grow_ok`` (no upper test) and ``consumer_prio`` (the lowest priority number consuming)."""
-
-    cond: Any
-    cstart: Any
-    eff: Any
-    estart: Any
-    prio: Any
-    order: Any
-    grow_ok: Any
-    consumer_prio: Any
-
-
-def rule(flat: FlatNet) -> Rule:
+def rule(flat: FlatNet) -> tuple[Any, ...]:
     """The firing rule of ``flat`` (:func:`petri.semantics.conditions` and
-    :func:`~petri.semantics.effect`, the one definition) as arrays.
+    :func:`~petri.semantics.effect`, the one definition) as the explorer's arrays: ``cond,
+    cstart, eff, estart, prio, order, grow_ok, consumer_prio``. Transition ``k``'s token
+    conditions are ``cond[cstart[k]:cstart[k + 1]]`` (``place, low, high``), its effect
+    likewise (``place, change``); ``order`` is by (priority, file order); per place,
+    ``grow_ok`` (no upper test) and the lowest priority number of a consumer.
 
     >>> from petri.model import FlatNet, FlatTransition, Place
-    >>> r = rule(FlatNet("n", {"a": Place("a", 1), "b": Place("b")},
+    >>> cond, _, eff, _, _, _, grow_ok, _ = rule(FlatNet("n", {"a": Place("a", 1), "b": Place("b")},
     ...     (FlatTransition("n/t", {"a": 1}, {"b": 2}, None, inhibit={"b": 3}),), {}, {}))
-    >>> r.cond.tolist(), r.eff.tolist(), r.grow_ok.tolist()
+    >>> cond.tolist(), eff.tolist(), grow_ok.tolist()
     ([[0, 1, 4611686018427387904], [1, 0, 2]], [[0, -1], [1, 2]], [True, False])
     """
     from petri.semantics import capacities, conditions, effect
@@ -115,11 +103,11 @@ def rule(flat: FlatNet) -> Rule:
         for p in t.inputs:
             consumer[index[p]] = min(consumer[index[p]], t.priority)
     ts = flat.transitions
-    return Rule(np.array(cond, np.int64).reshape(-1, 3), np.array(cstart, np.int64),
-                np.array(eff, np.int64).reshape(-1, 2), np.array(estart, np.int64),
-                np.array([t.priority for t in ts], np.int64),
-                np.array(sorted(range(len(ts)), key=lambda k: (ts[k].priority, k)), np.int64),
-                grow_ok, consumer)
+    return (np.array(cond, np.int64).reshape(-1, 3), np.array(cstart, np.int64),
+            np.array(eff, np.int64).reshape(-1, 2), np.array(estart, np.int64),
+            np.array([t.priority for t in ts], np.int64),
+            np.array(sorted(range(len(ts)), key=lambda k: (ts[k].priority, k)), np.int64),
+            grow_ok, consumer)
 
 
 def guard_mask(net_or_flat: Net | FlatNet, values: Mapping[str, Any] | None = None,
@@ -174,19 +162,6 @@ def _layout(bits: Sequence[int]) -> tuple[Any, Any, Any, int]:
     return word, shift, np.array([(1 << b) - 1 for b in bits], np.uint64), w + 1
 
 
-def _packed_effects(r: Rule, layout: tuple[Any, ...]) -> Any:
-    """Each transition's effect as words to add to a packed marking (two's complement: no
-    field borrows, since an enabled firing keeps every count within its field)."""
-    word, shift, _, n_words = layout
-    out = np.zeros((len(r.prio), n_words), np.uint64)
-    for k in range(len(r.prio)):
-        acc = [0] * n_words
-        for p, d in r.eff[r.estart[k]:r.estart[k + 1]].tolist():
-            acc[word[p]] += d << int(shift[p])
-        out[k] = [v % (1 << 64) for v in acc]
-    return out
-
-
 def _decode(words: Any, layout: tuple[Any, ...], p: Any = slice(None)) -> Any:
     """Packed markings back as token counts (ω as -1), of the places ``p``."""
     word, shift, fmask, _ = layout
@@ -218,7 +193,6 @@ class StateSpace:
     safe: bool | None
     reversible: bool | None
     complete: bool
-    explorer: str = "compiled"
     conflict: Any = None
     _graph: Any = field(default=None, repr=False)  # (states, layout, row, dst, via)
 
@@ -271,11 +245,6 @@ class StateSpace:
     def dead_states(self) -> Any:
         """The numbers of the states with no successor (the deadlocks), in BFS order."""
         return np.flatnonzero(np.diff(self._kept()[2]) == 0)
-
-    def marking(self, state: int) -> dict[str, int | float]:
-        """The marking of ``state`` as ``{place path: tokens}`` (non-zero only; ω as inf)."""
-        row = self.markings()[state]
-        return {p: (float("inf") if v < 0 else int(v)) for p, v in zip(self.places, row) if v}
 
     def graph(self):
         """The reachability graph as a networkx ``MultiDiGraph``: nodes are state numbers
@@ -367,7 +336,7 @@ def statespace(
     if not isinstance(max_states, int) or isinstance(max_states, bool) or not 1 <= max_states < 2**31:
         raise StateSpaceError(f"max_states must be a whole number from 1 to 2**31 - 1, got "
                               f"{max_states!r}")
-    r, places = rule(flat), tuple(flat.places)
+    places, tables = tuple(flat.places), rule(flat)
     guard = (np.asarray(mask, np.int8) if mask is not None
              else guard_mask(flat, values, params, binder=binder))
     if guard.shape != (len(flat.transitions),):
@@ -382,12 +351,11 @@ def statespace(
         layout = _layout(bits)
         with np.errstate(over="ignore"), jit.without_scipy():  # plain: uint64 wraps on purpose
             status, bad, words, row, dst, via = kernel.explore(
-                m0, *layout, r.cond, r.cstart, r.eff, r.estart, _packed_effects(r, layout),
-                r.prio, r.order, guard, r.grow_ok, r.consumer_prio, accelerate, max_states)
+                m0, *layout, guard, accelerate, max_states, *tables)
         if status != jit.OVERFLOW:
             break
         if bits[bad] >= _MAX_BITS:
-            raise StateSpaceError(f"place {flat.name}/{places[bad]!r} holds more than "
+            raise StateSpaceError(f"place {flat.name + '/' + places[bad]!r} holds more than "
                                   f"2**{_MAX_BITS - 1} tokens: the explorer cannot count them")
         bits[bad] = min(_MAX_BITS, bits[bad] * 2)
     complete, paths = status == jit.COMPLETE, tuple(f"{flat.name}/{p}" for p in places)
@@ -409,6 +377,6 @@ def statespace(
         safe=None if bounded is None else bool(bounded and all(b <= 1 for b in bounds)),
         reversible=bool(kernel.reaches_start(row, dst, len(words))) if complete and not omega
         else None,
-        complete=complete, explorer="compiled" if compiled else "python",
+        complete=complete,
         conflict=_decode(words[first_conflict], layout)[0] if len(first_conflict) else None,
         _graph=(words, layout, row, dst, via) if keep_graph else None)

@@ -220,9 +220,13 @@ def _doubled(a):
 
 
 @_jit
-def explore(m0, word, shift, fmask, n_words, cond, cstart, eff, estart, dword, prio, order,
-            guard, grow_ok, consumer_prio, accelerate, max_states):
+def explore(m0, word, shift, fmask, n_words, guard, accelerate, max_states, cond, cstart, eff,
+            estart, prio, order, grow_ok, consumer_prio):
     """The graph from ``m0``: ``(status, place that overflowed or -1, states, row, dst, via)``."""
+    dword = np.zeros((prio.shape[0], n_words), np.uint64)  # each effect as words to add
+    for k in range(prio.shape[0]):  # (two's complement: a valid firing borrows from no field)
+        for e in range(estart[k], estart[k + 1]):
+            dword[k, word[eff[e, 0]]] += np.uint64(eff[e, 1]) << np.uint64(shift[eff[e, 0]])
     states = np.zeros((1024, n_words), np.uint64)
     tree = np.full((1024 if accelerate else 1, 2), -1, np.int32)
     row = np.zeros(1025, np.int64)
@@ -259,14 +263,14 @@ def reaches_start(row, dst, count):
     for e in range(dst.shape[0]):
         start[dst[e] + 1] += 1
     start = np.cumsum(start)
-    src = np.zeros(dst.shape[0], np.int64)
+    src = np.zeros(dst.shape[0], np.int32)
     fill = start[:count].copy()
     for s in range(row.shape[0] - 1):
         for e in range(row[s], row[s + 1]):
             src[fill[dst[e]]] = s
             fill[dst[e]] += 1
     seen = np.zeros(count, np.bool_)
-    queue = np.zeros(count, np.int64)
+    queue = np.zeros(count, np.int32)
     seen[0], n, h = True, 1, 0
     while h < n:
         for e in range(start[queue[h]], start[queue[h] + 1]):
