@@ -1,12 +1,11 @@
 """The state space of a net for given inputs: reachability graph, coverability, properties.
 
-For fixed input values and params every guard is a constant, so the net is a P/T net with
-priorities: in a marking the token-enabled transitions whose guard holds and whose priority
-number is the lowest among them fire, each giving one edge (every choice is explored,
-whatever the net's ``choice:`` says). :func:`statespace` explores that graph breadth first
-with the compiled kernel of :mod:`petri.statespace_jit` and, where the P-invariants leave a
-place's bound unknown, Karp-Miller acceleration (ω markings), so an unbounded net ends with
-its unbounded places named instead of running forever (SPEC section 9).
+For fixed inputs and params every guard is a constant, so the net is a P/T net with
+priorities: in a marking the enabled transitions of the lowest priority number fire, each
+giving one edge (every choice is explored, whatever ``choice:`` says). :func:`statespace`
+explores it breadth first with the kernel of :mod:`petri.statespace_jit` and, where the
+P-invariants and capacities leave a bound unknown, Karp-Miller acceleration (ω markings), so
+an unbounded net ends with its unbounded places named (SPEC section 9).
 
 Examples
 --------
@@ -112,12 +111,8 @@ def rule(flat: FlatNet) -> tuple[Any, ...]:
 
 def guard_mask(net_or_flat: Net | FlatNet, values: Mapping[str, Any] | None = None,
                params: Mapping[str, Any] | None = None, *, binder: Any = None) -> np.ndarray:
-    """Each transition's guard for these inputs (1 true, 0 false), evaluated by the engine.
-
-    Guards read only data places and params, which no firing changes, so for given inputs a
-    guard is a constant. An input the net reads and ``values`` leaves out counts 0; a guard
-    that fails (division by zero) is a :class:`~petri.errors.RunError`, as in a run.
-    """
+    """Each transition's guard for these inputs (1 true, 0 false; an input left out counts
+    0), evaluated by the engine (:meth:`petri.engine.Machine.guard_values`)."""
     from petri.engine import compile as compile_machine
 
     machine = compile_machine(as_flat(net_or_flat), binder=binder)
@@ -173,11 +168,10 @@ def _decode(words: Any, layout: tuple[Any, ...], p: Any = slice(None)) -> Any:
 class StateSpace:
     """The explored state space of a net for given inputs (see :func:`statespace`).
 
-    Counts are exact when ``complete``; otherwise (``max_states`` cut the search) they are
-    lower bounds. For an unbounded net ``bounded`` is false, ``unbounded_places`` names the
-    places that grow without bound (ω), and ``states``/``edges`` are ``None``. Place and
-    transition names are paths as in traces (``net/place``). ``conflict`` is the marking (in
-    :attr:`places` order) of the first state where several transitions may fire, else ``None``.
+    Counts are lower bounds unless ``complete``. For an unbounded net ``bounded`` is false,
+    ``unbounded_places`` names the places that grow without bound (ω) and ``states``/``edges``
+    are ``None``. Names are paths as in traces (``net/place``). ``conflict`` is the marking
+    (in :attr:`places` order) of the first state where several transitions may fire.
     """
 
     net: str
@@ -313,22 +307,12 @@ def statespace(
 ) -> StateSpace:
     """Explore the reachability (or, for an unbounded net, coverability) graph of a net.
 
-    Parameters
-    ----------
-    net_or_flat
-        The net (hierarchical or flat).
-    values, params
-        Input values by key (absent inputs count 0) and param overrides; together they fix
-        every guard (:func:`guard_mask`).
-    max_states
-        Stop after this many states (``complete`` is then false and counts are lower bounds).
-    keep_graph
-        Keep the markings and edges for :meth:`StateSpace.graph` and the exports.
-    mask
-        Instead of inputs: one entry per transition, 1 (guard true), 0 (false) or
-        :data:`MAYBE` (may fire, but never pre-empts a higher priority number).
-    compiled
-        Use the numba kernel (default); ``False`` runs the same kernel as plain Python.
+    ``values`` (input key -> value; absent inputs count 0) and ``params`` fix every guard
+    (:func:`guard_mask`), or ``mask`` gives each transition's: 1, 0 or :data:`MAYBE` (may
+    fire, never pre-empting a higher priority number). The search stops after ``max_states``
+    states (``complete`` false, the counts lower bounds); ``keep_graph`` keeps the markings
+    and edges for :meth:`StateSpace.graph` and the exports; ``compiled=False`` runs the same
+    kernel as plain Python.
     """
     from petri import statespace_jit as jit
 

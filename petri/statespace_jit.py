@@ -1,21 +1,16 @@
 """The compiled explorer behind :mod:`petri.statespace`: breadth-first search over packed markings.
 
-One table-driven kernel serves every net, so numba compiles it once and caches the machine
-code (``cache=True``). A marking is packed into ``W`` ``uint64`` words, a bit field per place
-(widths chosen by :mod:`petri.statespace`; the all-ones field is ω, unpacked :data:`OMEGA`).
-States are stored in BFS order (the array is the queue), an open-addressing hash table maps a
-packed marking to its number, and each state's successors are one CSR row (``row[s]:row[s+1]``
-of ``dst`` and ``via``). The firing rule is :mod:`petri.semantics`' as tabulated by
-:func:`petri.statespace.rule`: per transition its token conditions as ranges
-``low <= m[p] <= high`` and its effect. Guards are constant for given inputs: a mask.
-
-With ``accelerate``, a new marking that strictly covers an ancestor on its BFS-tree path, where
-that growth provably repeats (the grown places have no upper test and no consumer of a lower
-priority number than the steps that grew them), gets ω on the grown places (Karp-Miller).
-
-:func:`walk` never allocates, so its hot loop does no reference counting; when its arrays are
-full it returns and :func:`explore` grows them. Loaded by :func:`plain`, the module runs as
-plain Python: the fallback without numba, and the reference the tests compare with.
+One table-driven kernel serves every net, so numba compiles it once and caches it. A marking
+is packed into ``uint64`` words, a bit field per place (the all-ones field is ω); states are
+kept in BFS order (the array is the queue), an open-addressing hash table maps a packed
+marking to its number, and each state's successors are one CSR row (``row[s]:row[s+1]`` of
+``dst`` and ``via``). The rule is :mod:`petri.semantics`' as :func:`petri.statespace.rule`
+tabulates it; guards, constant for given inputs, come as a mask. With ``accelerate`` a new
+marking that strictly covers an ancestor on its BFS-tree path, where that growth provably
+repeats (no upper test on the grown places, no consumer of a lower priority number than the
+steps that grew them), gets ω there (Karp-Miller). :func:`walk` never allocates, so its hot
+loop counts no references; :func:`explore` grows its arrays. Loaded by :func:`plain` the
+module runs as plain Python: the fallback without numba, and the tests' reference.
 """
 from __future__ import annotations
 
@@ -29,10 +24,9 @@ __all__ = ["OMEGA", "explore", "reaches_start", "plain", "without_scipy"]
 
 @contextmanager
 def without_scipy():
-    """numba imports scipy when it is imported (to check its version) and scipy.linalg when it
-    first loads or compiles code (to pick ``np.correlate``'s inner product; ``np.dot`` and
-    numba's linalg import it themselves when used), a third of a second that the explorer
-    does not need: unless they are loaded already, they stay hidden meanwhile."""
+    """scipy hidden, unless loaded: numba imports it to check its version and, on its first
+    load or compile, scipy.linalg for ``np.correlate`` (``np.dot`` imports it when used), a
+    third of a second the explorer does not need."""
     hidden = next((m for m in ("scipy", "scipy.linalg") if m not in sys.modules), None)
     if hidden is None or "numba.np.arraymath" in sys.modules:
         yield
@@ -216,6 +210,7 @@ def walk(cur, states, table, row, dst, via, tree, word, shift, fmask, cond, csta
 
 @_jit
 def _doubled(a):
+    """``a`` with as many zero rows again."""
     return np.concatenate((a, np.zeros_like(a)))
 
 
@@ -241,19 +236,19 @@ def explore(m0, word, shift, fmask, n_words, guard, accelerate, max_states, cond
         status = walk(cur, states, table, row, dst, via, tree, word, shift, fmask, cond, cstart,
                       eff, estart, dword, prio, order, guard, grow_ok, consumer_prio, accelerate,
                       max_states)
-        need = cur[0] + prio.shape[0]
+        need, size = cur[0] + prio.shape[0], table.shape[0]
         while status == FULL and states.shape[0] < need:
             states, row = _doubled(states), _doubled(row)
-            if accelerate:
-                tree = _doubled(tree)
+            tree = _doubled(tree) if accelerate else tree
         while status == FULL and dst.shape[0] < cur[2] + prio.shape[0]:
             dst, via = _doubled(dst), _doubled(via)
-        if status == FULL and table.shape[0] < 2 * need:
-            size = table.shape[0]
-            while size < 2 * need:
-                size *= 2
+        while status == FULL and size < 2 * need:
+            size *= 2
+        if size > table.shape[0]:
             table = rehash(states, cur[0], size)
-    return (status, cur[3] if status == OVERFLOW else -1, states[:cur[0]], row[:cur[1] + 1], dst[:cur[2]], via[:cur[2]])
+    count, head, n_edges = cur[0], cur[1], cur[2]
+    return (status, cur[3] if status == OVERFLOW else -1, states[:count], row[:head + 1],
+            dst[:n_edges], via[:n_edges])
 
 
 @_jit
