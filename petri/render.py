@@ -419,10 +419,9 @@ def render_trace(
 
 
 def write(graph: graphviz.Digraph, path: str | os.PathLike[str]) -> Path:
-    """Write ``graph`` to ``path``, the format chosen by its extension.
-
-    ``.dot``/``.gv`` write the DOT source (no Graphviz binary needed); ``.svg``, ``.png``
-    and ``.pdf`` run Graphviz ``dot`` and raise :class:`RenderError` when it is missing.
+    """Write ``graph`` to ``path`` in the format of its extension: ``.dot``/``.gv`` the DOT
+    source, ``.svg``/``.png``/``.pdf`` through Graphviz ``dot`` (a :class:`RenderError`
+    when it is missing).
 
     Examples
     --------
@@ -435,21 +434,15 @@ def write(graph: graphviz.Digraph, path: str | os.PathLike[str]) -> Path:
     target = Path(path)
     suffix = target.suffix.lower()
     if suffix not in FORMATS:
-        raise RenderError(
-            f"cannot write {str(target)!r}: unknown picture type {suffix or '(none)'!r}; "
-            f"expected one of {', '.join(FORMATS)}"
-        )
+        raise RenderError(f"cannot write {str(target)!r}: unknown picture type "
+                          f"{suffix or '(none)'!r}; expected one of {', '.join(FORMATS)}")
     fmt = FORMATS[suffix]
-    if fmt is None:
-        target.write_text(graph.source, encoding="utf-8")
-        return target
     try:
-        data = graph.pipe(format=fmt)
+        data = graph.source.encode("utf-8") if fmt is None else graph.pipe(format=fmt)
     except graphviz.ExecutableNotFound:
-        raise RenderError(
-            f"cannot write {str(target)!r}: {fmt.upper()} needs the Graphviz 'dot' program, "
-            "which is not on PATH; install Graphviz (e.g. apt-get install graphviz) or write .dot"
-        ) from None
+        raise RenderError(f"cannot write {str(target)!r}: {fmt.upper()} needs the Graphviz "
+                          "'dot' program, which is not on PATH; install Graphviz (e.g. apt-get "
+                          "install graphviz) or write .dot") from None
     except graphviz.CalledProcessError as exc:
         raise RenderError(f"Graphviz failed writing {str(target)!r}: {exc}") from None
     target.write_bytes(data)
