@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import argparse
+import gc
 import os
 import re
 import signal
@@ -88,6 +89,7 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run ``dsmt-grasp`` with ``argv``; returns the exit status (also used as the script's)."""
+    script = argv is None
     argv = list(sys.argv[1:] if argv is None else argv)
     debug = "--debug" in argv
     _guard_closed_streams()
@@ -116,6 +118,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         return exc.exit_status if isinstance(exc, CliError) else EXIT_FAILED
     finally:
         _on_sigterm(previous)
+        if script:  # the process ends next: its last garbage collection need not walk every
+            gc.freeze()  # object (numba leaves many; a third of a second)
 
 
 def _command(argv: Sequence[str]) -> str | None:
