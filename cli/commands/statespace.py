@@ -69,8 +69,9 @@ def run(args: argparse.Namespace) -> int:
         if args.graph != "-" and suffix not in ("dot", "gv", "json", "graphml"):
             raise UsageError(f"--graph {args.graph}: unknown format; expected FILE.dot, "
                              "FILE.json or FILE.graphml")
-    try:
-        space = statespace(flat, values, params or None, max_states=args.max_states,
+    try:  # the guards' values from the machine compiled above (statespace would compile again)
+        mask = machine.guard_values({k: values.get(k, 0.0) for k in machine.inputs}, params or None)
+        space = statespace(flat, mask=[int(g) for g in mask], max_states=args.max_states,
                            keep_graph=bool(args.graph))
     except petri.PetriError as exc:
         raise UsageError(f"net {args.net}: {exc}") from None
