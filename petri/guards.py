@@ -36,38 +36,10 @@ from petri.model import Location
 if TYPE_CHECKING:  # pragma: no cover
     from petri.binders import Binder
 
-__all__ = [
-    "Num",
-    "Bool",
-    "Name",
-    "KeyedRead",
-    "Unary",
-    "Binary",
-    "Compare",
-    "BoolOp",
-    "Not",
-    "Call",
-    "Node",
-    "Guard",
-    "Token",
-    "Op",
-    "OPERATORS",
-    "FUNCTIONS",
-    "BACKENDS",
-    "Printer",
-    "RESERVED",
-    "tokenize",
-    "parse_guard",
-    "compile_guard",
-    "walk",
-    "default_key",
-    "split_keyed_read",
-    "MAX_GUARD_DEPTH",
-    "MAX_GUARD_CHARS",
-    "MAX_CALL_ARGS",
-    "argmax_floor",
-    "argmax_chain",
-]
+__all__ = ["Num", "Bool", "Name", "KeyedRead", "Apply", "Compare", "Node", "Guard", "Token", "Op",
+           "OPERATORS", "FUNCTIONS", "BACKENDS", "Printer", "RESERVED", "tokenize", "parse_guard",
+           "compile_guard", "walk", "default_key", "split_keyed_read", "argmax_floor",
+           "argmax_chain", "MAX_GUARD_DEPTH", "MAX_GUARD_CHARS", "MAX_CALL_ARGS"]
 
 Locate = Callable[[int], Location]
 
@@ -123,22 +95,20 @@ class KeyedRead:
 
 
 @dataclass(frozen=True)
-class Unary:
-    """``-x`` or ``+x``."""
+class Apply:
+    """An entry of the operator table applied: ``a + b`` is ``Apply("+", (a, b))``, ``-a``
+    ``Apply("neg", (a,))``, and so ``not a``, ``a and b and c``; with ``call``, a function
+    of :data:`FUNCTIONS` such as ``max(a, b)``."""
 
     op: str
-    operand: "Node"
+    args: tuple["Node", ...]
+    call: bool = field(default=False, repr=False)
     pos: int = field(default=0, compare=False, repr=False)
 
-
-@dataclass(frozen=True)
-class Binary:
-    """``a + b``, ``a - b``, ``a * b``, ``a / b``."""
-
-    op: str
-    left: "Node"
-    right: "Node"
-    pos: int = field(default=0, compare=False, repr=False)
+    @property
+    def entry(self) -> "Op":
+        """The table entry applied."""
+        return FUNCTIONS[self.op] if self.call else OPERATORS[self.op]
 
 
 @dataclass(frozen=True)
@@ -150,33 +120,7 @@ class Compare:
     pos: int = field(default=0, compare=False, repr=False)
 
 
-@dataclass(frozen=True)
-class BoolOp:
-    """``a and b and ...`` or ``a or b or ...`` (short-circuit)."""
-
-    op: str
-    values: tuple["Node", ...]
-    pos: int = field(default=0, compare=False, repr=False)
-
-
-@dataclass(frozen=True)
-class Not:
-    """``not a``."""
-
-    operand: "Node"
-    pos: int = field(default=0, compare=False, repr=False)
-
-
-@dataclass(frozen=True)
-class Call:
-    """``min(...)``, ``max(...)`` or ``abs(x)``."""
-
-    func: str
-    args: tuple["Node", ...]
-    pos: int = field(default=0, compare=False, repr=False)
-
-
-Node = Union[Num, Bool, Name, KeyedRead, Unary, Binary, Compare, BoolOp, Not, Call]
+Node = Union[Num, Bool, Name, KeyedRead, Apply, Compare]
 
 
 def walk(node: Node) -> Iterator[Node]:
@@ -185,7 +129,7 @@ def walk(node: Node) -> Iterator[Node]:
     Examples
     --------
     >>> [type(n).__name__ for n in walk(parse_guard("-x < 1"))]
-    ['Compare', 'Unary', 'Name', 'Num']
+    ['Compare', 'Apply', 'Name', 'Num']
     """
     stack = [node]
     while stack:  # iterative: any depth
@@ -205,15 +149,13 @@ BACKENDS = ("python", "numpy", "numba")
 class Op:
     """One guard operator or function: the single declaration of what it means.
 
-    ``python`` is the meaning (the interpreter calls it; an exception it raises, such as
-    ``ZeroDivisionError``, ends the run with a :class:`~petri.errors.RunError`); ``spell`` is
-    its spelling per backend, a template over the argument texts ``{0}``, ``{1}``, ... (or
-    ``{*}``: all of them joined by ``", "``), or a function ``(printer, texts) -> text`` that
-    builds the text from other entries through ``printer.apply``. A variadic op whose
-    template names two arguments is folded left to right. A backend without a spelling refuses a guard using
-    the op (generated Python calls ``python`` instead, so it accepts every guard).
-    ``leaves`` holds faster spellings usable when every argument is a name or a number
-    (``{t}`` is then a fresh temporary of generated Python).
+    ``python`` is the meaning (the interpreter calls it; an exception it raises ends the run
+    with a :class:`~petri.errors.RunError`). ``spell`` is its spelling per backend: a
+    template over the argument texts ``{0}``, ``{1}`` (folded left to right for more
+    arguments) or ``{*}`` (all, joined by ``", "``), or a function ``(printer, texts) ->
+    text`` built through ``printer.apply``. A backend without a spelling refuses the op
+    (generated Python calls ``python`` instead). ``leaves``: faster spellings when every
+    argument is a name or a number (``{t}``: a fresh temporary of generated Python).
 
     Examples
     --------
@@ -316,6 +258,7 @@ OPERATORS: Mapping[str, Op] = {
                                             "numpy": "_div({0}, {1}, bad)",
                                             "numba": "{p}_div({0}, {1}, bad)"}),
     "neg": Op("neg", (1, 1), operator.neg, {b: "(-{0})" for b in BACKENDS}),
+    "pos": Op("pos", (1, 1), operator.pos, {b: "{0}" for b in BACKENDS}),
     **{c: Op(c, (2, 2), f, _infix(c), result="bool") for c, f in (
         ("<", operator.lt), ("<=", operator.le), (">", operator.gt), (">=", operator.ge),
         ("==", operator.eq), ("!=", operator.ne))},
@@ -324,7 +267,8 @@ OPERATORS: Mapping[str, Op] = {
     "not": Op("not", (1, 1), operator.not_, {"python": "(not {0})", "numpy": "_np.logical_not({0})",
                                              "numba": "(not {0})"}, "bool", "bool"),
 }
-"""The operators of the guard language (``neg`` is unary minus), each declared once."""
+"""The operators of the guard language (``neg`` and ``pos``: unary minus and plus), each
+declared once."""
 
 FUNCTIONS: dict[str, Op] = {
     "min": Op("min", (1, None), min, {"python": "min({*})",
@@ -581,7 +525,7 @@ class _Parser:
         while self.is_word(word):
             self.next()
             values.append(sub())
-        return first if len(values) == 1 else BoolOp(word, tuple(values), pos)
+        return first if len(values) == 1 else Apply(word, tuple(values), pos=pos)
 
     def or_(self) -> Node:
         return self._bool_chain("or", self.and_)
@@ -589,13 +533,17 @@ class _Parser:
     def and_(self) -> Node:
         return self._bool_chain("and", self.not_)
 
+    def nested(self, pos: int, build: Callable[[], Node]) -> Node:
+        """``build()`` one level deeper (:meth:`enter`)."""
+        self.enter(pos)
+        node = build()
+        self.level -= 1
+        return node
+
     def not_(self) -> Node:
         if self.is_word("not"):
             pos = self.next().pos
-            self.enter(pos)
-            node = Not(self.not_(), pos)
-            self.level -= 1
-            return node
+            return self.nested(pos, lambda: Apply("not", (self.not_(),), pos=pos))
         return self.comparison()
 
     def comparison(self) -> Node:
@@ -613,16 +561,14 @@ class _Parser:
         while self.tok.kind == "OP" and _BINARY_PREC.get(self.tok.text, 0) >= min_prec:
             op = self.next()
             right = self.arith(_BINARY_PREC[op.text] + 1)
-            left = Binary(op.text, left, right, op.pos)
+            left = Apply(op.text, (left, right), pos=op.pos)
         return left
 
     def unary(self) -> Node:
         if self.is_op("-", "+"):
             op = self.next()
-            self.enter(op.pos)
-            node = Unary(op.text, self.unary(), op.pos)
-            self.level -= 1
-            return node
+            return self.nested(op.pos, lambda: Apply("neg" if op.text == "-" else "pos",
+                                                      (self.unary(),), pos=op.pos))
         return self.atom()
 
     def atom(self) -> Node:
@@ -640,21 +586,19 @@ class _Parser:
             self.next()
             return KeyedRead(tok.text, tok.arg, default_key(tok.text, tok.arg), tok.pos, tok.arg_pos)
         if tok.kind == "CALL":
-            self.enter(tok.pos)
-            node = self.call()
-            self.level -= 1
-            return node
+            return self.nested(tok.pos, self.call)
         if self.is_op("("):
-            self.enter(self.next().pos)
-            node = self.or_()
-            self.expect_op(")", "to close '('")
-            self.level -= 1
-            return node
+            return self.nested(self.next().pos, self.parenthesised)
         raise self.ctx.error(
             f"expected an operand (a number, a name, a keyed read, a call or '(') "
             f"but found {_describe(tok)}",
             tok.pos,
         )
+
+    def parenthesised(self) -> Node:
+        node = self.or_()
+        self.expect_op(")", "to close '('")
+        return node
 
     def call(self) -> Node:
         func = self.next()
@@ -675,7 +619,7 @@ class _Parser:
             raise self.ctx.error(
                 f"{func.text}() takes {want} argument(s), got {len(args)}", func.pos
             )
-        return Call(func.text, tuple(args), func.pos)
+        return Apply(func.text, tuple(args), True, func.pos)
 
 
 def parse_guard(text: str, *, locate: Locate | None = None) -> Node:
@@ -684,7 +628,7 @@ def parse_guard(text: str, *, locate: Locate | None = None) -> Node:
     Examples
     --------
     >>> parse_guard("x >= t_B - eps")
-    Compare(operands=(Name(id='x'), Binary(op='-', left=Name(id='t_B'), right=Name(id='eps'))), ops=('>=',))
+    Compare(operands=(Name(id='x'), Apply(op='-', args=(Name(id='t_B'), Name(id='eps')))), ops=('>=',))
     """
     ctx = _Ctx(text, locate)
     return _parse(ctx)
@@ -704,11 +648,7 @@ def _parse(ctx: _Ctx) -> Node:
 
 def _children(node: Node) -> tuple[Node, ...]:
     match node:
-        case Unary(operand=o) | Not(operand=o):
-            return (o,)
-        case Binary(left=a, right=b):
-            return (a, b)
-        case Compare(operands=xs) | BoolOp(values=xs) | Call(args=xs):
+        case Compare(operands=xs) | Apply(args=xs):
             return xs
     return ()
 
@@ -759,13 +699,8 @@ def split_keyed_read(text: str) -> tuple[str, str] | None:
     return (m.group(), arg) if arg else None
 
 
-def _check(
-    ctx: _Ctx,
-    node: Node,
-    names: Collection[str],
-    functions: Collection[str],
-    binder: "Binder | None",
-) -> tuple[Node, str]:
+def _check(ctx: _Ctx, node: Node, names: Collection[str], functions: Collection[str],
+           binder: "Binder | None") -> tuple[Node, str]:
     """Check names and types; return the node (keyed reads re-keyed) and 'num' or 'bool'."""
 
     def need(child: Node, want: str, what: str) -> Node:
@@ -776,16 +711,15 @@ def _check(
         return new
 
     match node:
-        case Num() :
+        case Num():
             return node, "num"
         case Bool():
             return node, "bool"
         case Name(id=name, pos=pos):
             if name not in names:
                 valid = ", ".join(sorted(names)) or "none declared"
-                raise ctx.error(
-                    f"unknown name {name!r} in guard: expected a param or data place ({valid})", pos
-                )
+                raise ctx.error(f"unknown name {name!r} in guard: expected a param or data "
+                                f"place ({valid})", pos)
             return node, "num"
         case KeyedRead(func=func, raw_arg=arg, pos=pos, arg_pos=arg_pos):
             known = set(functions) | (set(binder.functions) if binder is not None else set())
@@ -799,19 +733,13 @@ def _check(
                 except ValueError as exc:
                     raise ctx.error(f"invalid keyed read {func}({arg}): {exc}", arg_pos) from None
             return KeyedRead(func, arg, key, pos, arg_pos), "num"
-        case Unary(op=op, operand=o, pos=pos):
-            return Unary(op, need(o, "num", f"unary {op!r}"), pos), "num"
-        case Binary(op=op, left=a, right=b, pos=pos):
-            return Binary(op, need(a, "num", f"{op!r}"), need(b, "num", f"{op!r}"), pos), "num"
         case Compare(operands=xs, ops=ops, pos=pos):
             return Compare(tuple(need(x, "num", "a comparison") for x in xs), ops, pos), "bool"
-        case BoolOp(op=op, values=xs, pos=pos):
-            return BoolOp(op, tuple(need(x, "bool", f"{op!r}") for x in xs), pos), "bool"
-        case Not(operand=o, pos=pos):
-            return Not(need(o, "bool", "'not'"), pos), "bool"
-        case Call(func=func, args=xs, pos=pos):
-            op = FUNCTIONS[func]
-            return Call(func, tuple(need(x, op.args, f"{func}()") for x in xs), pos), op.result
+        case Apply(op=name, args=xs, call=call, pos=pos):
+            op = node.entry
+            what = f"{name}()" if call else {"neg": "unary '-'", "pos": "unary '+'"}.get(
+                name, repr(name))
+            return Apply(name, tuple(need(x, op.args, what) for x in xs), call, pos), op.result
     raise TypeError(f"not a guard node: {node!r}")  # pragma: no cover
 
 
@@ -830,8 +758,6 @@ def _closure(node: Node, lookup: Callable[[Node], str]) -> Fn:
         case Name() | KeyedRead():
             k = lookup(node)
             return lambda env, k=k: env[k]
-        case Unary(op="+", operand=o):
-            return _closure(o, lookup)
         case Compare(operands=xs, ops=ops):
             fs = [_closure(x, lookup) for x in xs]
             pairs = tuple(zip((OPERATORS[o].python for o in ops), fs[1:]))
@@ -847,14 +773,14 @@ def _closure(node: Node, lookup: Callable[[Node], str]) -> Fn:
                 return True
 
             return chain
-        case BoolOp(op="and", values=xs):
+        case Apply(op="and", call=False, args=xs):
             fs = tuple(_closure(x, lookup) for x in xs)
             return lambda env: all(f(env) for f in fs)
-        case BoolOp(values=xs):
+        case Apply(op="or", call=False, args=xs):
             fs = tuple(_closure(x, lookup) for x in xs)
             return lambda env: any(f(env) for f in fs)
-    op, args = _op_of(node)
-    fs = tuple(_closure(x, lookup) for x in args)
+    op = node.entry  # type: ignore[union-attr]
+    fs = tuple(_closure(x, lookup) for x in node.args)  # type: ignore[union-attr]
     fn = op.python
     if len(fs) == 1 and op.arity[1] is None:  # a variadic op of one argument is that argument
         return fs[0]
@@ -867,29 +793,15 @@ def _closure(node: Node, lookup: Callable[[Node], str]) -> Fn:
     return lambda env: fn(*[f(env) for f in fs])
 
 
-def _op_of(node: Node) -> tuple[Op, tuple[Node, ...]]:
-    """The table entry applied at ``node`` and its argument trees."""
-    match node:
-        case Unary(operand=o):
-            return OPERATORS["neg"], (o,)
-        case Binary(op=op, left=a, right=b):
-            return OPERATORS[op], (a, b)
-        case BoolOp(op=op, values=xs):
-            return OPERATORS[op], xs
-        case Not(operand=o):
-            return OPERATORS["not"], (o,)
-        case Call(func=func, args=xs):
-            return FUNCTIONS[func], xs
-    raise TypeError(f"not an operator node: {node!r}")  # pragma: no cover
-
-
 class Printer:
     """Prints checked guard trees as source for one backend, from the table alone.
 
     A backend printer (generated Python in :mod:`petri.codegen`, numpy in :mod:`petri.batch`,
-    numba in :mod:`petri.jit`) sets :attr:`backend`, says how leaves and numbers are written,
-    and may override :meth:`wrap` (numpy computes each sub-expression once) or
-    :meth:`unknown`. An op without a spelling for the backend is refused with
+    numba in :mod:`petri.jit`) sets :attr:`backend` and may override :meth:`number`,
+    :meth:`value`, :meth:`wrap` (numpy computes each sub-expression once) or :meth:`unknown`.
+    Leaves are ``leaf(node)``, or by default looked up in :attr:`table` (operand text ->
+    ``("v", i)``: input ``i``, or ``("p", j)``: param ``j``, baked in from ``params`` if
+    given). An op without a spelling for the backend is refused with
     :class:`~petri.errors.BackendError`, never guessed (SymPy's printers do the same).
 
     Examples
@@ -901,13 +813,37 @@ class Printer:
 
     backend = "python"
 
-    def __init__(self, leaf: Callable[[Node], str], prefix: str = "") -> None:
-        self.leaf = leaf
+    def __init__(self, leaf: Callable[[Node], str] | None = None, prefix: str = "",
+                 params: Sequence[float] | None = None) -> None:
+        self.leaf = leaf or self._table_leaf
         self.prefix = prefix
+        self.params = params
         self.temps = 0
+        self.consts: list[float] = []
+        self.table: Mapping[str, tuple[str, int]] = {}
 
     def number(self, value: float) -> str:
-        return repr(float(value))
+        """A number literal; a non-finite one is the constant ``k0, k1, ...`` of :attr:`consts`."""
+        value = float(value)
+        if math.isfinite(value):
+            return repr(value)
+        self.consts.append(value)
+        return f"k{len(self.consts) - 1}"
+
+    def value(self, i: int) -> str:
+        """Input value ``i``."""
+        return f"v{int(i)}"
+
+    def _table_leaf(self, node: Node) -> str:
+        kind, i = self.table[_operand_text(node)]
+        if kind == "v":
+            return self.value(i)
+        return self.number(self.params[i]) if self.params is not None else f"p{int(i)}"
+
+    def guard(self, t: Any) -> str:
+        """The guard of transition table ``t`` (its ``guard`` tree over its ``leaf`` table)."""
+        self.table = t.leaf
+        return "True" if t.guard is None else self.expr(t.guard)
 
     def temp(self) -> str:
         self.temps += 1
@@ -930,11 +866,9 @@ class Printer:
                 return "True" if v else "False"
             case Name() | KeyedRead():
                 return self.leaf(node)
-            case Unary(op="+", operand=o):
-                return self.expr(o)
             case Compare(operands=xs, ops=ops):
                 return self.compare([self.expr(x) for x in xs], ops)
-        op, args = _op_of(node)
+        op, args = node.entry, node.args  # type: ignore[union-attr]
         atomic = all(isinstance(x, (Name, KeyedRead, Num)) for x in args)
         return self.apply(op, [self.expr(x) for x in args], atomic)
 
@@ -1025,32 +959,15 @@ class Guard:
         return bool(self._default_fn(env))
 
 
-def compile_guard(
-    text: str,
-    *,
-    names: Collection[str] = (),
-    functions: Collection[str] = (),
-    binder: "Binder | None" = None,
-    locate: Locate | None = None,
-    loc: Location | None = None,
-) -> Guard:
+def compile_guard(text: str, *, names: Collection[str] = (), functions: Collection[str] = (),
+                  binder: "Binder | None" = None, locate: Locate | None = None,
+                  loc: Location | None = None) -> Guard:
     """Parse and check a guard; return a :class:`Guard`.
 
-    Parameters
-    ----------
-    text
-        The guard as written.
-    names
-        The declared params and data-place names it may read.
-    functions
-        The keyed-read functions it may use (besides those of ``binder``).
-    binder
-        Resolves keyed reads of its ``functions`` to input keys; its ``ValueError`` becomes
-        a :class:`~petri.errors.GuardError` at the argument.
-    locate
-        Turns an offset in ``text`` into a file location for error messages.
-    loc
-        Where the guard is written (kept on the Guard).
+    ``names``: the params and data places it may read; ``functions``: the keyed-read
+    functions it may use besides those of ``binder``, which resolves its keyed reads to input
+    keys (its ``ValueError`` becomes a GuardError at the argument); ``locate`` turns an offset
+    of ``text`` into a file location for messages; ``loc`` is kept on the Guard.
 
     Examples
     --------
@@ -1065,9 +982,6 @@ def compile_guard(
     tree = _parse(ctx)
     checked, kind = _check(ctx, tree, frozenset(names), frozenset(functions), binder)
     if kind != "bool":
-        raise ctx.error(
-            "a guard must be a condition (a comparison, 'and', 'or', 'not', true, false), "
-            "not a number",
-            0,
-        )
+        raise ctx.error("a guard must be a condition (a comparison, 'and', 'or', 'not', true, "
+                        "false), not a number", 0)
     return Guard(text, checked, loc)
