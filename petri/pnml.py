@@ -302,8 +302,7 @@ class _Reader:
 
 
 def read_pnml(path: str | os.PathLike[str], *, binder: Any = None) -> FlatNet:
-    """Read a ``.pnml`` file (see :func:`from_pnml`); a file over :data:`MAX_BYTES`, one that
-    cannot be read or is not UTF-8 is a one-line :class:`~petri.errors.LoadError`."""
+    """Read a ``.pnml`` file (see :func:`from_pnml`; one over :data:`MAX_BYTES` is refused)."""
     try:
         with open(path, "rb") as handle:
             raw = handle.read(MAX_BYTES + 1)
@@ -315,16 +314,12 @@ def read_pnml(path: str | os.PathLike[str], *, binder: Any = None) -> FlatNet:
 
 
 def from_pnml(text: str | bytes, *, filename: str = "<pnml>", binder: Any = None) -> FlatNet:
-    """Read a PNML place/transition net as a :class:`~petri.model.FlatNet`.
-
-    Reads P/T nets as pm4py, SNAKES, TAPAAL and the Model Checking Contest write them (with or
-    without the PNML namespace): every page flattened (reference nodes followed), arc
-    inscriptions as weights, initial markings, TAPAAL's inhibitor arcs; ids become names, made
-    valid where needed (``p-1`` -> ``p_1``). A file :func:`to_pnml` wrote comes back whole
-    (guards parsed and checked again, keyed reads through ``binder``); another tool's net gets
-    ``choice: random`` (a P/T net leaves conflicts open). What a P/T net cannot say (colors,
-    symbolic inscriptions, reset or transport arcs, several nets) is a one-line
-    :class:`~petri.errors.LoadError`, never dropped in silence.
+    """Read a PNML place/transition net as a :class:`~petri.model.FlatNet`: pages flattened
+    (references followed), inscriptions as weights, initial markings, TAPAAL's inhibitor arcs,
+    ids made valid names (``p-1`` -> ``p_1``). A file of :func:`to_pnml` comes back whole (its
+    guards checked again, keyed reads through ``binder``); another tool's net gets ``choice:
+    random``. What a P/T net cannot say (colors, symbolic inscriptions, reset or transport
+    arcs, several nets) is a one-line :class:`~petri.errors.LoadError`.
 
     Examples
     --------

@@ -209,7 +209,7 @@ class _Picture:
                 self._emit_cluster(sub, child, tree)
 
     def _collapsed(self, g: graphviz.Digraph, prefix: tuple[str, ...], tree) -> None:
-        """One box for a whole sub-net (a substitution transition drawn closed)."""
+        """One box for a whole sub-net."""
         inside = [(kind, name) for c, members in tree.items() if c[: len(prefix)] == prefix
                   for kind, name in members]
         n_transitions = sum(1 for kind, _ in inside if kind == "t")
