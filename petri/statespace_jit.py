@@ -8,7 +8,7 @@ marking to its number, and each state's successors are one CSR row (``row[s]:row
 tabulates it; guards, constant for given inputs, come as a mask. With ``accelerate`` a new
 marking that strictly covers an ancestor on its BFS-tree path, where that growth provably
 repeats (no upper test on the grown places, no consumer of a lower priority number than the
-steps that grew them), gets ω there (Karp-Miller). :func:`walk` never allocates, so its hot
+steps that grew them), gets ω there (Karp-Miller). :func:`walk` keeps its arrays, so its hot
 loop counts no references; :func:`explore` grows its arrays. Loaded by :func:`plain` the
 module runs as plain Python: the fallback without numba, and the tests' reference.
 """
