@@ -19,20 +19,13 @@ __all__ = ["main", "build_parser"]
 PROG = "dsmt-grasp"
 
 
-def _version() -> str:
-    try:
-        from importlib.metadata import version
-
-        return version("dsmt-grasp")
-    except Exception:  # not installed (running from a source tree)
-        return "0+unknown"
-
-
 class _Version(argparse.Action):
     """``--version``, its number looked up only when asked (importlib.metadata is slow to load)."""
 
     def __call__(self, parser, namespace, values, option_string=None):
-        print(f"{parser.prog} {_version()}")
+        from petri._common import tool_version  # the one lookup of the version (also in PNML)
+
+        print(f"{parser.prog} {tool_version()}")
         parser.exit()
 
 
