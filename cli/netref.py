@@ -109,9 +109,13 @@ def add_net_argument(parser: Any) -> None:
 
 
 def add_net_run_arguments(parser: Any, value_help: str) -> None:
-    """NET plus the inputs of one run of any net (``run``, ``statespace``): ``--value`` for
-    data places, ``--param`` and ``--params`` for the net's params."""
+    """NET plus the inputs of one run of any net (``run``, ``statespace``): ``--frame`` for
+    the masses a net reads, ``--value`` for data places, ``--param`` and ``--params`` for the
+    net's params."""
+    from cli.pipeline.params import add_frame_argument
+
     add_net_argument(parser)
+    add_frame_argument(parser)
     parser.add_argument("--value", metavar="NAME=VALUE", action="append", default=[],
                         help=value_help)
     parser.add_argument("--param", metavar="NAME=VALUE", action="append", default=[],

@@ -56,15 +56,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     import petri
     from cli.netref import load_net
-    from cli.pipeline.binder import MassBinder
     from cli.pipeline.params import check_ranges, collect, validate
 
     if args.input is None and (args.output or args.backend != "auto"):
         raise UsageError("run: --output and --backend go with --input")
     if args.input is not None and (args.trace or args.value):
         raise UsageError("run: --trace and --value go with a single run, not with --input")
-    net = load_net(args.net)
-    machine = petri.compile(net, binder=MassBinder(), choice=args.choice, seed=args.seed,
+    net = load_net(args.net, args.frame)
+    machine = petri.compile(net, choice=args.choice, seed=args.seed,
                             max_steps=args.steps)
     params = validate(collect(args.param, args.params), machine.params)
     check_ranges(params, machine)

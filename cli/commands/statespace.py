@@ -55,7 +55,7 @@ def run(args: argparse.Namespace) -> int:
     from cli.netref import load_net
     from cli.pipeline.params import collect, validate
 
-    net = load_net(args.net)
+    net = load_net(args.net, args.frame)
     flat = petri.flatten(net) if isinstance(net, petri.Net) else net
     machine = petri.compile(flat)
     params = validate(collect(args.param, args.params), list(machine.params))

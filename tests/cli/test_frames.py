@@ -268,3 +268,25 @@ def test_fuse_takes_a_frame_file_or_a_list_of_ids(capsys):
         status, out, _ = run(capsys, "fuse", "--frame", frame, "--obs", "0.9,0.1,0.2,0.3",
                              "--obs", "0.8,0.2,0.1,0.2", "--rule", "classic", "--json")
         assert status == 0 and "Sp|Pa|Cy|Co" in json.loads(out)["fused"]
+
+
+# -- run and statespace read the masses of the frame too -------------------------------------
+def test_statespace_reads_a_four_shape_net_on_the_frame_beside_it(capsys):
+    status, text, err = run(capsys, "statespace", str(FOUR / "decision.yaml"),
+                            "--value", "m(Co)=0.9", "--json")
+    assert status == 0, err
+    assert json.loads(text)["bounds"]["decision/Co"] == 1      # the cone is decided
+
+
+def test_run_and_statespace_refuse_a_net_made_for_another_frame(capsys):
+    for command in ("run", "statespace"):
+        status, _, err = run(capsys, command, str(FOUR / "decision.yaml"),
+                             "--frame", str(SHIPPED_FRAME))
+        assert status == 2
+        assert len(err.strip().splitlines()) == 1
+        assert "decision.yaml:" in err and "unknown hypothesis 'Co'" in err
+
+
+def test_run_takes_the_frame_beside_the_net_for_its_inputs(capsys):
+    status, _, err = run(capsys, "run", str(FOUR / "decision.yaml"))
+    assert status == 2 and "missing input value" in err and "m(Co)" in err   # not "not a mass"
