@@ -159,6 +159,6 @@ def _write(folder: Path, summary: dict, records, hypotheses=None) -> None:
     atomic_write_text(folder / "frames.csv", frames_csv(records, hypotheses))
     report.plot_accuracy(summary["methods"], folder / "accuracy.png")
     methods = next(iter(summary["methods"].values()))
-    for method in (m for m in ("paper+net", "weighted") if m in methods):
+    for method in (m for m in report.CONFUSION_METHODS if m in methods):
         report.plot_confusion(summary["methods"], method, folder / f"confusion_{method}.png")
     report.write_study_report(summary, folder)

@@ -22,8 +22,11 @@ import numpy as np  # noqa: E402
 
 from cli.atomic import atomic_path, atomic_write_text  # noqa: E402
 
-__all__ = ["plot_depth", "plot_fits", "plot_confusion", "plot_accuracy", "write_study_report",
+__all__ = ["CONFUSION_METHODS", "study_pictures", "plot_depth", "plot_fits", "plot_confusion", "plot_accuracy", "write_study_report",
            "write_sense_report", "surface_of"]
+
+#: The methods whose confusion matrices a study draws.
+CONFUSION_METHODS = ("paper+net", "weighted")
 
 DPI = 110
 _COLORS = {"sphere": "#1f77b4", "box": "#d62728", "cylinder": "#2ca02c"}
@@ -154,6 +157,17 @@ def _table(methods: Mapping[str, Mapping[str, Any]], key: str, fmt: str) -> list
     return lines
 
 
+def study_pictures(methods: Mapping[str, Mapping[str, Any]]) -> list[str]:
+    """The pictures a study writes: the accuracy, and the confusion matrices of ``paper+net``
+    (frames of three hypotheses only) and ``weighted`` where those methods ran.
+
+    >>> study_pictures({"clean": {"classic+net": {}, "weighted": {}}})
+    ['accuracy.png', 'confusion_weighted.png']
+    """
+    ran = next(iter(methods.values()), {})
+    return ["accuracy.png", *(f"confusion_{m}.png" for m in CONFUSION_METHODS if m in ran)]
+
+
 def write_study_report(summary: Mapping[str, Any], folder: Path) -> Path:
     """``report.md`` of a study: the set-up, accuracy, hold rate and CPU per object."""
     methods = summary["methods"]
@@ -167,7 +181,7 @@ def write_study_report(summary: Mapping[str, Any], folder: Path) -> Path:
         *_table(methods, "hold_rate", ".3f"), "",
         "## CPU per object (ms: the sensing the method needs, plus its decisions)", "",
         *_table(methods, "ms_per_object", ".1f"), "",
-        "Pictures: `accuracy.png`, `confusion_paper+net.png`, `confusion_weighted.png`; "
+        "Pictures: " + ", ".join(f"`{name}`" for name in study_pictures(methods)) + "; "
         "labelled frames for `calibrate`: `frames.csv`.", ""]
     path = folder / "report.md"
     atomic_write_text(path, "\n".join(text))
