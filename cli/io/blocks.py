@@ -94,17 +94,20 @@ class FrameBlock:
 
 
 # -- columns to a block -------------------------------------------------------------------------
-def _column(array: Any) -> tuple[np.ndarray, np.ndarray]:
-    """A numeric arrow column as float64 values (NaN where null) and its null mask."""
+def _column(array: Any) -> tuple[np.ndarray, np.ndarray | None]:
+    """A numeric arrow column as float64 values (NaN where null) and its null mask (``None``
+    when it has no null)."""
     import pyarrow as pa
-    import pyarrow.compute as pc
 
     if isinstance(array, pa.ChunkedArray):
         array = array.combine_chunks()
     if not pa.types.is_float64(array.type):
+        import pyarrow.compute as pc  # only here: its import costs a tenth of a second
+
         array = pc.cast(array, pa.float64())
-    nulls = (np.zeros(len(array), dtype=bool) if array.null_count == 0
-             else array.is_null().to_numpy(zero_copy_only=False))
+    if array.null_count == 0:
+        return array.to_numpy(zero_copy_only=False), None
+    nulls = array.is_null().to_numpy(zero_copy_only=False)
     return np.array(array.to_numpy(zero_copy_only=False), dtype=np.float64), nulls
 
 
@@ -115,17 +118,25 @@ def _block_of_columns(first: int, count: int, layout: CsvLayout, columns: dict[i
     n = len(layout.hypotheses)
     width = len(layout.observers)
     truths = np.empty((count, width, n))
-    nulls = np.empty((count, width, n), dtype=bool)
-    clean = True  # no null and every value in [0, 1]: nothing to check row by row
+    nulls: np.ndarray | None = None
+    clean = count > 0  # no null and every value in [0, 1]: nothing to check row by row
     for k, indices in enumerate(layout.observers):
         for j, index in enumerate(indices):
             values, null = _column(columns[index])
-            truths[:, k, j], nulls[:, k, j] = values, null
-            clean = clean and count > 0 and not null.any() and 0.0 <= values.min() \
-                and values.max() <= 1.0
+            truths[:, k, j] = values
+            if null is not None:
+                if nulls is None:
+                    nulls = np.zeros((count, width, n), dtype=bool)
+                nulls[:, k, j] = null
+                clean = False
+    if clean:
+        with np.errstate(invalid="ignore"):
+            clean = 0.0 <= truths.min() and truths.max() <= 1.0  # False for a NaN
     if clean:
         bad = np.zeros(count, dtype=bool)
     else:
+        if nulls is None:
+            nulls = np.zeros((count, width, n), dtype=bool)
         missing = nulls.all(axis=2)
         with np.errstate(invalid="ignore"):
             inside = (truths >= 0.0) & (truths <= 1.0)
@@ -133,7 +144,10 @@ def _block_of_columns(first: int, count: int, layout: CsvLayout, columns: dict[i
         truths[missing] = np.nan
     if layout.t_index is not None:
         t, t_null = _column(columns[layout.t_index])
-        if not np.isfinite(t.sum()) or t_null.any():
+        if t_null is not None or not np.isfinite(t.sum()):
+            t = np.array(t, dtype=np.float64)
+            if t_null is None:
+                t_null = np.zeros(count, dtype=bool)
             bad |= ~t_null & ~np.isfinite(t)
             t[t_null] = np.nan
     else:

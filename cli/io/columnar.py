@@ -110,6 +110,49 @@ class BlockDecider:
 
     def decide(self, block: FrameBlock) -> ResultBlock:
         """The answers of ``block``; the sequence state moves on to its end."""
+        reliability = self.pipeline.reliability
+        if not block.records and (reliability is None or len(reliability) == block.truths.shape[1]):
+            return self._decide_plain(block)
+        return self._decide_mixed(block)
+
+    def _decide_plain(self, block: FrameBlock) -> ResultBlock:
+        """A block whose rows are all plain frames: the batch path, no copies."""
+        count = len(block)
+        results = self.pipeline.run_frames(block.truths, dwell=1)
+        outcome = _codes(results.outcome, self.outcomes)
+        kind = np.zeros(count, dtype=np.int8)
+        decision = self._advance(kind, None, outcome, block.obj)
+        return ResultBlock(block.line, block.t, kind, outcome, _codes(results.step, self.stages),
+                           _codes(results.fired, self.paths), decision, results.observers,
+                           np.full(count, block.truths.shape[1], dtype=np.int64), results.fused,
+                           block.truths, {})
+
+    def _advance(self, kind: np.ndarray, frames: np.ndarray | None, outcome: np.ndarray,
+                 obj: np.ndarray | None) -> np.ndarray:
+        """The decision codes of a block's rows (0 on rows that are no frame) after the
+        sequence semantics; the state moves on. ``frames``: the rows that are frames
+        (``None``: every row)."""
+        if frames is None:
+            if not len(kind):
+                return np.zeros(0, dtype=np.int64)
+            restart = self._restarts(kind, np.arange(len(kind)), obj) \
+                if self.pending_reset or obj is not None else None
+            codes = self.shape_code_of_outcome()[outcome]
+            decision, self.state = advance_codes(codes, self.dwell, self.state, restart,
+                                                 self.fresh)
+            return decision
+        decision = np.zeros(len(kind), dtype=np.int64)
+        if len(frames):
+            restart = self._restarts(kind, frames, obj)
+            codes = self.shape_code_of_outcome()[outcome[frames]]
+            out, self.state = advance_codes(codes, self.dwell, self.state, restart, self.fresh)
+            decision[frames] = out
+        elif (kind == RESET).any():
+            self.pending_reset = True
+        return decision
+
+    def _decide_mixed(self, block: FrameBlock) -> ResultBlock:
+        """A block with rows for the single-frame path (bad rows, resets, mappings...)."""
         count = len(block)
         width = block.truths.shape[1]
         n = block.truths.shape[2]
@@ -130,19 +173,12 @@ class BlockDecider:
         if wide > width:
             truths = np.full((count, wide, n), np.nan)
             truths[:, :width] = block.truths
-        if records:
-            observers = np.full((count, wide, self._n_obs), np.nan)
-            fused = np.zeros((count, len(self._fused_index)))
+        observers = np.full((count, wide, self._n_obs), np.nan)
+        fused = np.zeros((count, len(self._fused_index)))
         widths = np.full(count, width, dtype=np.int64)
         t = block.t.copy()
         errors: dict[int, str] = {}
-        if len(batch) == count and wide == width:  # all rows on the batch path: no copies
-            results = self.pipeline.run_frames(block.truths, dwell=1)
-            outcome = _codes(results.outcome, self.outcomes)
-            step = _codes(results.step, self.stages)
-            fired = _codes(results.fired, self.paths)
-            observers, fused = results.observers, results.fused
-        elif len(batch):
+        if len(batch):
             results = self.pipeline.run_frames(block.truths[batch], dwell=1)
             outcome[batch] = _codes(results.outcome, self.outcomes)
             step[batch] = _codes(results.step, self.stages)
@@ -150,7 +186,7 @@ class BlockDecider:
             observers[batch, :width] = results.observers
             fused[batch] = results.fused
         obj = block.obj
-        if records and obj is not None:
+        if obj is not None:
             obj = obj.copy()
         for i, record in records.items():
             if record.line != block.line[i]:  # pragma: no cover - a reader's bug
@@ -169,6 +205,8 @@ class BlockDecider:
                 continue
             self._fill(i, decided, outcome, step, fired, observers, widths, fused)
             if record.observers is not None:
+                if truths is block.truths:
+                    truths = truths.copy()
                 truths[i] = np.nan
                 for k, item in enumerate(record.observers):
                     if item is not None:
@@ -179,39 +217,46 @@ class BlockDecider:
             elif record.obj is not None:
                 obj = np.full(count, None, dtype=object)
                 obj[i] = record.obj
-        decision = np.zeros(count, dtype=np.int64)
-        frames = np.flatnonzero(kind == FRAME)
-        if len(frames):
-            restart = self._restarts(kind, frames, obj)
-            codes = self.shape_code_of_outcome()[outcome[frames]]
-            out, self.state = advance_codes(codes, self.dwell, self.state, restart, self.fresh)
-            decision[frames] = out
-        elif (kind == RESET).any():
-            self.pending_reset = True
+        decision = self._advance(kind, np.flatnonzero(kind == FRAME), outcome, obj)
         return ResultBlock(block.line, t, kind, outcome, step, fired, decision, observers,
                            widths, fused, truths, errors)
 
     def _restarts(self, kind: np.ndarray, frames: np.ndarray, obj: np.ndarray | None) -> np.ndarray:
-        """Which frames start a new sequence: after a reset line, or on a new object."""
+        """Which frames start a new sequence: after a reset line, or on a new object
+        (``None``: none does)."""
+        restart = None
+        if self.pending_reset or len(frames) < len(kind):
+            restart = self._after_resets(kind, frames)
+        if obj is not None:
+            restart = self._new_objects(frames, obj, restart)
+        return restart
+
+    def _after_resets(self, kind: np.ndarray, frames: np.ndarray) -> np.ndarray:
         resets = np.cumsum(kind == RESET)
         before = np.concatenate([[0], resets[frames][:-1]])
         restart = resets[frames] > before
         if self.pending_reset:
             restart[0] = True
         self.pending_reset = bool(resets[-1] > resets[frames[-1]])
-        if obj is not None:
-            values = obj[frames]
-            given = np.flatnonzero(np.not_equal(values, None))
-            if len(given):
-                seen = values[given]
-                previous = np.empty(len(given), dtype=object)
-                previous[0] = self.last_obj
-                previous[1:] = seen[:-1]
-                changed = np.not_equal(seen, previous).astype(bool)
-                if self.last_obj is None:
-                    changed[0] = False
+        return restart
+
+    def _new_objects(self, frames: np.ndarray, obj: np.ndarray,
+                     restart: np.ndarray | None) -> np.ndarray | None:
+        values = obj[frames]
+        given = np.flatnonzero(np.not_equal(values, None))
+        if len(given):
+            seen = values[given]
+            previous = np.empty(len(given), dtype=object)
+            previous[0] = self.last_obj
+            previous[1:] = seen[:-1]
+            changed = np.not_equal(seen, previous).astype(bool)
+            if self.last_obj is None:
+                changed[0] = False
+            if changed.any():
+                if restart is None:
+                    restart = np.zeros(len(frames), dtype=bool)
                 restart[given[changed]] = True
-                self.last_obj = seen[-1]
+            self.last_obj = seen[-1]
         return restart
 
     def _fill(self, i: int, decided: Any, outcome: np.ndarray, step: np.ndarray,

@@ -15,6 +15,7 @@ import glob
 import os
 import sys
 import tempfile
+import threading
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -25,6 +26,7 @@ from cli.io.blocks import (BLOCK_BYTES, BLOCK_ROWS, FrameBlock, csv_blocks, json
                            jsonl_width, parquet_blocks, parquet_layout)
 from cli.io.columnar import BlockDecider
 from cli.io.frames import detect_format
+from cli.io.overlap import Background, prefetch
 from cli.io.writers import (COLUMN_SETS, FORMATS, CsvBlockWriter, JsonlBlockWriter,
                             ParquetBlockWriter, result_rows)
 
@@ -123,23 +125,29 @@ def decide_log(pipeline: Any, source: str, target: str, options: LogOptions = Lo
         raise UsageError("--output -: Parquet cannot go to stdout; give a file name")
     hypotheses = pipeline.hypotheses
     decider = BlockDecider(pipeline, options.dwell, options.previous, options.tolerance)
+    warm = threading.Thread(target=pipeline.prepare_batch, name="dsmt-grasp-warm", daemon=True)
+    warm.start()  # numba's import and cache load while the input is opened and read
     with _source(source, name) as raw:
         in_fmt = input_format(source if source != "-" else "", _head(raw))
         with contextlib.ExitStack() as stack:
-            if in_fmt == "parquet" or (in_fmt == "jsonl" and out_fmt != "jsonl"
-                                       and options.columns != "decision"):
+            if in_fmt == "parquet" and source != "-":
+                stream: Any = source  # pyarrow reads the file itself, without the GIL
+            elif in_fmt == "parquet" or (in_fmt == "jsonl" and out_fmt != "jsonl"
+                                         and options.columns != "decision"):
                 stream = stack.enter_context(_seekable(raw))
             else:
                 stream = raw
             need_width = out_fmt != "jsonl" and options.columns != "decision"
             blocks, width = _blocks(stream, in_fmt, name, hypotheses, options, need_width)
+            blocks = stack.enter_context(contextlib.closing(prefetch(blocks)))
             first = next(blocks, None)  # a bad header or an empty file fails before any output
             if first is None:
                 raise CliError(f"{name}: empty file; expected one frame per line (CSV with a "
                                "header t," + ",".join(f"obs1.{h}" for h in hypotheses)
                                + ",... or JSON Lines) or a Parquet file with rows")
+            warm.join()
             return _write(decider, _chain(first, blocks), target, out_fmt, options.columns,
-                          width, stream if progress else None, viewer)
+                          width, raw if progress else None, viewer)
 
 
 def _chain(first: FrameBlock, rest: Iterator[FrameBlock]) -> Iterator[FrameBlock]:
@@ -147,7 +155,7 @@ def _chain(first: FrameBlock, rest: Iterator[FrameBlock]) -> Iterator[FrameBlock
     yield from rest
 
 
-def _blocks(stream: BinaryIO, fmt: str, name: str, hypotheses: Any, options: LogOptions,
+def _blocks(stream: Any, fmt: str, name: str, hypotheses: Any, options: LogOptions,
             need_width: bool) -> tuple[Iterator[FrameBlock], int]:
     if fmt == "csv":
         layout, blocks = csv_blocks(stream, name, hypotheses, options.block_bytes)
@@ -166,6 +174,9 @@ def _blocks(stream: BinaryIO, fmt: str, name: str, hypotheses: Any, options: Log
 
 def _write(decider: BlockDecider, blocks: Iterator[FrameBlock], target: str, fmt: str,
            columns: str, width: int, stream: BinaryIO | None, viewer: Any = None) -> tuple[int, int]:
+    """Decide ``blocks`` into ``target``: the blocks come from a reading thread
+    (:func:`cli.io.overlap.prefetch`), the answers go to a writing thread
+    (:class:`cli.io.overlap.Background`), the batch kernel runs here on one core."""
     from cli.atomic import atomic_open, atomic_path
 
     rows = bad = 0
@@ -182,15 +193,17 @@ def _write(decider: BlockDecider, blocks: Iterator[FrameBlock], target: str, fmt
                     atomic_open(target, "wb")))
                 writer = (CsvBlockWriter(binary, decider, columns, width) if fmt == "csv"
                           else JsonlBlockWriter(binary, decider))
-            for block in blocks:
-                result = decider.decide(block)
-                writer.write(result)
-                if viewer is not None:
-                    _show(viewer, decider, result)
-                rows += len(result)
-                bad += len(result.errors)
-                if bar is not None:
-                    bar.advance(f"{rows} frames", steps=stream.tell() - bar.done)
+            stack.enter_context(_kernel_threads(1))
+            with Background(writer.write) as sink:
+                for block in blocks:
+                    result = decider.decide(block)
+                    sink.put(result)
+                    if viewer is not None:
+                        _show(viewer, decider, result)
+                    rows += len(result)
+                    bad += len(result.errors)
+                    if bar is not None:
+                        bar.advance(f"{rows} frames", steps=stream.tell() - bar.done)
             writer.close()
     except BrokenPipeError:
         raise
@@ -200,6 +213,23 @@ def _write(decider: BlockDecider, blocks: Iterator[FrameBlock], target: str, fmt
         if bar is not None:
             bar.close()
     return rows, bad
+
+
+@contextlib.contextmanager
+def _kernel_threads(count: int) -> Iterator[None]:
+    """numba's parallel loops on ``count`` threads of this thread while in the block (the
+    setting is per thread), when numba is loaded: the reading and writing threads have the
+    other core."""
+    numba = sys.modules.get("numba")
+    if numba is None:
+        yield
+        return
+    before = numba.get_num_threads()
+    numba.set_num_threads(min(count, before))
+    try:
+        yield
+    finally:
+        numba.set_num_threads(before)
 
 
 def _show(viewer: Any, decider: BlockDecider, result: Any) -> None:

@@ -92,16 +92,19 @@ def _combos(block: ResultBlock, with_fired: bool) -> tuple[np.ndarray, np.ndarra
     The codes are small, so each combination is one integer in a dense key space and the
     distinct ones are found by counting, not sorting."""
     frame = block.kind == FRAME
+    every = bool(frame.all())
     keys = [block.outcome, block.decision, block.step]
     if with_fired:
         keys.append(block.fired)
     sizes = [int(k.max()) + 1 if len(k) else 1 for k in keys]
-    key = np.zeros(len(block), dtype=np.int64)
-    for k, size in zip(keys, sizes):
-        key = key * size + k
-    key = np.where(frame, key, 0)
+    key = keys[0].copy()
+    for k, size in zip(keys[1:], sizes[1:]):
+        key *= size
+        key += k
+    if not every:
+        key[~frame] = 0
     present = np.zeros(int(np.prod(sizes)), dtype=bool)
-    present[key[frame]] = True
+    present[key if every else key[frame]] = True
     found = np.flatnonzero(present)
     lookup = np.full(len(present), len(found), dtype=np.int64)
     lookup[found] = np.arange(len(found))
@@ -110,7 +113,9 @@ def _combos(block: ResultBlock, with_fired: bool) -> tuple[np.ndarray, np.ndarra
     for j in range(len(keys) - 1, -1, -1):
         unique[:, j] = rest % sizes[j]
         rest //= sizes[j]
-    index = np.where(frame, lookup[key], len(found))
+    index = lookup[key]
+    if not every:
+        index[~frame] = len(found)
     return unique, index
 
 
@@ -355,12 +360,11 @@ class ParquetBlockWriter(_ColumnSetWriter):
         if not count:
             return
         frame = block.kind == FRAME
+        every = bool(frame.all())
         full = self.mode == "all"
         unique, inverse = _combos(block, full)
         data: dict[str, Any] = {"line": pa.array(block.line)}
-        t = block.t.copy()
-        t[~frame] = np.nan
-        data["t"] = pa.array(t, mask=np.isnan(t))
+        data["t"] = _nullable(block.t if every else np.where(frame, block.t, np.nan))
         rendered = [self.render.labels(*(int(x) for x in u[:3])) for u in unique]
         cells = {
             "outcome": [r["outcome"] for r in rendered], "decision": [r["decision"] for r in rendered],
@@ -372,14 +376,15 @@ class ParquetBlockWriter(_ColumnSetWriter):
             cells["fired"] = [" ".join(self.decider.paths.items[int(u[3])]) for u in unique]
         for name, values in cells.items():  # nulls in the indices, never in the dictionary
             words = sorted({v for v in values if v is not None})
-            code = np.array([words.index(v) if v is not None else -1 for v in values] + [-1],
-                            dtype=np.int32)[inverse]
-            data[name] = pa.DictionaryArray.from_arrays(pa.array(code, mask=code < 0),
+            table = np.array([words.index(v) if v is not None else -1 for v in values] + [-1],
+                             dtype=np.int32)
+            code = table[inverse]
+            nulls = (table[:-1] < 0).any() or not every
+            data[name] = pa.DictionaryArray.from_arrays(pa.array(code, mask=code < 0 if nulls else None),
                                                         pa.array(words, type=pa.string()))
 
         def floats(values: np.ndarray) -> Any:
-            values = np.where(frame, values, np.nan)
-            return pa.array(values, mask=np.isnan(values))
+            return _nullable(values if every else np.where(frame, values, np.nan))
 
         if full:
             for k in range(self.width):
@@ -397,15 +402,26 @@ class ParquetBlockWriter(_ColumnSetWriter):
         if full:
             reset = block.kind == RESET
             data["reset"] = pa.array(reset, mask=~reset)
-        errors = [None] * count
-        for i, message in block.errors.items():
-            errors[i] = error_row(0, message)["error"]
-        data["error"] = pa.array(errors, type=pa.string())
+        if block.errors:
+            errors = [None] * count
+            for i, message in block.errors.items():
+                errors[i] = error_row(0, message)["error"]
+            data["error"] = pa.array(errors, type=pa.string())
+        else:
+            data["error"] = pa.nulls(count, pa.string())
         self.writer.write_table(pa.table([data[c] for c in self.columns], schema=self.schema))
 
     def close(self) -> None:
         """Write the Parquet footer."""
         self.writer.close()
+
+
+def _nullable(values: np.ndarray) -> Any:
+    """Floats as an arrow array, NaN as null (no mask when there is no NaN)."""
+    import pyarrow as pa
+
+    nan = np.isnan(values)
+    return pa.array(values, mask=nan if nan.any() else None)
 
 
 def result_rows(decider: BlockDecider, block: ResultBlock, limit: int | None = None) -> list[dict]:

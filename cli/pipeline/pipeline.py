@@ -601,6 +601,19 @@ class Pipeline:
                             LabelColumn(out.path, result.paths), out.observers, out.fused,
                             self._obs_elements, self._fused_elements)
 
+    def prepare_batch(self, observers: int | None = None) -> None:
+        """Load the batch path's compiled code now rather than at the first
+        :meth:`run_frames` (numba's import and cached machine code take about a second), so
+        a caller can do it on a thread while it reads its input; ``observers`` the count it
+        will give (default: one per reliability, else one). Errors wait for the real run."""
+        if self._fast is None:
+            return
+        count = observers or (len(self.reliability) if self.reliability is not None else 1)
+        try:
+            self._run_batch(np.full((1, count, self.spec.n), np.nan))
+        except (ValueError, RuntimeError, petri.RunError):
+            pass
+
     def _run_frames_single(self, array: np.ndarray, dwell: int) -> FrameResults:
         from dsmt.neutro import truth_rows
 
