@@ -89,7 +89,7 @@ def baseline_latency(calls: int = 20_000) -> tuple[float, float]:
     return _stats(_timed(decide_baseline, items))
 
 
-def batch_throughput(frames: int = 1_000_000, repeats: int = 3) -> tuple[float, str]:
+def batch_throughput(frames: int = 1_000_000, repeats: int = 10) -> tuple[float, str]:
     """Frames per second of ``Pipeline.run_frames`` over ``frames`` scenario frames (the
     best of ``repeats`` runs, the least disturbed by other load, as ``timeit`` advises) and
     the batch backend that ran them (``numba`` or ``numpy``, see :mod:`cli.pipeline.fastpath`)."""

@@ -25,6 +25,9 @@ from __future__ import annotations
 import math
 import operator
 import os
+import struct
+import sys
+import weakref
 from collections.abc import Iterator, Mapping, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from typing import Any
@@ -289,18 +292,21 @@ def run(truths, rel, c_total, c_pair, p, observers, fused, outcome, path, bad, c
 
 
 @njit(cache=True, error_model='numpy', nogil=True)
-def decide_one(work, count, rel, c_total, c_pair, p):
+def decide_one(work, count, n_params):
     # one frame on the caller's thread (no thread launch), for Pipeline.decide: work holds
-    # the truths (count, n) then the observer masses (count, k) then the fused masses
-    a = count * @N@
-    b = a + count * @K@
-    truths = work[:a].reshape((1, count, @N@))
-    observers = work[a:b].reshape((1, count, @K@))
-    fused = work[b:b + @E@].reshape((1, @E@))
-    outcome = np.empty(1, dtype=np.int32)
-    path = np.empty(1, dtype=np.int32)
-    err = decide(truths, 0, rel, c_total, c_pair, p, observers, fused, outcome, path)
-    return err, outcome[0], path[0]
+    # c_total, c_pair, the params, the reliabilities (count), the truths (count, n), the
+    # observer masses (count, k), the fused masses: one array, so a call converts little
+    p = work[2:2 + n_params]
+    rel = work[2 + n_params:2 + n_params + count]
+    a = 2 + n_params + count
+    b = a + count * @N@
+    c = b + count * @K@
+    truths = work[a:b].reshape((1, count, @N@))
+    observers = work[b:c].reshape((1, count, @K@))
+    fused = work[c:c + @E@].reshape((1, @E@))
+    codes = np.empty(2, dtype=np.int32)
+    err = decide(truths, 0, rel, work[0], work[1], p, observers, fused, codes[:1], codes[1:])
+    return err, codes[0], codes[1]
 """
 
 #: The net step of the per-frame function (left out where the numpy net serves, see
@@ -370,6 +376,7 @@ class NumbaProgram:
         self.n_out = n_out
         self.n_obs = n_obs
         self.params = np.array(list(batch.bound.params.values()), dtype=np.float64)
+        self.outputs = Recycled()
 
     @classmethod
     def of(cls, decider: FrameDecider, batch: BatchMachine) -> "NumbaProgram | str":
@@ -415,10 +422,11 @@ class NumbaProgram:
         t = np.ascontiguousarray(truths, dtype=np.float64)
         rel = np.ones(count) if decider.reliability is None else np.array(
             decider.reliability[:count], dtype=np.float64)
-        observers = np.empty((frames, count, self.n_obs))
-        fused = np.empty((frames, self.n_out))
-        outcome = np.empty(frames, dtype=np.int32)
-        path = np.empty(frames, dtype=np.int32)
+        empty = self.outputs.empty
+        observers = empty((frames, count, self.n_obs), np.float64)
+        fused = empty((frames, self.n_out), np.float64)
+        outcome = empty((frames,), np.int32)
+        path = empty((frames,), np.int32)
         chunk = max(1, int(chunk))
         bad = np.full((frames + chunk - 1) // chunk, -1, dtype=np.int64)
         c_total, c_pair = self.constants(decider)
@@ -442,34 +450,85 @@ class NumbaProgram:
         return BatchOutput(outcome, path, observers, fused, "numba")
 
 
+class Recycled:
+    """Output arrays handed out again once nobody holds them (their only references are
+    this pool's): a batch of a million frames writes 230 MB of masses, and fresh pages from
+    the system cost about as much as the kernel itself. The kernel writes every element,
+    so nothing of an earlier run shows; at most :attr:`LIMIT` bytes are kept.
+
+    >>> pool = Recycled()
+    >>> first = id(pool.empty((8,), np.float64))
+    >>> id(pool.empty((8,), np.float64)) == first   # dropped at once: the same array again
+    True
+    >>> held = pool.empty((8,), np.float64)
+    >>> pool.empty((8,), np.float64) is held         # still held by the caller: a new one
+    False
+    """
+
+    #: Bytes kept for reuse at most.
+    LIMIT = 512 << 20
+
+    def __init__(self) -> None:
+        self._kept: dict[tuple[Any, ...], np.ndarray] = {}
+
+    def empty(self, shape: tuple[int, ...], dtype: Any) -> np.ndarray:
+        """An array like ``np.empty(shape, dtype)``: a kept one nobody else holds, or new."""
+        key = (shape, dtype)
+        kept = self._kept.get(key)
+        # references: the pool's, ``kept``, getrefcount's argument; weak ones could revive it
+        if kept is not None and sys.getrefcount(kept) == 3 and not weakref.getweakrefcount(kept):
+            return kept
+        fresh = np.empty(shape, dtype)
+        self._kept.pop(key, None)
+        self._kept[key] = fresh
+        total = sum(a.nbytes for a in self._kept.values())
+        for old in list(self._kept):  # the oldest first
+            if total <= self.LIMIT:
+                break
+            total -= self._kept.pop(old).nbytes
+        return fresh
+
+
 class FrameKernel:
     """The compiled single-frame path: :class:`NumbaProgram`'s ``decide_one`` (the batch
     loop's per-frame function ``decide``, compiled without ``parallel``) on one work buffer
-    made once (truths, then observer masses, then fused masses: one array to pass).
+    made once: the constants (``c_total``, ``c_pair``, the params, the reliabilities), then
+    the truths, the observer masses and the fused masses, so a call passes one array.
 
-    One kernel serves one observer count; :meth:`decide` returns the frame's
-    ``(outcome, fired, stage, observers, fused)`` as the Python path gives them (masses as
-    lists over the observer and output elements, ``None`` for a missing observer), or
-    ``None`` when the frame needs the Python path (a bad truth, an unusual net run).
+    One kernel serves one observer count; :meth:`decide` takes the observers as given (a
+    list or tuple of ``count`` items) and returns the frame's
+    ``(outcome, fired, stage, observers, fused)`` with the masses as :class:`MassView`
+    (``None`` for a missing observer), or ``None`` when the frame needs the checked path:
+    anything but ``None`` or n floats for an observer, a NaN (the batch path's spelling of a
+    missing observer), a truth outside [0, 1] (the kernel's own check,
+    :func:`dsmt.neutro.is_truth` as generated), an unusual net run.
     """
 
     def __init__(self, program: "NumbaProgram", decider: FrameDecider, batch: BatchMachine,
                  count: int) -> None:
-        n = decider.n
+        n, k, e = decider.n, program.n_obs, program.n_out
+        rel = [1.0] * count if decider.reliability is None else list(decider.reliability[:count])
+        head = [*program.constants(decider), *program.params.tolist(), *rel]
         self.count = count
-        self.work = np.zeros(count * (n + program.n_obs) + program.n_out)
-        self.slots = memoryview(self.work).cast("B").cast("d")  # float stores without numpy
         self.n = n
-        self.spans = tuple((count * n + o * program.n_obs, count * n + (o + 1) * program.n_obs)
-                           for o in range(count))
-        self.fused_at = count * (n + program.n_obs)
-        self.rel = np.ones(count) if decider.reliability is None else np.array(
-            decider.reliability[:count], dtype=np.float64)
-        self.c_total, self.c_pair = program.constants(decider)
-        self.params = program.params
+        self.n_params = len(program.params)
+        at = len(head)
+        self.work = np.zeros(at + count * (n + k) + e)
+        self.work[:at] = head
+        raw = memoryview(self.work).cast("B")
+        self._store = struct.Struct(f"{count * n}d").pack_into  # the truths, in one call
+        self._at = at * 8
+        self._masses = raw[(at + count * n) * 8:]  # observer masses, then fused
+        self._missing = (math.nan,) * n
+        self.obs_elements = tuple(decider.kernels.obs_elements)
+        self.out_elements = tuple(decider.kernels.out_elements)
+        self._obs_bytes = k * 8
+        self._fused_at = count * k * 8
+        self._unpack_obs = struct.Struct(f"{k}d").unpack_from
+        self._unpack_fused = struct.Struct(f"{e}d").unpack_from
         self.call = program.module.decide_one
-        self.fill_checked([None] * count)
-        self.call(self.work, count, self.rel, self.c_total, self.c_pair, self.params)  # compile
+        self._store(self.work, self._at, *self._missing * count)
+        self.call(self.work, count, self.n_params)  # compile (or load the cache)
         signatures = self.call.signatures
         if len(signatures) == 1:  # the compiled entry point: no argument type dispatch
             self.call = self.call.overloads[signatures[0]].entry_point
@@ -479,66 +538,66 @@ class FrameKernel:
         self.rows = tuple((table.paths[p], table.stages[s])
                           for p, s in zip(paths.tolist(), table.stage.tolist()))
 
-    def fill_checked(self, observers: Any) -> bool:
-        """Store ``observers`` when they are the common case (a list or tuple of ``count``
-        items, each ``None`` or a list or tuple of n floats in [0, 1], the check of
-        :meth:`cli.pipeline.Pipeline.decide`'s inline path); False (anything else) leaves
-        them to the full checks."""
-        if type(observers) not in (list, tuple) or len(observers) != self.count:
-            return False
-        slots, n = self.slots, self.n
-        j = 0
+    def decide(self, observers: Sequence[Any]
+               ) -> tuple[str, tuple[str, ...], str | None, tuple[Any, ...], "MassView"] | None:
+        """One frame of ``count`` observers (see the class docstring)."""
+        n = self.n
+        flat: list[float] = []
         for t in observers:
             if t is None:
-                for h in range(j, j + n):
-                    slots[h] = math.nan
-                j += n
+                flat += self._missing
                 continue
-            if type(t) not in (list, tuple) or len(t) != n:
-                return False
-            for v in t:
-                if not (type(v) is float and 0.0 <= v <= 1.0):
-                    return False
-                slots[j] = v
-                j += 1
-        return True
-
-    def decide(self, truths: Sequence[tuple[float, ...] | None], filled: bool = False
-               ) -> tuple[str, tuple[str, ...], str | None, list[Any], list[float]] | None:
-        """One frame of ``count`` validated truths (see the class docstring); ``filled``:
-        :meth:`fill_checked` stored them already."""
-        if not filled and not self.fill_checked(truths):
-            return None
-        err, code, p = self.call(self.work, self.count, self.rel, self.c_total, self.c_pair,
-                                 self.params)
+            if (type(t) is not tuple and type(t) is not list) or len(t) != n:
+                return None
+            for v in t:  # [0, 1] is the kernel's check; NaN, which it reads as missing, is not
+                if type(v) is not float or v != v:  # ints, bools, strings...: the checked path
+                    return None
+            flat += t
+        self._store(self.work, self._at, *flat)
+        err, code, p = self.call(self.work, self.count, self.n_params)
         if err >= 0 or code < 0 or p >= len(self.rows):
             return None
         fired, stage = self.rows[p]
-        values = self.work.tolist()
-        masses = [values[a:b] if t is not None else None for (a, b), t in zip(self.spans, truths)]
-        return self.outcomes[code], fired, stage, masses, values[self.fused_at:]
+        masses = self._masses.tobytes()  # the kernel's answers, kept (the buffer is reused)
+        keys, size, unpack = self.obs_elements, self._obs_bytes, self._unpack_obs
+        views = tuple([None if t is None else MassView(keys, unpack, masses, o * size)
+                       for o, t in enumerate(observers)])
+        return (self.outcomes[code], fired, stage, views,
+                MassView(self.out_elements, self._unpack_fused, masses, self._fused_at))
 
 
 class MassView(Mapping):
     """Masses keyed by element (a read-only mapping, equal to the dict of the same items)
     whose dict is made on first access: a decision's masses cost nothing until read.
 
+    ``MassView(keys, values)``, or ``MassView(keys, unpack, data, offset)``: the values are
+    ``unpack(data, offset)`` (a :class:`struct.Struct`'s ``unpack_from`` over the kernel's
+    bytes), decoded on first access too.
+
     >>> m = MassView(("Sp", "Pa"), [0.25, 0.75])
     >>> m["Pa"], m == {"Sp": 0.25, "Pa": 0.75}, m
     (0.75, True, {'Sp': 0.25, 'Pa': 0.75})
+    >>> MassView(("Sp", "Pa"), struct.Struct("2d").unpack_from, struct.pack("3d", 0, .5, .5), 8)
+    {'Sp': 0.5, 'Pa': 0.5}
     """
 
-    __slots__ = ("_keys", "_values", "_dict")
+    __slots__ = ("_keys", "_values", "_data", "_offset", "_dict")
 
-    def __init__(self, keys: Sequence[str], values: Sequence[float]) -> None:
+    def __init__(self, keys: Sequence[str], values: Any, data: bytes | None = None,
+                 offset: int = 0) -> None:
         self._keys = keys
         self._values = values
+        self._data = data
+        self._offset = offset
         self._dict: dict[str, float] | None = None
 
     def _items(self) -> dict[str, float]:
         d = self._dict
         if d is None:
-            d = self._dict = dict(zip(self._keys, self._values))
+            values = self._values
+            if self._data is not None:
+                values = values(self._data, self._offset)
+            d = self._dict = dict(zip(self._keys, values))
         return d
 
     def __getitem__(self, key: str) -> float:

@@ -119,12 +119,22 @@ class Decision:
 _DECISION_FIELDS = tuple(f.name for f in fields(Decision))
 
 
-def _decision(*values: Any) -> Decision:
-    """``Decision(*values)`` (every field, in order) without the frozen dataclass's
-    per-field ``object.__setattr__``: the single-frame fast path's constructor."""
-    decision = object.__new__(Decision)
-    decision.__dict__.update(zip(_DECISION_FIELDS, values))
-    return decision
+def _decision(outcome: str, decision: str | None, shape: str | None, grasp: Any, step: Any,
+              fired: tuple[str, ...], observers: tuple, fused: Mapping[str, float]) -> Decision:
+    """``Decision(...)`` without the frozen dataclass's per-field ``object.__setattr__``
+    (no trace): the single-frame fast path's constructor."""
+    made = _new(Decision)
+    _set(made, "__dict__", {"outcome": outcome, "decision": decision, "shape": shape,
+                            "grasp": grasp, "step": step, "fired": fired,
+                            "observers": observers, "fused": fused, "trace": None})
+    return made
+
+
+_new = object.__new__
+_set = object.__setattr__
+if tuple(_DECISION_FIELDS) != ("outcome", "decision", "shape", "grasp", "step", "fired",
+                               "observers", "fused", "trace"):  # pragma: no cover
+    raise AssertionError("_decision names Decision's fields")
 
 
 class DeferredLabels(SequenceABC):
@@ -361,32 +371,33 @@ class Pipeline:
                trace: bool = False) -> Decision:
         """Decide one frame from observer truths: each a sequence of the frame's n truths in
         [0, 1] (or a mapping keyed by hypothesis id), or ``None`` for a missing observer."""
-        self._check_previous(previous)
+        if previous is not None:
+            self._check_previous(previous)
         if self._fast is not None and not trace:
-            fast = self._fast
             kernel = (self._frame_kernels.get(len(observers), False)
                       if type(observers) in (list, tuple) else None)
-            if kernel and kernel.fill_checked(observers):
-                truths = observers
-                got = kernel.decide(truths, filled=True)
-            else:
+            got = kernel.decide(observers) if kernel else None
+            if got is None:
+                fast = self._fast
                 truths = self._fast_truths(observers)
                 if kernel is False:
                     kernel = self._frame_kernel(len(truths))
                 got = kernel.decide(truths) if kernel is not None else None
-            if got is not None:
-                outcome, fired, stage, masses, fused = got
-            else:
-                masses = fast.masses(truths)
-                fused = fast.fuse(masses)
-                outcome, fired, stage = fast.run_net(fast.select(fused))
-            decision = outcome if outcome in self._names else previous
-            obs = self._obs_elements
-            return _decision(outcome, decision, self._names.get(decision),
-                             dict(self._grasp_json[decision]) if decision is not None else None,
-                             stage, fired,
-                             tuple(MassView(obs, m) if m is not None else None for m in masses),
-                             MassView(self._fused_elements, fused), None)
+                if got is None:
+                    masses = fast.masses(truths)
+                    fused = fast.fuse(masses)
+                    outcome, fired, stage = fast.run_net(fast.select(fused))
+                    obs = self._obs_elements
+                    got = (outcome, fired, stage,
+                           tuple(MassView(obs, m) if m is not None else None for m in masses),
+                           MassView(self._fused_elements, fused))
+            outcome, fired, stage, masses, fused = got
+            if outcome in self._names:
+                return _decision(outcome, outcome, self._names[outcome],
+                                 dict(self._grasp_json[outcome]), stage, fired, masses, fused)
+            return _decision(outcome, previous, self._names.get(previous),
+                             dict(self._grasp_json[previous]) if previous is not None else None,
+                             stage, fired, masses, fused)
         masses = self.observer_masses(observers)
         present = [m for m in masses if m is not None]
         fused = combine(present, rule=self.rule) if present else Mass.vacuous(self.frame)
