@@ -3,8 +3,10 @@
 :func:`write_log` writes a log of the paper's scenario (two observers, ``t`` repeating over
 10 s) as CSV, JSON Lines or Parquet; :func:`log_rows_per_s` times reading, deciding and
 writing it (:func:`cli.io.logs.decide_log`, default columns, output in the input's format) and
-reports rows per second of wall time and of CPU time. ``bench --json`` adds
-``csv_rows_per_s``, ``parquet_rows_per_s`` and ``jsonl_rows_per_s`` (:func:`figures`).
+reports rows per second of wall time and of CPU time; :func:`command_rows_per_s` times the
+whole command in a fresh process, start-up included. ``bench --json`` adds
+``csv_rows_per_s``, ``parquet_rows_per_s``, ``jsonl_rows_per_s`` and
+``parquet_command_rows_per_s`` (:func:`figures`).
 
 >>> import tempfile, pathlib
 >>> folder = pathlib.Path(tempfile.mkdtemp())
@@ -22,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["LOG_ROWS", "write_log", "log_rows_per_s", "figures"]
+__all__ = ["LOG_ROWS", "write_log", "log_rows_per_s", "command_rows_per_s", "figures"]
 
 #: Rows of the generated logs of ``bench --json``.
 LOG_ROWS = 1_000_000
@@ -85,9 +87,43 @@ def log_rows_per_s(source: str | Path, target: str | Path, pipeline: Any = None)
     return {"rows": rows, "seconds": wall, "cpu_seconds": cpu, "rows_per_s": rows / wall}
 
 
+def command_rows_per_s(source: str | Path, target: str | Path, repeats: int = 2) -> dict[str, float]:
+    """The whole ``dsmt-grasp decide --input SOURCE --output TARGET`` in a fresh process,
+    start-up included (SPEC section 12's measure): the best wall time of ``repeats`` runs
+    and the CPU time (user + system) of that run."""
+    import resource
+    import subprocess
+    import sys
+
+    best: dict[str, float] = {}
+    rows = 0
+    for _ in range(repeats):
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
+        wall = time.perf_counter()
+        subprocess.run([sys.executable, "-m", "cli.main", "decide", "--input", str(source),
+                        "--output", str(target)], check=True, capture_output=True)
+        wall = time.perf_counter() - wall
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+        if not best or wall < best["seconds"]:
+            best = {"seconds": wall, "cpu_seconds": cpu}
+    if str(source).endswith((".parquet", ".pq")):
+        import pyarrow.parquet as pq
+
+        rows = pq.ParquetFile(str(source)).metadata.num_rows
+    else:
+        with open(source, "rb") as f:
+            rows = sum(block.count(b"\n") for block in iter(lambda: f.read(1 << 20), b""))
+        rows -= str(source).endswith(".csv")  # the header
+    return {"rows": rows, **best, "rows_per_s": rows / best["seconds"]}
+
+
 def figures(rows: int = LOG_ROWS) -> dict[str, float]:
     """``csv_rows_per_s``, ``parquet_rows_per_s``, ``jsonl_rows_per_s`` (wall time, in process,
-    after one warm-up) on generated logs of ``rows`` frames, plus the CPU-time rates."""
+    after one warm-up) on generated logs of ``rows`` frames, plus the CPU-time rates; and
+    ``parquet_command_rows_per_s``: the whole command in a fresh process on a Parquet log of
+    five times ``rows`` frames (SPEC section 12's target: 1,000,000 rows/s for 5,000,000
+    rows, start-up included), with its CPU seconds."""
     from cli.pipeline import Pipeline
 
     pipeline = Pipeline()
@@ -102,4 +138,9 @@ def figures(rows: int = LOG_ROWS) -> dict[str, float]:
             out[f"{kind}_rows_per_cpu_s"] = figure["rows"] / max(figure["cpu_seconds"], 1e-9)
             source.unlink()
             target.unlink()
+        source = write_log(Path(folder) / "big.parquet", 5 * rows)
+        command = command_rows_per_s(source, Path(folder) / "big-out.parquet")
+        out["parquet_command_rows"] = command["rows"]
+        out["parquet_command_rows_per_s"] = command["rows_per_s"]
+        out["parquet_command_cpu_seconds"] = command["cpu_seconds"]
     return out

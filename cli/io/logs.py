@@ -138,7 +138,8 @@ def decide_log(pipeline: Any, source: str, target: str, options: LogOptions = Lo
             else:
                 stream = raw
             need_width = out_fmt != "jsonl" and options.columns != "decision"
-            blocks, width = _blocks(stream, in_fmt, name, hypotheses, options, need_width)
+            blocks, width, total = _blocks(stream, in_fmt, name, hypotheses, options,
+                                           need_width)
             blocks = stack.enter_context(contextlib.closing(prefetch(blocks)))
             first = next(blocks, None)  # a bad header or an empty file fails before any output
             if first is None:
@@ -147,7 +148,7 @@ def decide_log(pipeline: Any, source: str, target: str, options: LogOptions = Lo
                                + ",... or JSON Lines) or a Parquet file with rows")
             warm.join()
             return _write(decider, _chain(first, blocks), target, out_fmt, options.columns,
-                          width, raw if progress else None, viewer)
+                          width, raw if progress else None, viewer, total)
 
 
 def _chain(first: FrameBlock, rest: Iterator[FrameBlock]) -> Iterator[FrameBlock]:
@@ -156,27 +157,32 @@ def _chain(first: FrameBlock, rest: Iterator[FrameBlock]) -> Iterator[FrameBlock
 
 
 def _blocks(stream: Any, fmt: str, name: str, hypotheses: Any, options: LogOptions,
-            need_width: bool) -> tuple[Iterator[FrameBlock], int]:
+            need_width: bool) -> tuple[Iterator[FrameBlock], int, int | None]:
+    """The blocks, the observer count of the output's columns and the row count when the
+    input knows it (Parquet)."""
     if fmt == "csv":
         layout, blocks = csv_blocks(stream, name, hypotheses, options.block_bytes)
-        return blocks, len(layout.observers)
+        return blocks, len(layout.observers), None
     if fmt == "parquet":
         handle, layout = parquet_layout(stream, name, hypotheses)
-        return parquet_blocks(handle, layout, name, options.block_rows), len(layout.observers)
+        return (parquet_blocks(handle, layout, name, options.block_rows), len(layout.observers),
+                handle.metadata.num_rows)
     width = 0
     if need_width:  # the columns depend on the largest observer count: a first pass
         at = stream.tell()
         width = jsonl_width(stream, hypotheses)
         stream.seek(at)
     return jsonl_blocks(stream, name, hypotheses, options.block_rows,
-                        min(options.block_bytes, _JSONL_BLOCK_BYTES)), width
+                        min(options.block_bytes, _JSONL_BLOCK_BYTES)), width, None
 
 
 def _write(decider: BlockDecider, blocks: Iterator[FrameBlock], target: str, fmt: str,
-           columns: str, width: int, stream: BinaryIO | None, viewer: Any = None) -> tuple[int, int]:
+           columns: str, width: int, stream: BinaryIO | None, viewer: Any = None,
+           total: int | None = None) -> tuple[int, int]:
     """Decide ``blocks`` into ``target``: the blocks come from a reading thread
     (:func:`cli.io.overlap.prefetch`), the answers go to a writing thread
-    (:class:`cli.io.overlap.Background`), the batch kernel runs here on one core."""
+    (:class:`cli.io.overlap.Background`), the batch kernel runs here on one core. The
+    progress bar follows the bytes read, or the rows of ``total`` (Parquet)."""
     from cli.atomic import atomic_open, atomic_path
 
     rows = bad = 0
@@ -203,7 +209,8 @@ def _write(decider: BlockDecider, blocks: Iterator[FrameBlock], target: str, fmt
                     rows += len(result)
                     bad += len(result.errors)
                     if bar is not None:
-                        bar.advance(f"{rows} frames", steps=stream.tell() - bar.done)
+                        done = stream.tell() if total is None else bar.total * rows // max(total, 1)
+                        bar.advance(f"{rows} frames", steps=done - bar.done)
             writer.close()
     except BrokenPipeError:
         raise

@@ -27,6 +27,7 @@ import operator
 import os
 import struct
 import sys
+import threading
 import weakref
 from collections.abc import Iterator, Mapping, Sequence
 from concurrent.futures import ThreadPoolExecutor
@@ -474,23 +475,27 @@ class Recycled:
 
     def __init__(self) -> None:
         self._kept: dict[tuple[Any, ...], np.ndarray] = {}
+        self._lock = threading.Lock()  # one pipeline may run on several threads (Dask)
 
     def empty(self, shape: tuple[int, ...], dtype: Any) -> np.ndarray:
         """An array like ``np.empty(shape, dtype)``: a kept one nobody else holds, or new."""
         key = (shape, dtype)
-        kept = self._kept.get(key)
-        # references: the pool's, ``kept``, getrefcount's argument; weak ones could revive it
-        if kept is not None and sys.getrefcount(kept) == 3 and not weakref.getweakrefcount(kept):
-            return kept
-        fresh = np.empty(shape, dtype)
-        self._kept.pop(key, None)
-        self._kept[key] = fresh
-        total = sum(a.nbytes for a in self._kept.values())
-        for old in list(self._kept):  # the oldest first
-            if total <= self.LIMIT:
-                break
-            total -= self._kept.pop(old).nbytes
-        return fresh
+        with self._lock:
+            kept = self._kept.get(key)
+            # references: the pool's, ``kept``, getrefcount's argument; a weak one could
+            # revive it
+            if kept is not None and sys.getrefcount(kept) == 3 and not weakref.getweakrefcount(kept):
+                return kept
+            del kept
+            fresh = np.empty(shape, dtype)
+            self._kept.pop(key, None)
+            self._kept[key] = fresh
+            total = sum(a.nbytes for a in self._kept.values())
+            for old in list(self._kept):  # the oldest first
+                if total <= self.LIMIT:
+                    break
+                total -= self._kept.pop(old).nbytes
+            return fresh
 
 
 class FrameKernel:

@@ -12,6 +12,9 @@ def test_generated_logs_decide_in_every_format_with_rates(tmp_path):
     figures = bench_logs.figures(500)
     for kind in ("csv", "parquet", "jsonl"):
         assert figures[f"{kind}_rows_per_s"] > 0 and figures[f"{kind}_rows_per_cpu_s"] > 0
+    # the whole command in a fresh process, start-up included, on five times the rows
+    assert figures["parquet_command_rows"] == 2500
+    assert figures["parquet_command_rows_per_s"] > 0 and figures["parquet_command_cpu_seconds"] > 0
 
 
 def test_a_generated_log_reads_back_as_the_papers_scenario(tmp_path):
