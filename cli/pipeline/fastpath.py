@@ -531,7 +531,7 @@ class FrameKernel:
         self._missing = (math.nan,) * n
         self.obs_elements = tuple(decider.kernels.obs_elements)
         self.out_elements = tuple(decider.kernels.out_elements)
-        self._obs_bytes = k * 8
+        self._obs_at = tuple(o * k * 8 for o in range(count))
         self._fused_at = count * k * 8
         self._unpack_obs = struct.Struct(f"{k}d").unpack_from
         self._unpack_fused = struct.Struct(f"{e}d").unpack_from
@@ -568,9 +568,9 @@ class FrameKernel:
             return None
         fired, stage = self.rows[p]
         masses = self._masses.tobytes()  # the kernel's answers, kept (the buffer is reused)
-        keys, size, unpack = self.obs_elements, self._obs_bytes, self._unpack_obs
-        views = tuple([None if t is None else MassView(keys, unpack, masses, o * size)
-                       for o, t in enumerate(observers)])
+        keys, unpack = self.obs_elements, self._unpack_obs
+        views = tuple([None if t is None else MassView(keys, unpack, masses, at)
+                       for at, t in zip(self._obs_at, observers)])
         return (self.outcomes[code], fired, stage, views,
                 MassView(self.out_elements, self._unpack_fused, masses, self._fused_at))
 
@@ -624,6 +624,11 @@ class MassView(Mapping):
         return self._items() == other if isinstance(other, dict) else super().__eq__(other)
 
     __hash__ = None  # type: ignore[assignment]  # as a dict's
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        """Pickled as its keys and values (a Dask worker's decisions travel so)."""
+        items = self._items()
+        return MassView, (tuple(items), tuple(items.values()))
 
     def __repr__(self) -> str:
         return repr(self._items())

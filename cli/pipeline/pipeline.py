@@ -119,22 +119,13 @@ class Decision:
 _DECISION_FIELDS = tuple(f.name for f in fields(Decision))
 
 
-def _decision(outcome: str, decision: str | None, shape: str | None, grasp: Any, step: Any,
-              fired: tuple[str, ...], observers: tuple, fused: Mapping[str, float]) -> Decision:
-    """``Decision(...)`` without the frozen dataclass's per-field ``object.__setattr__``
-    (no trace): the single-frame fast path's constructor."""
-    made = _new(Decision)
-    _set(made, "__dict__", {"outcome": outcome, "decision": decision, "shape": shape,
-                            "grasp": grasp, "step": step, "fired": fired,
-                            "observers": observers, "fused": fused, "trace": None})
-    return made
-
-
+#: The single-frame fast path makes a Decision from one dict of its fields (no per-field
+#: ``object.__setattr__`` of the frozen dataclass); the names must be Decision's.
 _new = object.__new__
 _set = object.__setattr__
 if tuple(_DECISION_FIELDS) != ("outcome", "decision", "shape", "grasp", "step", "fired",
                                "observers", "fused", "trace"):  # pragma: no cover
-    raise AssertionError("_decision names Decision's fields")
+    raise AssertionError("Pipeline.decide names Decision's fields")
 
 
 class DeferredLabels(SequenceABC):
@@ -392,12 +383,19 @@ class Pipeline:
                            tuple(MassView(obs, m) if m is not None else None for m in masses),
                            MassView(self._fused_elements, fused))
             outcome, fired, stage, masses, fused = got
-            if outcome in self._names:
-                return _decision(outcome, outcome, self._names[outcome],
-                                 dict(self._grasp_json[outcome]), stage, fired, masses, fused)
-            return _decision(outcome, previous, self._names.get(previous),
-                             dict(self._grasp_json[previous]) if previous is not None else None,
-                             stage, fired, masses, fused)
+            chosen = outcome if outcome in self._names else previous
+            made = _new(Decision)  # Decision(...) without the frozen per-field setattr
+            if chosen is None:
+                _set(made, "__dict__", {"outcome": outcome, "decision": None, "shape": None,
+                                        "grasp": None, "step": stage, "fired": fired,
+                                        "observers": masses, "fused": fused, "trace": None})
+            else:
+                _set(made, "__dict__", {"outcome": outcome, "decision": chosen,
+                                        "shape": self._names[chosen],
+                                        "grasp": dict(self._grasp_json[chosen]), "step": stage,
+                                        "fired": fired, "observers": masses, "fused": fused,
+                                        "trace": None})
+            return made
         masses = self.observer_masses(observers)
         present = [m for m in masses if m is not None]
         fused = combine(present, rule=self.rule) if present else Mass.vacuous(self.frame)

@@ -111,3 +111,12 @@ def test_run_frames_decisions_are_the_sequence_semantics():
     seq = p.sequence()
     assert list(results.decision) == [seq.push(row).decision for row in frames]
     assert len(results.decision) == 200 and results.decision.codes.shape == (200,)
+
+
+def test_decisions_pickle_with_their_masses():
+    import pickle
+
+    for backend in ("numba", "compiled"):
+        d = Pipeline(backend=backend).decide([(0.9, 0.1, 0.2), None, (0.8, 0.2, 0.1)])
+        back = pickle.loads(pickle.dumps(d))
+        assert back == d and back.fused == d.fused and back.observers == d.observers
