@@ -1,36 +1,32 @@
 """Safe YAML loading that remembers where every key, value and item was written.
 
-Built on :class:`yaml.SafeLoader` (``yaml.safe_load``-level safety: no Python tags), it
-composes the node tree and converts it itself, so that mappings, lists and strings come back
-as :class:`YMap`, :class:`YList` and :class:`YStr` carrying their :class:`~petri.model.Location`.
-Mapping keys are kept as the text written (``yes:`` stays ``"yes"``), duplicate keys are an
-error, and the input size, nesting depth and node count (aliases expanded) are bounded by a
-:class:`Limits` (no "billion laughs", no 100 MB file read into memory).
+On :class:`yaml.SafeLoader` (no Python tags); mappings, lists and strings come back as
+:class:`YMap`, :class:`YList` and :class:`YStr` carrying their :class:`~petri.model.Location`.
+Keys stay the text written (``yes:`` stays ``"yes"``), duplicate keys are an error, and size,
+depth and node count (aliases expanded) are bounded by :class:`Limits` (docs/trust-model.md).
 """
 from __future__ import annotations
 
 import os
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import yaml
-from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
+from yaml.nodes import Node, ScalarNode, SequenceNode
 
 from petri.errors import LoadError
 from petri.model import Location
 
 __all__ = ["YMap", "YList", "YStr", "Limits", "DEFAULT_LIMITS", "load_yaml", "read_yaml_file",
-           "loc_of", "locate_in", "MAX_CHARS", "MAX_NODES", "MAX_DEPTH"]
+           "loc_of", "locate_in", "has_top_key"]
 
 
 @dataclass(frozen=True)
 class Limits:
-    """Bounds on one YAML document, checked while it is read (see docs/trust-model.md).
-
-    ``max_bytes``: the largest file (or text, UTF-8 encoded) accepted, refused before parsing;
-    ``max_depth``: the deepest nesting of lists and mappings; ``max_nodes``: the most nodes,
-    counted with aliases expanded (an alias bomb stops here).
+    """Bounds on one YAML document: the largest file or text (UTF-8 bytes, refused before
+    parsing), the deepest nesting, the most nodes counted with aliases expanded.
 
     >>> Limits()
     Limits(max_bytes=2097152, max_depth=64, max_nodes=100000)
@@ -51,12 +47,6 @@ class Limits:
 
 DEFAULT_LIMITS = Limits()
 """The limits used when none are given."""
-MAX_CHARS = DEFAULT_LIMITS.max_bytes
-"""Largest YAML input accepted by default (bytes; kept for compatibility)."""
-MAX_NODES = DEFAULT_LIMITS.max_nodes
-"""Most nodes built by default, aliases expanded (bounds alias bombs)."""
-MAX_DEPTH = DEFAULT_LIMITS.max_depth
-"""Deepest nesting accepted by default."""
 _PLAIN_TAGS = frozenset({"tag:yaml.org,2002:seq", "tag:yaml.org,2002:map"})
 
 
@@ -89,32 +79,45 @@ def _loc(file: str, mark: Any) -> Location:
     return Location(file, mark.line + 1, mark.column + 1)
 
 
-def _too_large(size: str, limits: Limits) -> str:
-    return (f"file too large: {size}, expected at most {limits.max_bytes} bytes "
-            "(raise petri.Limits.max_bytes to accept it)")
+def _too_large(file: str, limits: Limits) -> LoadError:
+    return LoadError(f"file too large: more than {limits.max_bytes} bytes, expected at most "
+                     f"{limits.max_bytes} bytes (raise petri.Limits.max_bytes to accept it)",
+                     file=file, line=1, column=1)
+
+
+def _at(file: str, text: str | bytes, index: int) -> dict[str, Any]:
+    """``file``, ``line`` and ``column`` of character (or byte) ``index`` of ``text``."""
+    nl = "\n" if isinstance(text, str) else b"\n"
+    return {"file": file, "line": text.count(nl, 0, index) + 1,
+            "column": index - (text.rfind(nl, 0, index) + 1) + 1}
 
 
 def read_yaml_file(path: str | os.PathLike[str], limits: Limits = DEFAULT_LIMITS,
                    display: str | None = None) -> str:
-    """The text of a YAML file, refused before reading it all when it exceeds ``max_bytes``.
-
-    At most ``max_bytes + 1`` bytes are read (so a huge file or a device costs no memory); a
-    UTF-8 byte-order mark is dropped. Raises :class:`~petri.errors.LoadError` at ``1:1`` for a
-    file too large or not UTF-8, and ``OSError`` when the file cannot be read.
-    """
+    """The text of a YAML file, its byte-order mark dropped; a :class:`~petri.errors.LoadError`
+    when it is not UTF-8 or exceeds ``max_bytes`` (at most that much + 1 is read, so a huge
+    file or a device costs no memory), ``OSError`` when it cannot be read."""
     name = display if display is not None else os.path.normpath(str(path))
     with open(Path(path), "rb") as handle:
         raw = handle.read(limits.max_bytes + 1)
     if len(raw) > limits.max_bytes:
-        raise LoadError(_too_large(f"more than {limits.max_bytes} bytes", limits),
-                        file=name, line=1, column=1)
+        raise _too_large(name, limits)
     try:
         return raw.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
-        line = raw.count(b"\n", 0, exc.start) + 1
-        column = exc.start - (raw.rfind(b"\n", 0, exc.start) + 1) + 1
         raise LoadError(f"not UTF-8 text (byte {exc.start}): expected a UTF-8 YAML file",
-                        file=name, line=line, column=column) from None
+                        **_at(name, raw, exc.start)) from None
+
+
+def has_top_key(path: str | os.PathLike[str], key: str) -> bool:
+    """Whether the file at ``path`` has a top-level ``key:`` in its first 64 KiB (a cheap
+    sniff: which YAML files are nets, which are net tests)."""
+    try:
+        with open(path, encoding="utf-8", errors="replace") as f:
+            head = f.read(1 << 16)
+    except OSError:
+        return False
+    return re.search(rf"^{re.escape(key)}\s*:", head, re.MULTILINE) is not None
 
 
 class _BoundedLoader(yaml.SafeLoader):
@@ -161,22 +164,17 @@ def load_yaml(text: str, file: str = "<string>", limits: Limits = DEFAULT_LIMITS
     petri.errors.LoadError: <string>:1:3: YAML nested too deeply: expected at most 2 levels of lists and mappings
     """
     if len(text) > limits.max_bytes or len(text.encode("utf-8", "surrogatepass")) > limits.max_bytes:
-        raise LoadError(_too_large(f"more than {limits.max_bytes} bytes", limits),
-                        file=file, line=1, column=1)
+        raise _too_large(file, limits)
     try:
         loader = _BoundedLoader(text, limits)
     except yaml.reader.ReaderError as exc:  # a control character such as NUL
-        pos = exc.position
-        line = text.count("\n", 0, pos) + 1
-        column = pos - (text.rfind("\n", 0, pos) + 1) + 1
         raise LoadError(f"character #x{exc.character:04x} is not allowed in YAML: expected "
-                        "printable text", file=file, line=line, column=column) from None
+                        "printable text", **_at(file, text, exc.position)) from None
     try:
         node = loader.get_single_node()
         if node is None:
             return None
-        _check_expanded_size(node, file, limits)
-        return _Builder(loader, file, text, limits).build(node, 0)
+        return _Builder(loader, file, text, limits).build(node, 0)[0]
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         problem = exc.problem or exc.context or "invalid YAML"
@@ -195,13 +193,13 @@ def load_yaml(text: str, file: str = "<string>", limits: Limits = DEFAULT_LIMITS
         loader.dispose()
 
 
+_INDENT = ("this line is indented differently from the lines above it (keys of one mapping "
+           "start in the same column)")
 _PLAIN = (  # PyYAML's words -> what a user can act on
     ("expected <block end>, but found '-'",
      "this list item '-' is indented differently from the items above it"),
-    ("expected <block end>", "this line is indented differently from the lines above it "
-     "(keys of one mapping start in the same column)"),
-    ("did not find expected key", "this line is indented differently from the lines above it "
-     "(keys of one mapping start in the same column)"),
+    ("expected <block end>", _INDENT),
+    ("did not find expected key", _INDENT),
     ("did not find expected '-' indicator", "this line is indented like a list item but does "
      "not start with '-'"),
     ("could not find expected ':'", "expected 'key: value' here (a missing ':', or a line "
@@ -229,107 +227,68 @@ def plain_yaml_problem(problem: str) -> str:
     return problem
 
 
-def _children(node: Node) -> list[Node]:
-    if isinstance(node, SequenceNode):
-        return list(node.value)
-    if isinstance(node, MappingNode):
-        return [n for pair in node.value for n in pair]
-    return []
-
-
-def _check_expanded_size(root: Node, file: str, limits: Limits) -> None:
-    """Refuse a document whose node count with aliases expanded exceeds ``max_nodes``.
-
-    Counted on the composed graph (each shared node once, memoised), so an alias bomb is
-    refused before anything is built; the error points at the outermost node still too big.
-    """
-    sizes: dict[int, int] = {}
-    cap = limits.max_nodes + 1
-
-    def size(node: Node, active: frozenset[int]) -> int:
-        key = id(node)
-        if key in sizes:
-            return sizes[key]
-        if key in active:  # recursive alias: the builder reports it with its location
-            return 1
-        total = 1
-        inner = active | {key}
-        for child in _children(node):
-            total = min(cap, total + size(child, inner))
-        sizes[key] = total
-        return total
-
-    if size(root, frozenset()) <= limits.max_nodes:
-        return
-    node = root
-    while True:
-        big = next((c for c in _children(node) if sizes.get(id(c), 0) > limits.max_nodes), None)
-        if big is None:
-            break
-        node = big
-    raise LoadError.at("too many YAML nodes (aliases expanded; an alias bomb?): expected at most "
-                       f"{limits.max_nodes}", _loc(file, node.start_mark))
-
-
 class _Builder:
+    """Turns the composed node graph into values. Each node is built once (an alias shares
+    its anchor's value) with its size (aliases expanded) and height, so an alias bomb costs
+    what its text costs and is refused by ``max_nodes`` where it grows too big."""
+
     def __init__(self, loader: yaml.SafeLoader, file: str, text: str, limits: Limits) -> None:
         self.loader = loader
         self.limits = limits
         self.file = file
         self.text = text
-        self.count = 0
         self.active: set[int] = set()
+        self.built: dict[int, tuple[Any, int, int]] = {}  # id(node) -> value, size, height
 
     def error(self, message: str, node: Node) -> LoadError:
         return LoadError.at(message, _loc(self.file, node.start_mark))
 
-    def build(self, node: Node, depth: int) -> Any:
-        self.count += 1
-        if self.count > self.limits.max_nodes:
-            raise self.error("too many YAML nodes (aliases expanded; an alias bomb?): expected at "
-                             f"most {self.limits.max_nodes}", node)
-        if depth > self.limits.max_depth:
+    def build(self, node: Node, depth: int) -> tuple[Any, int, int]:
+        """``(value, size, height)`` of ``node`` found ``depth`` levels below the root."""
+        done = self.built.get(id(node))
+        if depth + (0 if done is None else done[2]) > self.limits.max_depth:
             raise self.error(f"YAML nested too deeply: expected at most {self.limits.max_depth} "
                              "levels of lists and mappings", node)
+        if done is not None:
+            return done
         if id(node) in self.active:
             raise self.error("recursive YAML alias: an anchor used inside itself", node)
         if isinstance(node, ScalarNode):
-            return self.scalar(node)
+            done = self.built[id(node)] = (self.scalar(node), 1, 0)
+            return done
         if node.tag not in _PLAIN_TAGS:
             raise self.error(f"YAML tag {node.tag!r} is not allowed: expected plain lists and mappings",
                              node)
         self.active.add(id(node))
-        try:
-            if isinstance(node, SequenceNode):
-                out = YList()
-                out.loc = _loc(self.file, node.start_mark)
-                out.item_locs = []
-                for item in node.value:
-                    out.append(self.build(item, depth + 1))
-                    out.item_locs.append(_loc(self.file, item.start_mark))
-                return out
-            if isinstance(node, MappingNode):
-                return self.mapping(node, depth)
-            raise self.error(f"unsupported YAML node {node.id}", node)  # pragma: no cover
-        finally:
-            self.active.discard(id(node))
-
-    def mapping(self, node: MappingNode, depth: int) -> YMap:
-        out = YMap()
+        out = YList() if isinstance(node, SequenceNode) else YMap()
         out.loc = _loc(self.file, node.start_mark)
-        out.key_locs, out.value_locs = {}, {}
-        for knode, vnode in node.value:
-            if not isinstance(knode, ScalarNode):
-                raise self.error("mapping keys must be plain text, not lists or mappings", knode)
-            key = knode.value
-            if key in out:
-                first = out.key_locs[key]
-                raise self.error(f"duplicate key {key!r} (first written at line {first.line})",
-                                 knode)
-            out[key] = self.build(vnode, depth + 1)
-            out.key_locs[key] = _loc(self.file, knode.start_mark)
-            out.value_locs[key] = _loc(self.file, vnode.start_mark)
-        return out
+        size, height = 1, 0
+        if isinstance(out, YList):
+            out.item_locs = []
+            for item in node.value:
+                value, n, h = self.build(item, depth + 1)
+                out.append(value)
+                out.item_locs.append(_loc(self.file, item.start_mark))
+                size, height = size + n, max(height, h + 1)
+        else:
+            out.key_locs, out.value_locs = {}, {}
+            for knode, vnode in node.value:
+                if not isinstance(knode, ScalarNode):
+                    raise self.error("mapping keys must be plain text, not lists or mappings", knode)
+                key = knode.value
+                if key in out:
+                    raise self.error(f"duplicate key {key!r} (first written at line "
+                                     f"{out.key_locs[key].line})", knode)
+                out[key], n, h = self.build(vnode, depth + 1)
+                out.key_locs[key] = _loc(self.file, knode.start_mark)
+                out.value_locs[key] = _loc(self.file, vnode.start_mark)
+                size, height = size + n + 1, max(height, h + 1)
+        self.active.discard(id(node))
+        if size > self.limits.max_nodes:
+            raise self.error("too many YAML nodes (aliases expanded; an alias bomb?): expected "
+                             f"at most {self.limits.max_nodes}", node)
+        done = self.built[id(node)] = (out, size, height)
+        return done
 
     def scalar(self, node: ScalarNode) -> Any:
         value = self.loader.construct_object(node, deep=True)
@@ -389,7 +348,4 @@ def locate_in(s: str, offset: int) -> Location | None:
             break
     else:
         pos = i if target >= len(s) else pos
-    index = s._start + pos
-    line = s._text.count("\n", 0, index) + 1
-    column = index - (s._text.rfind("\n", 0, index) + 1) + 1
-    return Location(s.loc.file, line, column)
+    return Location(**_at(s.loc.file, s._text, s._start + pos))
