@@ -13,6 +13,7 @@ from __future__ import annotations
 import contextlib
 import glob
 import os
+import stat
 import sys
 import tempfile
 import threading
@@ -130,7 +131,7 @@ def decide_log(pipeline: Any, source: str, target: str, options: LogOptions = Lo
     with _source(source, name) as raw:
         in_fmt = input_format(source if source != "-" else "", _head(raw))
         with contextlib.ExitStack() as stack:
-            if in_fmt == "parquet" and source != "-":
+            if in_fmt == "parquet" and source != "-" and _regular(raw):
                 stream: Any = source  # pyarrow reads the file itself, without the GIL
             elif in_fmt == "parquet" or (in_fmt == "jsonl" and out_fmt != "jsonl"
                                          and options.columns != "decision"):
@@ -149,6 +150,14 @@ def decide_log(pipeline: Any, source: str, target: str, options: LogOptions = Lo
             warm.join()
             return _write(decider, _chain(first, blocks), target, out_fmt, options.columns,
                           width, raw if progress else None, viewer, total)
+
+
+def _regular(stream: BinaryIO) -> bool:
+    """Whether ``stream`` is a regular file (which pyarrow can open by its name and seek)."""
+    try:
+        return stat.S_ISREG(os.fstat(stream.fileno()).st_mode)
+    except (OSError, ValueError, AttributeError):
+        return False
 
 
 def _chain(first: FrameBlock, rest: Iterator[FrameBlock]) -> Iterator[FrameBlock]:

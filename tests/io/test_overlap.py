@@ -124,3 +124,27 @@ def test_a_parquet_read_error_midway_leaves_no_output(tmp_path, monkeypatch):
         decide_log(Pipeline(), str(source), str(tmp_path / "out.parquet"),
                    LogOptions(block_rows=1000), progress=False)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["log.parquet"]
+
+
+def test_parquet_from_stdin_or_a_pipe_reads_like_the_file(tmp_path, monkeypatch):
+    import io
+    import os
+
+    from cli.bench_logs import write_log
+
+    source = write_log(tmp_path / "log.parquet", 2500)
+    want = tmp_path / "want.parquet"
+    decide_log(Pipeline(), str(source), str(want), LogOptions(block_rows=1000), progress=False)
+    stdin = io.BufferedReader(io.BytesIO(source.read_bytes()))  # peekable, as a real stdin
+    monkeypatch.setattr("sys.stdin", io.TextIOWrapper(stdin))
+    decide_log(Pipeline(), "-", str(tmp_path / "stdin.parquet"), LogOptions(block_rows=1000),
+               progress=False)
+    assert (tmp_path / "stdin.parquet").read_bytes() == want.read_bytes()
+    fifo = tmp_path / "pipe"
+    os.mkfifo(fifo)
+    feeder = threading.Thread(target=lambda: fifo.write_bytes(source.read_bytes()))
+    feeder.start()
+    decide_log(Pipeline(), str(fifo), str(tmp_path / "pipe.parquet"), LogOptions(block_rows=1000),
+               progress=False)
+    feeder.join()
+    assert (tmp_path / "pipe.parquet").read_bytes() == want.read_bytes()
