@@ -41,7 +41,8 @@ from dsmt.neutro import bad_truths_message, discount_values, truth_rows
 from petri.batch import BatchMachine
 
 __all__ = ["FAST_RULES", "FrameDecider", "BatchOutput", "run_batch", "CHUNK", "BATCH_BACKENDS",
-           "NumbaProgram", "FrameKernel", "MassView", "discount_source", "bad_truths_message"]
+           "NumbaProgram", "FrameKernel", "MassView", "discount_source", "bad_truths_message",
+           "frame_call_source", "Recycled"]
 
 #: Rules with generated kernels.
 FAST_RULES = KERNEL_RULES
@@ -528,15 +529,13 @@ class FrameKernel:
         self._store = struct.Struct(f"{count * n}d").pack_into  # the truths, in one call
         self._at = at * 8
         self._masses = raw[(at + count * n) * 8:]  # observer masses, then fused
-        self._missing = (math.nan,) * n
         self.obs_elements = tuple(decider.kernels.obs_elements)
         self.out_elements = tuple(decider.kernels.out_elements)
-        self._obs_at = tuple(o * k * 8 for o in range(count))
         self._fused_at = count * k * 8
         self._unpack_obs = struct.Struct(f"{k}d").unpack_from
         self._unpack_fused = struct.Struct(f"{e}d").unpack_from
         self.call = program.module.decide_one
-        self._store(self.work, self._at, *self._missing * count)
+        self._store(self.work, self._at, *(math.nan,) * (count * n))
         self.call(self.work, count, self.n_params)  # compile (or load the cache)
         signatures = self.call.signatures
         if len(signatures) == 1:  # the compiled entry point: no argument type dispatch
@@ -546,33 +545,54 @@ class FrameKernel:
         self.outcomes = table.outcomes
         self.rows = tuple((table.paths[p], table.stages[s])
                           for p, s in zip(paths.tolist(), table.stage.tolist()))
+        scope = {"nan": math.nan, "store": self._store, "work": self.work, "at": self._at,
+                 "call": self.call, "n_params": self.n_params, "n_rows": len(self.rows),
+                 "rows": self.rows, "raw": self._masses, "outcomes": self.outcomes,
+                 "View": MassView, "keys": self.obs_elements, "unpack": self._unpack_obs,
+                 "out_keys": self.out_elements, "unpack_fused": self._unpack_fused,
+                 "fused_at": self._fused_at}
+        exec(compile(frame_call_source(count, n, k * 8), "<FrameKernel.decide>", "exec"), scope)
+        #: ``decide(observers)``: one frame (see the class docstring), the function
+        #: :func:`frame_call_source` writes for this count and n.
+        self.decide = scope["decide"]
 
-    def decide(self, observers: Sequence[Any]
-               ) -> tuple[str, tuple[str, ...], str | None, tuple[Any, ...], "MassView"] | None:
-        """One frame of ``count`` observers (see the class docstring)."""
-        n = self.n
-        flat: list[float] = []
-        for t in observers:
-            if t is None:
-                flat += self._missing
-                continue
-            if (type(t) is not tuple and type(t) is not list) or len(t) != n:
-                return None
-            for v in t:  # [0, 1] is the kernel's check; NaN, which it reads as missing, is not
-                if type(v) is not float or v != v:  # ints, bools, strings...: the checked path
-                    return None
-            flat += t
-        self._store(self.work, self._at, *flat)
-        err, code, p = self.call(self.work, self.count, self.n_params)
-        if err >= 0 or code < 0 or p >= len(self.rows):
-            return None
-        fired, stage = self.rows[p]
-        masses = self._masses.tobytes()  # the kernel's answers, kept (the buffer is reused)
-        keys, unpack = self.obs_elements, self._unpack_obs
-        views = tuple([None if t is None else MassView(keys, unpack, masses, at)
-                       for at, t in zip(self._obs_at, observers)])
-        return (self.outcomes[code], fired, stage, views,
-                MassView(self.out_elements, self._unpack_fused, masses, self._fused_at))
+
+def frame_call_source(count: int, n: int, obs_bytes: int) -> str:
+    """The text of :meth:`FrameKernel.decide` for ``count`` observers of ``n`` truths,
+    unrolled (no loop, no list per call): each observer ``None`` (stored as NaN, which the
+    kernel reads as missing) or a list or tuple of n floats without NaN, else ``None`` is
+    returned (the checked path); the [0, 1] check is the kernel's. Only numbers and names of
+    our own go into it (the free names are :class:`FrameKernel`'s, see there).
+
+    >>> print(frame_call_source(1, 2, 56).splitlines()[4])
+            if type(v0_0) is not float or type(v0_1) is not float or v0_0 != v0_0 or v0_1 != v0_1:
+    """
+    names = [f"o{k}" for k in range(count)]
+    lines = ["def decide(observers):", f"    {', '.join(names)}, = observers"]
+    truths: list[str] = []
+    for o in names:
+        vs = [f"v{o[1:]}_{h}" for h in range(n)]
+        truths += vs
+        checks = [f"type({v}) is not float" for v in vs] + [f"{v} != {v}" for v in vs]
+        lines += [f"    if (type({o}) is tuple or type({o}) is list) and len({o}) == {n}:",
+                  f"        {', '.join(vs)}, = {o}",
+                  f"        if {' or '.join(checks)}:",
+                  "            return None",
+                  f"    elif {o} is None:",
+                  f"        {' = '.join(vs)} = nan",
+                  "    else:",
+                  "        return None"]
+    views = "".join(f"None if {o} is None else View(keys, unpack, masses, {k * obs_bytes}), "
+                    for k, o in enumerate(names))
+    lines += [f"    store(work, at, {', '.join(truths)})",
+              f"    err, code, p = call(work, {count}, n_params)",
+              "    if err >= 0 or code < 0 or p >= n_rows:",
+              "        return None",
+              "    fired, stage = rows[p]",
+              "    masses = raw.tobytes()  # the kernel's answers, kept (the buffer is reused)",
+              f"    return (outcomes[code], fired, stage, ({views}),",
+              "            View(out_keys, unpack_fused, masses, fused_at))"]
+    return "\n".join(lines) + "\n"
 
 
 class MassView(Mapping):
