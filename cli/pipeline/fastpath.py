@@ -473,29 +473,35 @@ class Recycled:
 
     #: Bytes kept for reuse at most.
     LIMIT = 512 << 20
+    #: Arrays kept per shape (``decide --input`` has a few blocks in flight between threads).
+    DEPTH = 4
 
     def __init__(self) -> None:
-        self._kept: dict[tuple[Any, ...], np.ndarray] = {}
+        self._kept: dict[tuple[Any, ...], list[np.ndarray]] = {}
         self._lock = threading.Lock()  # one pipeline may run on several threads (Dask)
 
     def empty(self, shape: tuple[int, ...], dtype: Any) -> np.ndarray:
         """An array like ``np.empty(shape, dtype)``: a kept one nobody else holds, or new."""
         key = (shape, dtype)
         with self._lock:
-            kept = self._kept.get(key)
-            # references: the pool's, ``kept``, getrefcount's argument; a weak one could
-            # revive it
-            if kept is not None and sys.getrefcount(kept) == 3 and not weakref.getweakrefcount(kept):
-                return kept
-            del kept
+            kept = self._kept.pop(key, [])
+            self._kept[key] = kept  # the most recently used shape last
+            for array in kept:
+                # references: the list's, ``array``, getrefcount's argument; a weak one
+                # could revive it
+                if sys.getrefcount(array) == 3 and not weakref.getweakrefcount(array):
+                    return array
             fresh = np.empty(shape, dtype)
-            self._kept.pop(key, None)
-            self._kept[key] = fresh
-            total = sum(a.nbytes for a in self._kept.values())
-            for old in list(self._kept):  # the oldest first
-                if total <= self.LIMIT:
+            kept.append(fresh)
+            if len(kept) > self.DEPTH:
+                del kept[0]
+            total = sum(a.nbytes for arrays in self._kept.values() for a in arrays)
+            for old in list(self._kept):  # the least recently used shapes first
+                if total <= self.LIMIT or old == key:
                     break
-                total -= self._kept.pop(old).nbytes
+                total -= sum(a.nbytes for a in self._kept.pop(old))
+            while total > self.LIMIT and len(kept) > 1:
+                total -= kept.pop(0).nbytes
             return fresh
 
 
