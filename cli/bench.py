@@ -95,7 +95,7 @@ def baseline_latency(calls: int = 20_000) -> tuple[float, float]:
     return _stats(_timed(decide_baseline, items))
 
 
-def batch_throughput(frames: int = 1_000_000, repeats: int = 3,
+def batch_throughput(frames: int = 1_000_000, repeats: int = 10,
                      frame: Any = None) -> tuple[float, str]:
     """Frames per second of ``Pipeline.run_frames`` over ``frames`` scenario frames (the
     best of ``repeats`` runs, the least disturbed by other load, as ``timeit`` advises) and
