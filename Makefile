@@ -9,13 +9,19 @@ PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed-stamp
 SUDO   := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: demo test bench fuzz graphviz chromium docs-images clean
+.PHONY: demo test bench bytecode fuzz graphviz chromium docs-images clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
 	$(PY) -m pip install --quiet -e '.[dev,sense,dask]'
+	$(MAKE) --no-print-directory bytecode
 	touch $(STAMP)
+
+# The project's own modules compiled once: a shell with PYTHONDONTWRITEBYTECODE=1 (as here)
+# would otherwise recompile them on every command start (about 0.5 s of a short run).
+bytecode:
+	$(PY) -m compileall -q dsmt petri cli nets >/dev/null
 
 graphviz:
 	@command -v dot >/dev/null 2>&1 || { \
@@ -32,7 +38,7 @@ chromium:
 docs-images: $(STAMP) graphviz
 	$(PY) -m cli.report.docs_images docs/img
 
-demo: $(STAMP) graphviz chromium
+demo: $(STAMP) bytecode graphviz chromium
 	$(VENV)/bin/dsmt-grasp simulate --out simulation
 	@echo "Report: simulation/report.md"
 
@@ -40,7 +46,7 @@ demo: $(STAMP) graphviz chromium
 test: $(STAMP) graphviz chromium
 	$(PY) -m pytest -q -p no:cacheprovider; rc=$$?; [ $$rc -eq 5 ] && rc=0; exit $$rc
 
-bench: $(STAMP)
+bench: $(STAMP) bytecode
 	$(VENV)/bin/dsmt-grasp bench
 
 fuzz: $(STAMP)
