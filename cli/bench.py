@@ -110,7 +110,7 @@ def _best(run: Callable[[Any], Any], item: Any, repeats: int) -> float:
     return best
 
 
-def batch_throughput(frames: int = 1_000_000, repeats: int = 3,
+def batch_throughput(frames: int = 1_000_000, repeats: int = 10,
                      frame: Any = None) -> tuple[float, str]:
     """Frames per second of ``Pipeline.run_frames`` over ``frames`` scenario frames (the
     best of ``repeats`` runs, the least disturbed by other load, as ``timeit`` advises) and

@@ -25,6 +25,10 @@ from __future__ import annotations
 import math
 import operator
 import os
+import struct
+import sys
+import threading
+import weakref
 from collections.abc import Iterator, Mapping, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from typing import Any
@@ -37,7 +41,8 @@ from dsmt.neutro import bad_truths_message, discount_values, truth_rows
 from petri.batch import BatchMachine
 
 __all__ = ["FAST_RULES", "FrameDecider", "BatchOutput", "run_batch", "CHUNK", "BATCH_BACKENDS",
-           "NumbaProgram", "FrameKernel", "MassView", "discount_source", "bad_truths_message"]
+           "NumbaProgram", "FrameKernel", "MassView", "discount_source", "bad_truths_message",
+           "frame_call_source", "Recycled"]
 
 #: Rules with generated kernels.
 FAST_RULES = KERNEL_RULES
@@ -298,18 +303,21 @@ def run(truths, rel, c_total, c_pair, p, observers, fused, outcome, path, bad, c
 
 
 @njit(cache=True, error_model='numpy', nogil=True)
-def decide_one(work, count, rel, c_total, c_pair, p):
+def decide_one(work, count, n_params):
     # one frame on the caller's thread (no thread launch), for Pipeline.decide: work holds
-    # the truths (count, n) then the observer masses (count, k) then the fused masses
-    a = count * @N@
-    b = a + count * @K@
-    truths = work[:a].reshape((1, count, @N@))
-    observers = work[a:b].reshape((1, count, @K@))
-    fused = work[b:b + @E@].reshape((1, @E@))
-    outcome = np.empty(1, dtype=np.int32)
-    path = np.empty(1, dtype=np.int32)
-    err = decide(truths, 0, rel, c_total, c_pair, p, observers, fused, outcome, path)
-    return err, outcome[0], path[0]
+    # c_total, c_pair, the params, the reliabilities (count), the truths (count, n), the
+    # observer masses (count, k), the fused masses: one array, so a call converts little
+    p = work[2:2 + n_params]
+    rel = work[2 + n_params:2 + n_params + count]
+    a = 2 + n_params + count
+    b = a + count * @N@
+    c = b + count * @K@
+    truths = work[a:b].reshape((1, count, @N@))
+    observers = work[b:c].reshape((1, count, @K@))
+    fused = work[c:c + @E@].reshape((1, @E@))
+    codes = np.empty(2, dtype=np.int32)
+    err = decide(truths, 0, rel, work[0], work[1], p, observers, fused, codes[:1], codes[1:])
+    return err, codes[0], codes[1]
 """
 
 #: The net step of the per-frame function (left out where the numpy net serves, see
@@ -404,6 +412,7 @@ class NumbaProgram:
         self.n_out = n_out
         self.n_obs = n_obs
         self.params = np.array(list(batch.bound.params.values()), dtype=np.float64)
+        self.outputs = Recycled()
 
     @classmethod
     def of(cls, decider: FrameDecider, batch: BatchMachine) -> "NumbaProgram | str":
@@ -491,10 +500,11 @@ class NumbaProgram:
         each chunk (flat index) or -1."""
         frames, count, _ = t.shape
         rows = frames if masses else 0  # the decision-only loop never touches its mass arrays
-        observers = np.empty((rows, count, self.n_obs))
-        fused = np.empty((rows, self.n_out))
-        outcome = np.empty(frames, dtype=np.int32)
-        path = np.empty(frames, dtype=np.int32)
+        empty = self.outputs.empty
+        observers = empty((rows, count, self.n_obs), np.float64)
+        fused = empty((rows, self.n_out), np.float64)
+        outcome = empty((frames,), np.int32)
+        path = empty((frames,), np.int32)
         bad = np.full((frames + chunk - 1) // chunk, -1, dtype=np.int64)
         c_total, c_pair = self.constants(decider)
         module = self.module if masses else self.decisions_module()
@@ -504,34 +514,93 @@ class NumbaProgram:
         return outcome, path, observers, fused, bad
 
 
+class Recycled:
+    """Output arrays handed out again once nobody holds them (their only references are
+    this pool's): a batch of a million frames writes 230 MB of masses, and fresh pages from
+    the system cost about as much as the kernel itself. The kernel writes every element,
+    so nothing of an earlier run shows; at most :attr:`LIMIT` bytes are kept.
+
+    >>> pool = Recycled()
+    >>> first = id(pool.empty((8,), np.float64))
+    >>> id(pool.empty((8,), np.float64)) == first   # dropped at once: the same array again
+    True
+    >>> held = pool.empty((8,), np.float64)
+    >>> pool.empty((8,), np.float64) is held         # still held by the caller: a new one
+    False
+    """
+
+    #: Bytes kept for reuse at most.
+    LIMIT = 512 << 20
+    #: Arrays kept per shape (``decide --input`` has a few blocks in flight between threads).
+    DEPTH = 4
+
+    def __init__(self) -> None:
+        self._kept: dict[tuple[Any, ...], list[np.ndarray]] = {}
+        self._lock = threading.Lock()  # one pipeline may run on several threads (Dask)
+
+    def empty(self, shape: tuple[int, ...], dtype: Any) -> np.ndarray:
+        """An array like ``np.empty(shape, dtype)``: a kept one nobody else holds, or new."""
+        key = (shape, dtype)
+        with self._lock:
+            kept = self._kept.pop(key, [])
+            self._kept[key] = kept  # the most recently used shape last
+            for array in kept:
+                # references: the list's, ``array``, getrefcount's argument; a weak one
+                # could revive it
+                if sys.getrefcount(array) == 3 and not weakref.getweakrefcount(array):
+                    return array
+            fresh = np.empty(shape, dtype)
+            kept.append(fresh)
+            if len(kept) > self.DEPTH:
+                del kept[0]
+            total = sum(a.nbytes for arrays in self._kept.values() for a in arrays)
+            for old in list(self._kept):  # the least recently used shapes first
+                if total <= self.LIMIT or old == key:
+                    break
+                total -= sum(a.nbytes for a in self._kept.pop(old))
+            while total > self.LIMIT and len(kept) > 1:
+                total -= kept.pop(0).nbytes
+            return fresh
+
+
 class FrameKernel:
     """The compiled single-frame path: :class:`NumbaProgram`'s ``decide_one`` (the batch
     loop's per-frame function ``decide``, compiled without ``parallel``) on one work buffer
-    made once (truths, then observer masses, then fused masses: one array to pass).
+    made once: the constants (``c_total``, ``c_pair``, the params, the reliabilities), then
+    the truths, the observer masses and the fused masses, so a call passes one array.
 
-    One kernel serves one observer count; :meth:`decide` returns the frame's
-    ``(outcome, fired, stage, observers, fused)`` as the Python path gives them (masses as
-    lists over the observer and output elements, ``None`` for a missing observer), or
-    ``None`` when the frame needs the Python path (a bad truth, an unusual net run).
+    One kernel serves one observer count; :meth:`decide` takes the observers as given (a
+    list or tuple of ``count`` items) and returns the frame's
+    ``(outcome, fired, stage, observers, fused)`` with the masses as :class:`MassView`
+    (``None`` for a missing observer), or ``None`` when the frame needs the checked path:
+    anything but ``None`` or n floats for an observer, a NaN (the batch path's spelling of a
+    missing observer), a truth outside [0, 1] (the kernel's own check,
+    :func:`dsmt.neutro.is_truth` as generated), an unusual net run.
     """
 
     def __init__(self, program: "NumbaProgram", decider: FrameDecider, batch: BatchMachine,
                  count: int) -> None:
-        n = decider.n
+        n, k, e = decider.n, program.n_obs, program.n_out
+        rel = [1.0] * count if decider.reliability is None else list(decider.reliability[:count])
+        head = [*program.constants(decider), *program.params.tolist(), *rel]
         self.count = count
-        self.work = np.zeros(count * (n + program.n_obs) + program.n_out)
-        self.slots = memoryview(self.work).cast("B").cast("d")  # float stores without numpy
         self.n = n
-        self.spans = tuple((count * n + o * program.n_obs, count * n + (o + 1) * program.n_obs)
-                           for o in range(count))
-        self.fused_at = count * (n + program.n_obs)
-        self.rel = np.ones(count) if decider.reliability is None else np.array(
-            decider.reliability[:count], dtype=np.float64)
-        self.c_total, self.c_pair = program.constants(decider)
-        self.params = program.params
+        self.n_params = len(program.params)
+        at = len(head)
+        self.work = np.zeros(at + count * (n + k) + e)
+        self.work[:at] = head
+        raw = memoryview(self.work).cast("B")
+        self._store = struct.Struct(f"{count * n}d").pack_into  # the truths, in one call
+        self._at = at * 8
+        self._masses = raw[(at + count * n) * 8:]  # observer masses, then fused
+        self.obs_elements = tuple(decider.kernels.obs_elements)
+        self.out_elements = tuple(decider.kernels.out_elements)
+        self._fused_at = count * k * 8
+        self._unpack_obs = struct.Struct(f"{k}d").unpack_from
+        self._unpack_fused = struct.Struct(f"{e}d").unpack_from
         self.call = program.module.decide_one
-        self.fill_checked([None] * count)
-        self.call(self.work, count, self.rel, self.c_total, self.c_pair, self.params)  # compile
+        self._store(self.work, self._at, *(math.nan,) * (count * n))
+        self.call(self.work, count, self.n_params)  # compile (or load the cache)
         signatures = self.call.signatures
         if len(signatures) == 1:  # the compiled entry point: no argument type dispatch
             self.call = self.call.overloads[signatures[0]].entry_point
@@ -540,67 +609,88 @@ class FrameKernel:
         self.outcomes = table.outcomes
         self.rows = tuple((table.paths[p], table.stages[s])
                           for p, s in zip(paths.tolist(), table.stage.tolist()))
+        scope = {"nan": math.nan, "store": self._store, "work": self.work, "at": self._at,
+                 "call": self.call, "n_params": self.n_params, "n_rows": len(self.rows),
+                 "rows": self.rows, "raw": self._masses, "outcomes": self.outcomes,
+                 "View": MassView, "keys": self.obs_elements, "unpack": self._unpack_obs,
+                 "out_keys": self.out_elements, "unpack_fused": self._unpack_fused,
+                 "fused_at": self._fused_at}
+        exec(compile(frame_call_source(count, n, k * 8), "<FrameKernel.decide>", "exec"), scope)
+        #: ``decide(observers)``: one frame (see the class docstring), the function
+        #: :func:`frame_call_source` writes for this count and n.
+        self.decide = scope["decide"]
 
-    def fill_checked(self, observers: Any) -> bool:
-        """Store ``observers`` when they are the common case (a list or tuple of ``count``
-        items, each ``None`` or a list or tuple of n floats in [0, 1], the check of
-        :meth:`cli.pipeline.Pipeline.decide`'s inline path); False (anything else) leaves
-        them to the full checks."""
-        if type(observers) not in (list, tuple) or len(observers) != self.count:
-            return False
-        slots, n = self.slots, self.n
-        j = 0
-        for t in observers:
-            if t is None:
-                for h in range(j, j + n):
-                    slots[h] = math.nan
-                j += n
-                continue
-            if type(t) not in (list, tuple) or len(t) != n:
-                return False
-            for v in t:
-                if not (type(v) is float and 0.0 <= v <= 1.0):
-                    return False
-                slots[j] = v
-                j += 1
-        return True
 
-    def decide(self, truths: Sequence[tuple[float, ...] | None], filled: bool = False
-               ) -> tuple[str, tuple[str, ...], str | None, list[Any], list[float]] | None:
-        """One frame of ``count`` validated truths (see the class docstring); ``filled``:
-        :meth:`fill_checked` stored them already."""
-        if not filled and not self.fill_checked(truths):
-            return None
-        err, code, p = self.call(self.work, self.count, self.rel, self.c_total, self.c_pair,
-                                 self.params)
-        if err >= 0 or code < 0 or p >= len(self.rows):
-            return None
-        fired, stage = self.rows[p]
-        values = self.work.tolist()
-        masses = [values[a:b] if t is not None else None for (a, b), t in zip(self.spans, truths)]
-        return self.outcomes[code], fired, stage, masses, values[self.fused_at:]
+def frame_call_source(count: int, n: int, obs_bytes: int) -> str:
+    """The text of :meth:`FrameKernel.decide` for ``count`` observers of ``n`` truths,
+    unrolled (no loop, no list per call): each observer ``None`` (stored as NaN, which the
+    kernel reads as missing) or a list or tuple of n floats without NaN, else ``None`` is
+    returned (the checked path); the [0, 1] check is the kernel's. Only numbers and names of
+    our own go into it (the free names are :class:`FrameKernel`'s, see there).
+
+    >>> print(frame_call_source(1, 2, 56).splitlines()[4])
+            if type(v0_0) is not float or type(v0_1) is not float or v0_0 != v0_0 or v0_1 != v0_1:
+    """
+    names = [f"o{k}" for k in range(count)]
+    lines = ["def decide(observers):", f"    {', '.join(names)}, = observers"]
+    truths: list[str] = []
+    for o in names:
+        vs = [f"v{o[1:]}_{h}" for h in range(n)]
+        truths += vs
+        checks = [f"type({v}) is not float" for v in vs] + [f"{v} != {v}" for v in vs]
+        lines += [f"    if (type({o}) is tuple or type({o}) is list) and len({o}) == {n}:",
+                  f"        {', '.join(vs)}, = {o}",
+                  f"        if {' or '.join(checks)}:",
+                  "            return None",
+                  f"    elif {o} is None:",
+                  f"        {' = '.join(vs)} = nan",
+                  "    else:",
+                  "        return None"]
+    views = "".join(f"None if {o} is None else View(keys, unpack, masses, {k * obs_bytes}), "
+                    for k, o in enumerate(names))
+    lines += [f"    store(work, at, {', '.join(truths)})",
+              f"    err, code, p = call(work, {count}, n_params)",
+              "    if err >= 0 or code < 0 or p >= n_rows:",
+              "        return None",
+              "    fired, stage = rows[p]",
+              "    masses = raw.tobytes()  # the kernel's answers, kept (the buffer is reused)",
+              f"    return (outcomes[code], fired, stage, ({views}),",
+              "            View(out_keys, unpack_fused, masses, fused_at))"]
+    return "\n".join(lines) + "\n"
 
 
 class MassView(Mapping):
     """Masses keyed by element (a read-only mapping, equal to the dict of the same items)
     whose dict is made on first access: a decision's masses cost nothing until read.
 
+    ``MassView(keys, values)``, or ``MassView(keys, unpack, data, offset)``: the values are
+    ``unpack(data, offset)`` (a :class:`struct.Struct`'s ``unpack_from`` over the kernel's
+    bytes), decoded on first access too.
+
     >>> m = MassView(("Sp", "Pa"), [0.25, 0.75])
     >>> m["Pa"], m == {"Sp": 0.25, "Pa": 0.75}, m
     (0.75, True, {'Sp': 0.25, 'Pa': 0.75})
+    >>> MassView(("Sp", "Pa"), struct.Struct("2d").unpack_from, struct.pack("3d", 0, .5, .5), 8)
+    {'Sp': 0.5, 'Pa': 0.5}
     """
 
-    __slots__ = ("_keys", "_values", "_dict")
+    __slots__ = ("_keys", "_values", "_data", "_offset", "_dict")
 
-    def __init__(self, keys: Sequence[str], values: Sequence[float]) -> None:
+    def __init__(self, keys: Sequence[str], values: Any, data: bytes | None = None,
+                 offset: int = 0) -> None:
         self._keys = keys
         self._values = values
+        self._data = data
+        self._offset = offset
         self._dict: dict[str, float] | None = None
 
     def _items(self) -> dict[str, float]:
         d = self._dict
         if d is None:
-            d = self._dict = dict(zip(self._keys, self._values))
+            values = self._values
+            if self._data is not None:
+                values = values(self._data, self._offset)
+            d = self._dict = dict(zip(self._keys, values))
         return d
 
     def __getitem__(self, key: str) -> float:
@@ -618,6 +708,11 @@ class MassView(Mapping):
         return self._items() == other if isinstance(other, dict) else super().__eq__(other)
 
     __hash__ = None  # type: ignore[assignment]  # as a dict's
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        """Pickled as its keys and values (a Dask worker's decisions travel so)."""
+        items = self._items()
+        return MassView, (tuple(items), tuple(items.values()))
 
     def __repr__(self) -> str:
         return repr(self._items())

@@ -119,12 +119,13 @@ class Decision:
 _DECISION_FIELDS = tuple(f.name for f in fields(Decision))
 
 
-def _decision(*values: Any) -> Decision:
-    """``Decision(*values)`` (every field, in order) without the frozen dataclass's
-    per-field ``object.__setattr__``: the single-frame fast path's constructor."""
-    decision = object.__new__(Decision)
-    decision.__dict__.update(zip(_DECISION_FIELDS, values))
-    return decision
+#: The single-frame fast path makes a Decision from one dict of its fields (no per-field
+#: ``object.__setattr__`` of the frozen dataclass); the names must be Decision's.
+_new = object.__new__
+_set = object.__setattr__
+if tuple(_DECISION_FIELDS) != ("outcome", "decision", "shape", "grasp", "step", "fired",
+                               "observers", "fused", "trace"):  # pragma: no cover
+    raise AssertionError("Pipeline.decide names Decision's fields")
 
 
 class DeferredLabels(SequenceABC):
@@ -362,32 +363,40 @@ class Pipeline:
                trace: bool = False) -> Decision:
         """Decide one frame from observer truths: each a sequence of the frame's n truths in
         [0, 1] (or a mapping keyed by hypothesis id), or ``None`` for a missing observer."""
-        self._check_previous(previous)
+        if previous is not None:
+            self._check_previous(previous)
         if self._fast is not None and not trace:
-            fast = self._fast
             kernel = (self._frame_kernels.get(len(observers), False)
                       if type(observers) in (list, tuple) else None)
-            if kernel and kernel.fill_checked(observers):
-                truths = observers
-                got = kernel.decide(truths, filled=True)
-            else:
+            got = kernel.decide(observers) if kernel else None
+            if got is None:
+                fast = self._fast
                 truths = self._fast_truths(observers)
                 if kernel is False:
                     kernel = self._frame_kernel(len(truths))
                 got = kernel.decide(truths) if kernel is not None else None
-            if got is not None:
-                outcome, fired, stage, masses, fused = got
+                if got is None:
+                    masses = fast.masses(truths)
+                    fused = fast.fuse(masses)
+                    outcome, fired, stage = fast.run_net(fast.select(fused))
+                    obs = self._obs_elements
+                    got = (outcome, fired, stage,
+                           tuple(MassView(obs, m) if m is not None else None for m in masses),
+                           MassView(self._fused_elements, fused))
+            outcome, fired, stage, masses, fused = got
+            chosen = outcome if outcome in self._names else previous
+            made = _new(Decision)  # Decision(...) without the frozen per-field setattr
+            if chosen is None:
+                _set(made, "__dict__", {"outcome": outcome, "decision": None, "shape": None,
+                                        "grasp": None, "step": stage, "fired": fired,
+                                        "observers": masses, "fused": fused, "trace": None})
             else:
-                masses = fast.masses(truths)
-                fused = fast.fuse(masses)
-                outcome, fired, stage = fast.run_net(fast.select(fused))
-            decision = outcome if outcome in self._names else previous
-            obs = self._obs_elements
-            return _decision(outcome, decision, self._names.get(decision),
-                             dict(self._grasp_json[decision]) if decision is not None else None,
-                             stage, fired,
-                             tuple(MassView(obs, m) if m is not None else None for m in masses),
-                             MassView(self._fused_elements, fused), None)
+                _set(made, "__dict__", {"outcome": outcome, "decision": chosen,
+                                        "shape": self._names[chosen],
+                                        "grasp": dict(self._grasp_json[chosen]), "step": stage,
+                                        "fired": fired, "observers": masses, "fused": fused,
+                                        "trace": None})
+            return made
         masses = self.observer_masses(observers)
         present = [m for m in masses if m is not None]
         fused = combine(present, rule=self.rule) if present else Mass.vacuous(self.frame)
@@ -606,6 +615,20 @@ class Pipeline:
                             LabelColumn(result.stage, result.stages),
                             LabelColumn(out.path, result.paths), out.observers, out.fused,
                             self._obs_elements, self._fused_elements)
+
+    def prepare_batch(self, observers: int | None = None, masses: bool = True) -> None:
+        """Load the batch path's compiled code now rather than at the first
+        :meth:`run_frames` (numba's import and cached machine code take about a second), so
+        a caller can do it on a thread while it reads its input; ``observers`` the count it
+        will give (default: one per reliability, else one), ``masses`` as it will ask
+        :meth:`run_frames`. Errors wait for the real run."""
+        if self._fast is None:
+            return
+        count = observers or (len(self.reliability) if self.reliability is not None else 1)
+        try:
+            self._run_batch(np.full((1, count, self.spec.n), np.nan), masses)
+        except (ValueError, RuntimeError, petri.RunError):
+            pass
 
     def _run_frames_single(self, array: np.ndarray, dwell: int) -> FrameResults:
         from dsmt.neutro import truth_rows
