@@ -11,6 +11,7 @@ import dataclasses
 import random
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
+from itertools import compress
 from typing import Any
 
 from petri.binders import Binder
@@ -161,6 +162,7 @@ class Machine:
         self._transitions = ts
         self._path_index = {t.path: t for t in ts}
         self._order = tuple(sorted(ts, key=lambda t: (t.priority, t.k)))
+        self._watch = _watch_lists(self._order, len(self.places))
         if max_steps is None and len(ts) >= self.max_steps and \
                 acyclic_state_machine(self.codegen_tables()):
             self.max_steps = len(ts) + 1  # a token visiting each place once always stops
@@ -367,7 +369,12 @@ class Machine:
         """The transitions that may fire at ``m``: token conditions and guard, lowest
         enabled priority only, in file order; at most ``limit`` of them."""
         found: list[TransitionTable] = []
-        for t in self._order:
+        order: Sequence[TransitionTable] = self._order
+        if self._watch is not None:  # a large net: only those whose watched place is marked
+            free, watched = self._watch
+            at = set(free).union(*(watched[i] for i in compress(range(len(m)), m)))
+            order = [order[j] for j in sorted(at)]
+        for t in order:
             if found and t.priority > found[0].priority:
                 break
             if not all(TOKEN_TESTS[op](m[i], b) for i, op, b in t.tests):
@@ -453,6 +460,26 @@ def _move(m: list[int], t: TransitionTable) -> None:
         m[i] -= w
     for i, w in t.outputs:
         m[i] += w
+
+
+_WATCH_MIN = 32
+"""From this many transitions on, :meth:`Machine._candidates` looks only at the transitions
+whose watched input place is marked (a 6,000-transition chain: a scan of all per step)."""
+
+
+def _watch_lists(order: Sequence[TransitionTable], places: int
+                 ) -> tuple[tuple[int, ...], list[tuple[int, ...]]] | None:
+    """For nets of :data:`_WATCH_MIN` transitions or more: the positions in ``order`` of the
+    transitions without an input arc (always looked at), and per place those that watch it
+    (their first input place: a transition whose input place is empty cannot fire)."""
+    if len(order) < _WATCH_MIN:
+        return None
+    free: list[int] = []
+    watched: list[list[int]] = [[] for _ in range(places)]
+    for j, t in enumerate(order):
+        first = next((i for i, test, bound in t.tests if test == ">=" and bound >= 1), None)
+        (free if first is None else watched[first]).append(j)
+    return tuple(free), [tuple(w) for w in watched]
 
 
 class Simulator:

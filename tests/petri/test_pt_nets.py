@@ -164,3 +164,50 @@ def test_a_simulator_steps_fires_and_keeps_its_history():
     assert m.enabled({"crit1": 1, "idle2": 1}) == ("mutex/leave1",)
     assert m.fire({"crit1": 1, "idle2": 1}, "mutex/leave1") == petri.Marking(
         {"idle1": 1, "idle2": 1, "lock": 1})
+
+
+# -- large nets: the interpreter looks only at transitions whose input place is marked ------
+def _random_net(rng, transitions: int) -> str:
+    """A random P/T net text: weights, inhibitor arcs, capacities, priorities, tokens on a
+    few of its places."""
+    places = [f"p{i}" for i in range(transitions // 2 + 3)]
+    lines = ["net: big", "choice: first", "places:"]
+    for p in places:
+        cap = f", capacity: {rng.randrange(2, 6)}" if rng.random() < 0.2 else ""
+        lines.append(f"  {p}: {{tokens: {rng.choice([0, 0, 0, 1, 2])}{cap}}}")
+    lines.append("transitions:")
+    for k in range(transitions):
+        ins = {p: rng.choice([1, 1, 2]) for p in rng.sample(places, rng.randrange(1, 3))}
+        outs = {p: rng.choice([1, 1, 2]) for p in rng.sample(places, rng.randrange(0, 3))}
+        inhibit = {rng.choice(places): rng.randrange(1, 3)} if rng.random() < 0.15 else {}
+        lines.append(f"  - {{id: t{k}, in: {ins}, out: {outs}, inhibit: {inhibit}, "
+                     f"priority: {rng.choice([0, 0, 0, 1])}}}")
+    return "\n".join(lines) + "\n"
+
+
+def _by_the_firing_rule(flat, steps: int) -> tuple[str, ...]:
+    """The run of ``choice: first`` computed from :mod:`petri.semantics` alone."""
+    from petri.semantics import capacities, choose, fire
+
+    marking, fired = flat.initial_marking, []
+    capacity = capacities(flat)
+    for _ in range(steps):
+        enabled = [t for t in flat.transitions if is_enabled(t, marking, capacity)]
+        if not enabled:
+            break
+        low = min(t.priority for t in enabled)
+        t = choose([t for t in enabled if t.priority == low], "first", None)
+        marking = fire(t, marking, capacity)
+        fired.append(t.path)
+    return tuple(fired)
+
+
+@pytest.mark.parametrize("seed", range(12))
+def test_a_large_net_fires_what_the_firing_rule_says(seed):
+    import random
+
+    from petri.flatten import flatten
+
+    net = petri.load(_random_net(random.Random(seed), 40 + 7 * seed))
+    result = petri.compile(net).run(max_steps=200)
+    assert result.fired == _by_the_firing_rule(flatten(net), 200)
