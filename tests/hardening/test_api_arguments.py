@@ -18,6 +18,8 @@ from dsmt import DsmtError, Frame, Mass
 FRAME = Frame(("Sp", "Pa", "Cy"))
 MASS = Mass(FRAME, {"Sp": 0.6, "Sp|Pa": 0.4})
 BAD = [None, 5, "abc", (), 10 ** 400, float("nan"), object()]
+#: Test ids that are the same in every process (an object's repr names its address).
+BAD_IDS = ["None", "5", "abc", "()", "10**400", "nan", "object()"]
 FUNCTIONS = sorted(name for name in dsmt.__all__
                    if callable(getattr(dsmt, name)) and not inspect.isclass(getattr(dsmt, name)))
 GOOD = {"frame": FRAME, "mass": MASS, "masses": [MASS, MASS], "element": "Sp", "rule": "classic",
@@ -34,7 +36,7 @@ def _arguments(function):
 
 
 @pytest.mark.parametrize("name", FUNCTIONS)
-@pytest.mark.parametrize("bad", BAD, ids=repr)
+@pytest.mark.parametrize("bad", BAD, ids=BAD_IDS)
 def test_a_public_function_given_a_wrong_value_raises_the_packages_error(name, bad):
     function = getattr(dsmt, name)
     params = _arguments(function)
@@ -57,7 +59,7 @@ def test_a_public_function_given_a_wrong_value_raises_the_packages_error(name, b
             pytest.fail(f"{name}({param.name}={bad!r}) raised {type(exc).__name__}: {exc}")
 
 
-@pytest.mark.parametrize("bad", BAD, ids=repr)
+@pytest.mark.parametrize("bad", BAD, ids=BAD_IDS)
 def test_frames_and_masses_refuse_wrong_values(bad):
     for make in (lambda: Frame(bad), lambda: Mass(FRAME, bad), lambda: Mass(bad, {"Sp": 1}),
                  lambda: FRAME.parse(bad), lambda: Mass(FRAME, {"Sp": bad})):
