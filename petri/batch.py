@@ -2,9 +2,9 @@
 
 Guards print from the checked tree as numpy column expressions (:class:`NumpyPrinter`, each
 distinct sub-expression once, params baked in); data places are read-only, so each guard is
-evaluated once per chunk of rows. A :func:`~petri.codegen.cascade` is walked place by place
-in topological order; other nets fire step by step, row-wise, until no row has an enabled
-transition. Rows where anything unusual happens (a conflict, the step bound, zero or several
+evaluated once per chunk of rows. The net then fires step by step over all rows at once until
+no row has an enabled transition (a :func:`~petri.codegen.cascade`'s fired sequences are the
+first path codes, as in :mod:`petri.jit`). Rows where anything unusual happens (a conflict, the step bound, zero or several
 outcomes, a division by zero) are re-run on the single-run path: they get its result or its
 :class:`~petri.errors.RunError`, which then names the first such row.
 """
@@ -140,10 +140,6 @@ def _compile_guards(tables: NetTables, params: Sequence[float]):
     return namespace["guards"]
 
 
-def _int_type(most: int) -> type:
-    return np.int8 if most < 128 else np.int16 if most < 32768 else np.int32
-
-
 # ----------------------------------------------------------------------------- firing
 class BatchMachine:
     """A net run over arrays of rows: ``run(values)`` with ``values`` of shape (N, inputs).
@@ -176,20 +172,14 @@ class BatchMachine:
         self._guards = _compile_guards(self._tables, tuple(self.bound.params.values()))
         self.outcomes, outcome_of = outcome_table([flat.places[p].outcome
                                                    for p in self.machine.places])
-        self._outcome_of = np.array(list(outcome_of) + [-1], dtype=np.int16)
+        self._outcome_of = outcome_of
         self._k_of_path = {t.path: k for k, t in enumerate(flat.transitions)}
         self._lock = threading.Lock()
         self._paths: list[tuple[int, ...]] = []
         self._path_index: dict[tuple[int, ...], int] = {}
-        self._plan = plan = cascade(self._tables, _MAX_PATHS)
-        if plan is not None:  # its trie nodes are the first path codes
-            for fired in plan.paths:
-                self._path_id(fired)
-            small = _int_type(max(len(plan.paths), len(self._tables.initial) + 1))
-            self._next = np.array(plan.next, dtype=small)
-            self._place_of = np.array(plan.place_of, dtype=small)
-            self._unique = ({p: plan.nodes_at[p][0] for p in plan.order}
-                            if all(len(plan.nodes_at[p]) == 1 for p in plan.order) else None)
+        plan = cascade(self._tables, _MAX_PATHS)
+        for fired in plan.paths if plan is not None else ():  # a cascade's trie: the first codes
+            self._path_id(fired)
 
     def _path_id(self, fired: tuple[int, ...]) -> int:
         with self._lock:
@@ -259,8 +249,7 @@ class BatchMachine:
         with np.errstate(invalid="ignore", over="ignore"):
             guards = self._guards(cols, bad)
         guards = [np.broadcast_to(np.asarray(g, dtype=bool), (n,)) for g in guards]
-        fire = self._fire_token if self._plan is not None else self._fire_steps
-        outcome, path = fire(guards, bad, n)
+        outcome, path = self._fire(guards, bad, n)
         if bad.any():
             row = (lambda i: [c[i] for c in cols]) if rows is None else rows.__getitem__
             rerun(self.bound, np.flatnonzero(bad), row, outcome, path, self.outcomes,
@@ -268,54 +257,24 @@ class BatchMachine:
                   errors, offset)
         return outcome, path
 
-    def _fire_token(self, guards: list[np.ndarray], bad: np.ndarray, n: int):
-        plan, table, place_of, unique = self._plan, self._next, self._place_of, self._unique
-        k1 = plan.n_transitions
-        node = np.zeros(n, dtype=place_of.dtype if unique else np.int32)
-        for i, p in enumerate(plan.order):
-            if i == 0:
-                at = np.ones(n, dtype=bool)
-            else:  # one trie node per place: destinations are constants
-                at = node == unique[p] if unique is not None else place_of[node] == p
-            if not at.any():
-                continue
-            choice = None if unique is not None else np.full(n, -1, dtype=np.int32)
-            for level in plan.levels[p]:
-                seen = None
-                for t in level:
-                    e = at & guards[t.k]  # rows at p where t is enabled
-                    if seen is None:
-                        seen = e
-                    else:  # equal priority: the single path decides (unless choice: first)
-                        if self._tables.choice != "first":
-                            bad |= seen & e
-                        e &= ~seen
-                        seen = seen | e
-                    if unique is not None:
-                        np.copyto(node, table[unique[p] * k1 + t.k], where=e)
-                    else:
-                        choice[e] = t.k
-                at &= ~seen
-            if choice is not None:
-                node = np.where(choice >= 0, table[node * k1 + np.maximum(choice, 0)], node)
-        if len(plan.order) > self.machine.max_steps:
-            depth = np.array([len(f) for f in self._paths], dtype=np.int32)
-            bad |= depth[node] > self.machine.max_steps
-        outcome = self._outcome_of[place_of[node]]  # node ids are path ids (trie order)
-        bad |= outcome < 0
-        return outcome.astype(np.int32), node.astype(np.int32)
-
-    def _fire_steps(self, guards: list[np.ndarray], bad: np.ndarray, n: int):
+    def _fire(self, guards: list[np.ndarray], bad: np.ndarray, n: int):
+        """The firing rule over all rows at once, step by step (:mod:`petri.semantics`):
+        ``(outcome index, path index)`` per row; unusual rows are marked in ``bad``."""
         tables = self._tables
         marking = np.repeat(np.array(tables.initial, dtype=np.int64)[:, None], n, axis=1)
         levels = tables.levels()
         history = []
         for step in range(tables.max_steps + 1):
+            most = marking.max(axis=1)  # a transition whose inputs no row holds is skipped
             found = np.zeros(n, dtype=bool)
             choice = np.full(n, -1, dtype=np.int32)
+            looked = []
             for level in levels:
                 count = np.zeros(n, dtype=np.uint8)
                 for t in level:
+                    if any(most[i] < w for i, w in t.inputs):
+                        continue
+                    looked.append(t)
                     e = guards[t.k] & ~found
                     for i, op, b in t.tests:  # petri.semantics.conditions
                         e &= TOKEN_TESTS[op](marking[i], b)
@@ -329,7 +288,7 @@ class BatchMachine:
             if step == tables.max_steps:
                 bad |= found
                 break
-            for t in tables.transitions:
+            for t in looked:
                 rows = choice == t.k
                 if rows.any():
                     for i, w in t.inputs:
@@ -339,7 +298,7 @@ class BatchMachine:
             history.append(choice)
         outcome = np.full(n, -1, dtype=np.int32)
         count = np.zeros(n, dtype=np.int32)
-        for i, label in enumerate(self._outcome_of[:-1]):
+        for i, label in enumerate(self._outcome_of):
             if label >= 0:
                 hit = marking[i] > 0
                 count += hit
@@ -347,7 +306,15 @@ class BatchMachine:
         bad |= count != 1
         if not history:
             return outcome, np.full(n, self._path_id(()), dtype=np.int32)
-        uniq, inverse = np.unique(np.stack(history, axis=1), axis=0, return_inverse=True)
+        fired = np.stack(history, axis=1)
+        base = len(tables.transitions) + 1
+        if base ** len(history) < 2 ** 63:  # each sequence as one number: a 1-D unique
+            digits = base ** np.arange(len(history), dtype=np.int64)
+            _, first, inverse = np.unique((fired + 1) @ digits, return_index=True,
+                                          return_inverse=True)
+            uniq = fired[first]
+        else:
+            uniq, inverse = np.unique(fired, axis=0, return_inverse=True)
         ids = np.array([self._path_id(tuple(int(k) for k in u if k >= 0)) for u in uniq])
         return outcome, ids[inverse.reshape(-1)].astype(np.int32)
 

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
+from graphlib import CycleError, TopologicalSorter
 from typing import TYPE_CHECKING, Any
 
 from petri.guards import Node, Op, Printer
@@ -80,7 +81,6 @@ def acyclic_state_machine(tables: NetTables) -> bool:
     """One token that visits each place at most once: then a guard is never re-examined."""
     if sum(tables.initial) != 1:
         return False
-    succ: dict[int, set[int]] = {}
     for t in tables.transitions:
         if len(t.inputs) != 1 or t.inputs[0][1] != 1 or len(t.outputs) > 1:
             return False
@@ -88,53 +88,37 @@ def acyclic_state_machine(tables: NetTables) -> bool:
             return False
         if t.outputs and t.outputs[0][1] != 1:
             return False
-        if t.outputs:
-            succ.setdefault(t.inputs[0][0], set()).add(t.outputs[0][0])
-    return not _depth_first(list(succ), succ)[1]
+    try:
+        _topological(tables.transitions)
+    except CycleError:
+        return False
+    return True
 
 
-def _depth_first(starts: Sequence[int], succ: Mapping[int, Any]) -> tuple[list[int], bool]:
-    """The nodes reachable from ``starts`` in post-order, and whether a cycle was met
-    (an explicit stack: a chain of any length fits)."""
-    state: dict[int, int] = {}
-    order: list[int] = []
-    cycle = False
-    for s in starts:
-        if s in state:
-            continue
-        state[s] = 1
-        stack = [(s, iter(succ.get(s, ())))]
-        while stack:
-            p, it = stack[-1]
-            q = next(it, None)
-            if q is None:
-                stack.pop()
-                state[p] = 2
-                order.append(p)
-            elif state.get(q) == 1:
-                cycle = True
-            elif q not in state:
-                state[q] = 1
-                stack.append((q, iter(succ.get(q, ()))))
-    return order, cycle
+def _topological(ts: Sequence[TransitionTable]) -> list[int]:
+    """The places of ``ts`` (one input, at most one output each) in topological order."""
+    before: dict[int, set[int]] = {}
+    for t in ts:
+        before.setdefault(t.inputs[0][0], set())
+        for q, _ in t.outputs:
+            before.setdefault(q, set()).add(t.inputs[0][0])
+    return list(TopologicalSorter(before).static_order())
 
 
 @dataclass(frozen=True)
 class Cascade:
     """An :func:`acyclic_state_machine` as the numpy and numba backends walk it.
 
-    ``order``: the places with transitions, topologically from ``start``; ``levels[p]``: their
-    priority levels. The trie of fired sequences numbers the path codes: node ``i`` has fired
-    ``paths[i]`` and left the token on ``place_of[i]`` (``len(initial)`` once consumed);
-    ``next[i * n_transitions + k]`` is the node after ``k`` fires; ``nodes_at[p]`` the nodes
-    on place ``p``.
+    ``order``: the places with transitions reachable from ``start``, topologically;
+    ``levels[p]``: their priority levels. The trie of fired sequences numbers the path codes:
+    node ``i`` has fired ``paths[i]``; ``next[i * n_transitions + k]`` is the node after ``k``
+    fires; ``nodes_at[p]`` the nodes that leave the token on place ``p``.
     """
 
     start: int
     order: tuple[int, ...]
     levels: Mapping[int, list[list[TransitionTable]]]
     paths: tuple[tuple[int, ...], ...]
-    place_of: tuple[int, ...]
     next: tuple[int, ...]
     nodes_at: Mapping[int, tuple[int, ...]]
     n_transitions: int
@@ -150,8 +134,6 @@ def cascade(tables: NetTables, limit: int) -> Cascade | None:
         for t in level:
             by_place.setdefault(t.inputs[0][0], []).append(t)
     start, k1, gone = tables.initial.index(1), len(tables.transitions), len(tables.initial)
-    succ = {p: [t.outputs[0][0] for t in ts if t.outputs] for p, ts in by_place.items()}
-    order = [p for p in reversed(_depth_first([start], succ)[0]) if p in by_place]
     nodes: list[tuple[int, tuple[int, ...]]] = [(start, ())]
     nxt = [0] * k1
     for i, (place, fired) in enumerate(nodes):  # breadth first: grows while it runs
@@ -164,9 +146,10 @@ def cascade(tables: NetTables, limit: int) -> Cascade | None:
     at: dict[int, list[int]] = {}
     for i, (p, _) in enumerate(nodes):
         at.setdefault(p, []).append(i)
+    order = [p for p in _topological(tables.transitions) if p in by_place and p in at]
     return Cascade(start, tuple(order), {p: tables.levels(by_place[p]) for p in order},
-                   tuple(f for _, f in nodes), tuple(p for p, _ in nodes), tuple(nxt),
-                   {p: tuple(v) for p, v in at.items()}, k1)
+                   tuple(f for _, f in nodes), tuple(nxt), {p: tuple(v) for p, v in at.items()},
+                   k1)
 
 
 def outcome_table(labels: Sequence[str | None]) -> tuple[tuple[str, ...], tuple[int, ...]]:
