@@ -463,8 +463,14 @@ def _matching_paren(text: str, start: int) -> int:
 
 # --------------------------------------------------------------------------- parser
 
-_BINARY_PREC = {"+": 1, "-": 1, "*": 2, "/": 2}
-_COMPARE = frozenset({"<", "<=", ">", ">=", "==", "!="})
+_GRAMMAR: tuple[tuple[frozenset[str], str], ...] = (
+    (frozenset({"or"}), "chain"), (frozenset({"and"}), "chain"), (frozenset({"not"}), "prefix"),
+    (frozenset({"<", "<=", ">", ">=", "==", "!="}), "compare"),
+    (frozenset({"+", "-"}), "left"), (frozenset({"*", "/"}), "left"),
+    (frozenset({"-", "+"}), "prefix"))
+"""The grammar of the module docstring, loosest level first: an n-ary ``and``/``or``, a
+prefix operator (``not``, signs), a comparison chain, a left-associative binary operator."""
+_PREFIX = {"not": "not", "-": "neg", "+": "pos"}
 
 
 def _describe(tok: Token) -> str:
@@ -472,19 +478,13 @@ def _describe(tok: Token) -> str:
 
 
 class _Parser:
+    """Recursive descent over :data:`_GRAMMAR`, then the atoms."""
+
     def __init__(self, ctx: _Ctx, tokens: list[Token]) -> None:
         self.ctx = ctx
         self.toks = tokens
         self.i = 0
         self.level = 0
-
-    def enter(self, pos: int) -> None:
-        """One level deeper in the recursive descent; refuse past MAX_GUARD_DEPTH."""
-        self.level += 1
-        if self.level > MAX_GUARD_DEPTH:
-            raise self.ctx.error(
-                f"guard nested too deeply: expected at most {MAX_GUARD_DEPTH} levels of "
-                "parentheses, 'not', signs and calls", pos)
 
     @property
     def tok(self) -> Token:
@@ -495,119 +495,97 @@ class _Parser:
         self.i += 1
         return t
 
-    def is_op(self, *ops: str) -> bool:
-        return self.tok.kind == "OP" and self.tok.text in ops
+    def at(self, *texts: str) -> bool:
+        """Whether the next token is one of the operators or keywords ``texts``."""
+        return self.tok.kind in ("OP", "WORD") and self.tok.text in texts
 
-    def is_word(self, word: str) -> bool:
-        return self.tok.kind == "WORD" and self.tok.text == word
-
-    def expect_op(self, op: str, what: str) -> Token:
-        if not self.is_op(op):
-            raise self.ctx.error(f"expected {op!r} {what} but found {_describe(self.tok)}", self.tok.pos)
+    def expect(self, op: str, what: str) -> Token:
+        if not self.at(op):
+            raise self.ctx.error(f"expected {op!r} {what} but found {_describe(self.tok)}",
+                                 self.tok.pos)
         return self.next()
 
     def parse(self) -> Node:
         if self.tok.kind == "END":
             raise self.ctx.error("empty guard: expected a condition such as 'x > 0.5'", 0)
-        node = self.or_()
+        node = self.expr()
         if self.tok.kind != "END":
             raise self.ctx.error(
                 f"unexpected {_describe(self.tok)} after a complete expression: "
-                "expected an operator, 'and', 'or' or the end of the guard",
-                self.tok.pos,
-            )
+                "expected an operator, 'and', 'or' or the end of the guard", self.tok.pos)
         return node
 
-    def _bool_chain(self, word: str, sub: Callable[[], Node]) -> Node:
-        pos = self.tok.pos
-        first = sub()
-        values = [first]
-        while self.is_word(word):
-            self.next()
-            values.append(sub())
-        return first if len(values) == 1 else Apply(word, tuple(values), pos=pos)
-
-    def or_(self) -> Node:
-        return self._bool_chain("or", self.and_)
-
-    def and_(self) -> Node:
-        return self._bool_chain("and", self.not_)
-
     def nested(self, pos: int, build: Callable[[], Node]) -> Node:
-        """``build()`` one level deeper (:meth:`enter`)."""
-        self.enter(pos)
+        """``build()`` one level deeper; refuse past MAX_GUARD_DEPTH."""
+        self.level += 1
+        if self.level > MAX_GUARD_DEPTH:
+            raise self.ctx.error(
+                f"guard nested too deeply: expected at most {MAX_GUARD_DEPTH} levels of "
+                "parentheses, 'not', signs and calls", pos)
         node = build()
         self.level -= 1
         return node
 
-    def not_(self) -> Node:
-        if self.is_word("not"):
-            pos = self.next().pos
-            return self.nested(pos, lambda: Apply("not", (self.not_(),), pos=pos))
-        return self.comparison()
-
-    def comparison(self) -> Node:
-        pos = self.tok.pos
-        first = self.arith(1)
-        operands, ops = [first], []
-        while self.tok.kind == "OP" and self.tok.text in _COMPARE:
-            ops.append(self.next().text)
-            operands.append(self.arith(1))
-        return first if not ops else Compare(tuple(operands), tuple(ops), pos)
-
-    def arith(self, min_prec: int) -> Node:
-        """Precedence climbing over the left-associative binary operators."""
-        left = self.unary()
-        while self.tok.kind == "OP" and _BINARY_PREC.get(self.tok.text, 0) >= min_prec:
-            op = self.next()
-            right = self.arith(_BINARY_PREC[op.text] + 1)
-            left = Apply(op.text, (left, right), pos=op.pos)
-        return left
-
-    def unary(self) -> Node:
-        if self.is_op("-", "+"):
-            op = self.next()
-            return self.nested(op.pos, lambda: Apply("neg" if op.text == "-" else "pos",
-                                                      (self.unary(),), pos=op.pos))
-        return self.atom()
+    def expr(self, i: int = 0) -> Node:
+        """An expression of grammar level ``i`` (0: a whole guard)."""
+        if i == len(_GRAMMAR):
+            return self.atom()
+        texts, kind = _GRAMMAR[i]
+        first = self.tok
+        if kind == "prefix":
+            if not self.at(*texts):
+                return self.expr(i + 1)
+            self.next()
+            return self.nested(first.pos, lambda: Apply(_PREFIX[first.text], (self.expr(i),),
+                                                        pos=first.pos))
+        items, ops = [self.expr(i + 1)], []
+        while self.at(*texts):  # iterative: a chain of any length
+            ops.append(self.next())
+            items.append(self.expr(i + 1))
+        if not ops:
+            return items[0]
+        if kind == "compare":
+            return Compare(tuple(items), tuple(op.text for op in ops), first.pos)
+        if kind == "chain":
+            return Apply(ops[0].text, tuple(items), pos=first.pos)
+        node = items[0]
+        for op, right in zip(ops, items[1:]):
+            node = Apply(op.text, (node, right), pos=op.pos)
+        return node
 
     def atom(self) -> Node:
         tok = self.tok
-        if tok.kind == "NUM":
+        if tok.kind in ("NUM", "NAME", "KEYED") or tok.text in ("true", "false"):
             self.next()
+        if tok.kind == "NUM":
             return Num(float(tok.text), tok.pos)
         if tok.kind == "WORD" and tok.text in ("true", "false"):
-            self.next()
             return Bool(tok.text == "true", tok.pos)
         if tok.kind == "NAME":
-            self.next()
             return Name(tok.text, tok.pos)
         if tok.kind == "KEYED":
-            self.next()
-            return KeyedRead(tok.text, tok.arg, default_key(tok.text, tok.arg), tok.pos, tok.arg_pos)
+            return KeyedRead(tok.text, tok.arg, default_key(tok.text, tok.arg), tok.pos,
+                             tok.arg_pos)
         if tok.kind == "CALL":
             return self.nested(tok.pos, self.call)
-        if self.is_op("("):
+        if self.at("("):
             return self.nested(self.next().pos, self.parenthesised)
-        raise self.ctx.error(
-            f"expected an operand (a number, a name, a keyed read, a call or '(') "
-            f"but found {_describe(tok)}",
-            tok.pos,
-        )
+        raise self.ctx.error(f"expected an operand (a number, a name, a keyed read, a call or "
+                             f"'(') but found {_describe(tok)}", tok.pos)
 
     def parenthesised(self) -> Node:
-        node = self.or_()
-        self.expect_op(")", "to close '('")
+        node = self.expr()
+        self.expect(")", "to close '('")
         return node
 
     def call(self) -> Node:
         func = self.next()
-        self.expect_op("(", f"after {func.text!r}")
-        args = [self.or_()]
-        while self.is_op(","):
+        self.expect("(", f"after {func.text!r}")
+        args = [self.expr()]
+        while self.at(","):
             self.next()
-            args.append(self.or_())
-        self.expect_op(")", f"to close the call of {func.text!r}")
+            args.append(self.expr())
+        self.expect(")", f"to close the call of {func.text!r}")
         least, most = FUNCTIONS[func.text].arity
         if len(args) > MAX_CALL_ARGS and (most is None or most > MAX_CALL_ARGS):
             raise self.ctx.error(
@@ -616,9 +594,8 @@ class _Parser:
                 func.pos)
         if len(args) < least or (most is not None and len(args) > most):
             want = f"exactly {least}" if least == most else f"at least {least}"
-            raise self.ctx.error(
-                f"{func.text}() takes {want} argument(s), got {len(args)}", func.pos
-            )
+            raise self.ctx.error(f"{func.text}() takes {want} argument(s), got {len(args)}",
+                                 func.pos)
         return Apply(func.text, tuple(args), True, func.pos)
 
 
