@@ -25,6 +25,7 @@ import keyword
 import math
 import operator
 import re
+from collections import ChainMap
 from collections.abc import Callable, Collection, Iterator, Mapping, Sequence, Set
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -76,6 +77,11 @@ class Name:
 
     id: str
     pos: int = field(default=0, compare=False, repr=False)
+
+    @property
+    def text(self) -> str:
+        """The name as written."""
+        return self.id
 
 
 @dataclass(frozen=True)
@@ -131,11 +137,17 @@ def walk(node: Node) -> Iterator[Node]:
     >>> [type(n).__name__ for n in walk(parse_guard("-x < 1"))]
     ['Compare', 'Apply', 'Name', 'Num']
     """
-    stack = [node]
-    while stack:  # iterative: any depth
-        n = stack.pop()
-        yield n
-        stack.extend(reversed(_children(n)))
+    return (n for n, _ in _walk_depths(node))
+
+
+def _walk_depths(node: Node) -> Iterator[tuple[Node, int]]:
+    """:func:`walk` with each node's depth (1 for ``node``); iterative, so any depth."""
+    stack = [(node, 1)]
+    while stack:
+        n, depth = stack.pop()
+        yield n, depth
+        below = n.operands if isinstance(n, Compare) else n.args if isinstance(n, Apply) else ()
+        stack.extend((x, depth + 1) for x in reversed(below))
 
 
 # --------------------------------------------------------------------------- the operator table
@@ -171,12 +183,6 @@ class Op:
     result: str = "num"
     leaves: Mapping[str, str] = field(default_factory=dict)
 
-    def template(self, backend: str, atomic: bool) -> str | None:
-        """The spelling for ``backend`` (its ``leaves`` form when ``atomic``), or None."""
-        if atomic and backend in self.leaves:
-            return self.leaves[backend]
-        return self.spell.get(backend)
-
 
 def _infix(op: str, numpy: str | None = None) -> dict[str, str]:
     return {"python": f"({{0}} {op} {{1}})", "numpy": f"({{0}} {numpy or op} {{1}})",
@@ -192,21 +198,15 @@ def _argmax(eps: float, *xs: float) -> float:
     (1.0, 1.0, 0.0)
     """
     floor = max(xs) - eps
-    count = 0
-    for x in xs:
-        if not x < floor:
-            break
-        count += 1
-    return float(count)
+    return float(next((i for i, x in enumerate(xs) if not x < floor), len(xs)))
 
 
 def _argmax_text(printer: "Printer", texts: list[str]) -> str:
-    """:func:`_argmax` for the python and numpy backends, from the table's ``max``, ``-``
-    and ``<``, with ``f = max(x...) - eps`` (generated Python keeps ``f`` in a temporary);
-    see :func:`argmax_chain`. numba calls a helper instead (:func:`_argmax_call`)."""
+    """:func:`_argmax` for the python and numpy backends from :func:`argmax_floor` and
+    :func:`argmax_chain` (generated Python keeps the floor in a temporary); numba calls a
+    helper instead (:func:`_argmax_call`)."""
     eps, xs = texts[0], texts[1:]
-    floor = argmax_floor(printer, eps, xs)
-    first = floor
+    floor = first = argmax_floor(printer, eps, xs)
     if printer.backend == "python":
         t = printer.temp()
         first, floor = f"({t} := {floor})", t
@@ -239,9 +239,8 @@ def argmax_chain(printer: "Printer", xs: Sequence[str], first: str, floor: str) 
 
 def _argmax_call(printer: "Printer", texts: list[str]) -> str:
     """numba: a call of the helper ``{p}_argmax<k>(eps, x0, ..., x<k-1>)`` that
-    :mod:`petri.jit` emits once per arity from :func:`argmax_floor` and :func:`argmax_chain`
-    (spelled inline, the floor's ``max`` chain would be repeated once per argument: the
-    nested guards of an n = 4 cascade then take numba minutes to compile)."""
+    :mod:`petri.jit` emits once per arity (spelled inline, the floor's ``max`` chain would be
+    repeated once per argument: an n = 4 cascade then takes numba minutes to compile)."""
     return f"{printer.prefix}_argmax{len(texts) - 1}({', '.join(texts)})"
 
 
@@ -285,22 +284,9 @@ FUNCTIONS: dict[str, Op] = {
 """The guard functions by name. Adding one is one entry here (docs/internals.md)."""
 _KEYWORDS = frozenset({"and", "or", "not", "true", "false"})
 
-
-class _Reserved(Set[str]):
-    """Words that cannot name a param or a data place: the keywords and the functions."""
-
-    def __contains__(self, word: object) -> bool:
-        return word in _KEYWORDS or word in FUNCTIONS
-
-    def __iter__(self) -> Iterator[str]:
-        return iter(sorted(_KEYWORDS | set(FUNCTIONS)))
-
-    def __len__(self) -> int:
-        return len(_KEYWORDS | set(FUNCTIONS))
-
-
-RESERVED: Set[str] = _Reserved()
-"""Words that cannot name a param or a data place."""
+RESERVED: Set[str] = ChainMap(FUNCTIONS, dict.fromkeys(_KEYWORDS)).keys()
+"""Words that cannot name a param or a data place: the keywords and the functions (a live
+view: a function added to :data:`FUNCTIONS` is reserved)."""
 
 
 # --------------------------------------------------------------------------- tokens
@@ -317,20 +303,17 @@ class Token:
     arg_pos: int = 0
 
 
-_NUM = re.compile(r"(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?")
-_IDENT = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
-_DIGITS = frozenset("0123456789")
-_OPS2 = ("<=", ">=", "==", "!=")
-_OPS1 = "+-*/<>(),"
-_BAD2 = {
+_TOKEN = re.compile(r"(?P<BLANK>[ \t\r\n]+)|(?P<NUM>(?:[0-9]+\.?[0-9]*|\.[0-9]+)"
+                    r"(?:[eE][+-]?[0-9]+)?)|(?P<NAME>[A-Za-z_][A-Za-z0-9_]*)"
+                    r"|(?P<OP><=|>=|==|!=|[-+*/<>(),])")
+_GAP = re.compile(r"[ \t]*")
+_BAD = {
     "=>": "'=>' is not an operator; did you mean '>='?",
     "=<": "'=<' is not an operator; did you mean '<='?",
     "**": "the power operator '**' is not part of the guard language; use '*'",
     "//": "'//' is not part of the guard language; use '/'",
     "&&": "'&&' is not part of the guard language; use 'and'",
     "||": "'||' is not part of the guard language; use 'or'",
-}
-_BAD1 = {
     "=": "'=' is not a comparison; use '=='",
     "!": "'!' is not part of the guard language; use 'not' or '!='",
     "'": "strings are not allowed in guards",
@@ -345,6 +328,7 @@ _BAD1 = {
     "&": "'&' is only allowed inside a keyed read such as m(A&B); use 'and'",
     "|": "'|' is only allowed inside a keyed read such as m(A|B); use 'or'",
 }
+"""What to say about a pair or a character that is not in the language."""
 
 
 class _Ctx:
@@ -363,8 +347,8 @@ class _Ctx:
 def tokenize(text: str, *, locate: Locate | None = None) -> list[Token]:
     """Split a guard into tokens, each with its offset; raise GuardError on anything else.
 
-    A name directly followed by ``(`` that is not ``min``, ``max``, ``abs`` or a keyword is
-    a keyed read: the balanced raw text up to the matching ``)`` is its argument.
+    A name directly followed by ``(`` that is not a function or a keyword is a keyed read:
+    the balanced raw text up to the matching ``)`` is its argument.
 
     Examples
     --------
@@ -373,78 +357,43 @@ def tokenize(text: str, *, locate: Locate | None = None) -> list[Token]:
     >>> tokenize("m(Sp&(Pa|Cy))")[0].arg
     'Sp&(Pa|Cy)'
     """
-    return _tokenize(_Ctx(text, locate))
-
-
-def _tokenize(ctx: _Ctx) -> list[Token]:
-    text = ctx.text
+    ctx = _Ctx(text, locate)
     out: list[Token] = []
     i, n = 0, len(text)
     while i < n:
-        c = text[i]
-        if c in " \t\r\n":
-            i += 1
-            continue
-        if c in _DIGITS or (c == "." and i + 1 < n and text[i + 1] in _DIGITS):
-            m = _NUM.match(text, i)
-            assert m is not None
-            j = m.end()
-            if j < n and (text[j].isalnum() or text[j] in "_."):
-                raise ctx.error(f"malformed number {text[i:j + 1]!r}: expected digits, '.', 'e'", i)
-            if not math.isfinite(float(m.group())):
-                raise ctx.error(f"number {m.group()!r} is too large: expected a finite number", i)
-            out.append(Token("NUM", m.group(), i))
-            i = j
-            continue
-        m = _IDENT.match(text, i)
-        if m is not None:
-            word, j = m.group(), m.end()
-            if keyword.iskeyword(word) and word not in _KEYWORDS or word in ("True", "False", "None"):
+        m = _TOKEN.match(text, i)
+        bad = _BAD.get(text[i:i + 2]) or (_BAD.get(text[i]) if m is None else None)
+        if bad or m is None:
+            raise ctx.error(bad or f"unexpected character {text[i]!r}: expected a number, a "
+                            "name, an operator (+ - * / < <= > >= == !=) or parentheses", i)
+        kind, word, j = m.lastgroup, m.group(), m.end()
+        if kind == "NUM" and j < n and (text[j].isalnum() or text[j] in "_."):
+            raise ctx.error(f"malformed number {text[i:j + 1]!r}: expected digits, '.', 'e'", i)
+        if kind == "NUM" and not math.isfinite(float(word)):
+            raise ctx.error(f"number {word!r} is too large: expected a finite number", i)
+        if kind == "NAME":
+            if keyword.iskeyword(word) and word not in _KEYWORDS:  # True, None, lambda, ...
                 raise ctx.error(
                     f"{word!r} is not part of the guard language; expected names, numbers, "
-                    f"'and', 'or', 'not', 'true', 'false', {', '.join(FUNCTIONS)}",
-                    i,
-                )
-            k = j
-            while k < n and text[k] in " \t":
-                k += 1
+                    f"'and', 'or', 'not', 'true', 'false', {', '.join(FUNCTIONS)}", i)
+            k = _GAP.match(text, j).end()  # type: ignore[union-attr]
             if word in _KEYWORDS:
-                out.append(Token("WORD", word, i))
+                kind = "WORD"
             elif word in FUNCTIONS:
-                out.append(Token("CALL", word, i))
+                kind = "CALL"
             elif k < n and text[k] == "(":
                 close = _matching_paren(text, k)
                 if close < 0:
                     raise ctx.error(f"unclosed '(' of the keyed read {word}(...): expected ')'", k)
                 raw = text[k + 1 : close]
-                stripped = raw.strip()
-                if not stripped:
+                if not raw.strip():
                     raise ctx.error(f"empty keyed read {word}(): expected an argument", k)
-                arg_pos = k + 1 + (len(raw) - len(raw.lstrip()))
-                out.append(Token("KEYED", word, i, stripped, arg_pos))
-                j = close + 1
-            else:
-                out.append(Token("NAME", word, i))
-            i = j
-            continue
-        two = text[i : i + 2]
-        if two in _OPS2:
-            out.append(Token("OP", two, i))
-            i += 2
-            continue
-        if two in _BAD2:
-            raise ctx.error(_BAD2[two], i)
-        if c in _OPS1:
-            out.append(Token("OP", c, i))
-            i += 1
-            continue
-        if c in _BAD1:
-            raise ctx.error(_BAD1[c], i)
-        raise ctx.error(
-            f"unexpected character {c!r}: expected a number, a name, an operator "
-            "(+ - * / < <= > >= == !=) or parentheses",
-            i,
-        )
+                out.append(Token("KEYED", word, i, raw.strip(), k + 1 + len(raw) - len(raw.lstrip())))
+                i = close + 1
+                continue
+        if kind != "BLANK":
+            out.append(Token(kind, word, i))
+        i = j
     out.append(Token("END", "", n))
     return out
 
@@ -452,14 +401,10 @@ def _tokenize(ctx: _Ctx) -> list[Token]:
 def _matching_paren(text: str, start: int) -> int:
     depth = 0
     for j in range(start, len(text)):
-        if text[j] == "(":
-            depth += 1
-        elif text[j] == ")":
-            depth -= 1
-            if depth == 0:
-                return j
+        depth += (text[j] == "(") - (text[j] == ")")
+        if depth == 0:
+            return j
     return -1
-
 
 # --------------------------------------------------------------------------- parser
 
@@ -608,39 +553,19 @@ def parse_guard(text: str, *, locate: Locate | None = None) -> Node:
     Compare(operands=(Name(id='x'), Apply(op='-', args=(Name(id='t_B'), Name(id='eps')))), ops=('>=',))
     """
     ctx = _Ctx(text, locate)
-    return _parse(ctx)
-
-
-def _parse(ctx: _Ctx) -> Node:
-    if len(ctx.text) > MAX_GUARD_CHARS:
-        raise ctx.error(f"guard too long: {len(ctx.text)} characters, expected at most "
+    if len(text) > MAX_GUARD_CHARS:
+        raise ctx.error(f"guard too long: {len(text)} characters, expected at most "
                         f"{MAX_GUARD_CHARS}", 0)
     try:
-        tree = _Parser(ctx, _tokenize(ctx)).parse()
+        tree = _Parser(ctx, tokenize(text, locate=locate)).parse()
     except RecursionError:  # a caller already deep in its stack: still one clear error
         raise ctx.error(f"guard nested too deeply: expected at most {MAX_GUARD_DEPTH} levels", 0) from None
-    _check_depth(ctx, tree)
-    return tree
-
-
-def _children(node: Node) -> tuple[Node, ...]:
-    match node:
-        case Compare(operands=xs) | Apply(args=xs):
-            return xs
-    return ()
-
-
-def _check_depth(ctx: _Ctx, tree: Node) -> None:
-    """Refuse trees deeper than MAX_GUARD_DEPTH (long ``a + b + ...`` chains nest to the left);
-    iterative, so the check itself cannot overflow the stack."""
-    stack = [(tree, 1)]
-    while stack:
-        node, depth = stack.pop()
+    for node, depth in _walk_depths(tree):  # long ``a + b + ...`` chains nest to the left
         if depth > MAX_GUARD_DEPTH:
             raise ctx.error(f"guard nested too deeply: expected at most {MAX_GUARD_DEPTH} levels "
                             "(split long sums or products with min/max or parentheses)",
                             getattr(node, "pos", 0))
-        stack.extend((child, depth + 1) for child in _children(node))
+    return tree
 
 
 # --------------------------------------------------------------------------- checking
@@ -663,17 +588,11 @@ def split_keyed_read(text: str) -> tuple[str, str] | None:
     >>> split_keyed_read("m(a) + 1") is None
     True
     """
-    s = text.strip()
-    m = _IDENT.match(s)
-    if m is None or m.group() in RESERVED:
+    try:
+        toks = tokenize(text)
+    except GuardError:
         return None
-    k = m.end()
-    while k < len(s) and s[k] in " \t":
-        k += 1
-    if k >= len(s) or s[k] != "(" or _matching_paren(s, k) != len(s) - 1:
-        return None
-    arg = s[k + 1 : -1].strip()
-    return (m.group(), arg) if arg else None
+    return (toks[0].text, toks[0].arg) if len(toks) == 2 and toks[0].kind == "KEYED" else None
 
 
 def _check(ctx: _Ctx, node: Node, names: Collection[str], functions: Collection[str],
@@ -776,23 +695,22 @@ class Printer:
     A backend printer (generated Python in :mod:`petri.codegen`, numpy in :mod:`petri.batch`,
     numba in :mod:`petri.jit`) sets :attr:`backend` and may override :meth:`number`,
     :meth:`value`, :meth:`wrap` (numpy computes each sub-expression once) or :meth:`unknown`.
-    Leaves are ``leaf(node)``, or by default looked up in :attr:`table` (operand text ->
-    ``("v", i)``: input ``i``, or ``("p", j)``: param ``j``, baked in from ``params`` if
-    given). An op without a spelling for the backend is refused with
-    :class:`~petri.errors.BackendError`, never guessed (SymPy's printers do the same).
+    Leaves are looked up in :attr:`table` (operand text -> ``("v", i)``: input ``i``, or
+    ``("p", j)``: param ``j``, baked in from ``params`` if given). An op without a spelling
+    for the backend is refused with :class:`~petri.errors.BackendError`, never guessed
+    (SymPy's printers do the same).
 
     Examples
     --------
-    >>> p = Printer(lambda leaf: leaf.id)
+    >>> p = Printer()
+    >>> p.table = {"a": ("v", 0), "b": ("v", 1), "c": ("p", 0)}
     >>> p.expr(parse_guard("max(a, b) > -c and not a / b == 1"))
-    '(((b if b > (t0 := a) else t0) > (-c)) and (not ((a / b) == 1.0)))'
+    '(((v1 if v1 > (t0 := v0) else t0) > (-p0)) and (not ((v0 / v1) == 1.0)))'
     """
 
     backend = "python"
 
-    def __init__(self, leaf: Callable[[Node], str] | None = None, prefix: str = "",
-                 params: Sequence[float] | None = None) -> None:
-        self.leaf = leaf or self._table_leaf
+    def __init__(self, prefix: str = "", params: Sequence[float] | None = None) -> None:
         self.prefix = prefix
         self.params = params
         self.temps = 0
@@ -811,8 +729,9 @@ class Printer:
         """Input value ``i``."""
         return f"v{int(i)}"
 
-    def _table_leaf(self, node: Node) -> str:
-        kind, i = self.table[_operand_text(node)]
+    def leaf(self, node: Name | KeyedRead) -> str:
+        """A name or keyed read, from :attr:`table`."""
+        kind, i = self.table[node.text]
         if kind == "v":
             return self.value(i)
         return self.number(self.params[i]) if self.params is not None else f"p{int(i)}"
@@ -858,7 +777,7 @@ class Printer:
         """``op`` applied to argument texts, as its template for this backend says."""
         if len(texts) == 1 and op.arity[1] is None:  # a variadic op of one argument
             return texts[0]
-        tpl = op.template(self.backend, atomic)
+        tpl = (atomic and op.leaves.get(self.backend)) or op.spell.get(self.backend)
         if tpl is None:
             return self.unknown(op, texts)
         if callable(tpl):  # a spelling built from other entries, for any number of arguments
@@ -873,10 +792,6 @@ class Printer:
         for x in texts[1:]:
             acc = self.wrap(fill(acc, x))
         return acc
-
-
-def _operand_text(node: Node) -> str:
-    return node.id if isinstance(node, Name) else node.text  # type: ignore[union-attr]
 
 
 @dataclass(frozen=True)
@@ -902,7 +817,7 @@ class Guard:
 
     def operands(self) -> tuple[str, ...]:
         """The names and keyed reads the guard reads, as written, in first-use order."""
-        return tuple(dict.fromkeys(_operand_text(n) for n in self._leaves))
+        return tuple(dict.fromkeys(n.text for n in self._leaves))
 
     def names(self) -> tuple[str, ...]:
         """The param and data-place names the guard reads."""
@@ -925,7 +840,7 @@ class Guard:
         if lookup is None:
             return _closure(self.tree, lambda n: n.id if isinstance(n, Name) else n.key)  # type: ignore[union-attr]
         table = dict(lookup)
-        return _closure(self.tree, lambda n: table[_operand_text(n)])
+        return _closure(self.tree, lambda n: table[n.text])
 
     @cached_property
     def _default_fn(self) -> Callable[[Env], bool]:
@@ -956,8 +871,7 @@ def compile_guard(text: str, *, names: Collection[str] = (), functions: Collecti
     petri.errors.GuardError: <guard>:1:1: unknown name 'y' in guard: expected a param or data place (x)
     """
     ctx = _Ctx(text, locate)
-    tree = _parse(ctx)
-    checked, kind = _check(ctx, tree, frozenset(names), frozenset(functions), binder)
+    checked, kind = _check(ctx, parse_guard(text, locate=locate), frozenset(names), frozenset(functions), binder)
     if kind != "bool":
         raise ctx.error("a guard must be a condition (a comparison, 'and', 'or', 'not', true, "
                         "false), not a number", 0)
