@@ -1,12 +1,12 @@
 """Run one net over many input rows at once with numpy, and many runs on any backend.
 
 Guards print from the checked tree as numpy column expressions (:class:`NumpyPrinter`, each
-distinct sub-expression once, params baked in); data places are read-only, so each guard is
-evaluated once per chunk of rows. The net then fires step by step over all rows at once until
-no row has an enabled transition (a :func:`~petri.codegen.cascade`'s fired sequences are the
-first path codes, as in :mod:`petri.jit`). Rows where anything unusual happens (a conflict, the step bound, zero or several
-outcomes, a division by zero) are re-run on the single-run path: they get its result or its
-:class:`~petri.errors.RunError`, which then names the first such row.
+distinct sub-expression once, params baked in), evaluated once per chunk of rows (data places
+are read-only). The net then fires step by step over all rows at once (a
+:func:`~petri.codegen.cascade`'s fired sequences are the first path codes, as in
+:mod:`petri.jit`). Rows where anything unusual happens (a conflict, the step bound, zero or
+several outcomes, a division by zero) are re-run on the single-run path: they get its result
+or its :class:`~petri.errors.RunError`, which then names the first such row.
 """
 from __future__ import annotations
 

@@ -388,7 +388,8 @@ def tokenize(text: str, *, locate: Locate | None = None) -> list[Token]:
                 raw = text[k + 1 : close]
                 if not raw.strip():
                     raise ctx.error(f"empty keyed read {word}(): expected an argument", k)
-                out.append(Token("KEYED", word, i, raw.strip(), k + 1 + len(raw) - len(raw.lstrip())))
+                arg_pos = k + 1 + len(raw) - len(raw.lstrip())
+                out.append(Token("KEYED", word, i, raw.strip(), arg_pos))
                 i = close + 1
                 continue
         if kind != "BLANK":
@@ -559,7 +560,8 @@ def parse_guard(text: str, *, locate: Locate | None = None) -> Node:
     try:
         tree = _Parser(ctx, tokenize(text, locate=locate)).parse()
     except RecursionError:  # a caller already deep in its stack: still one clear error
-        raise ctx.error(f"guard nested too deeply: expected at most {MAX_GUARD_DEPTH} levels", 0) from None
+        raise ctx.error(f"guard nested too deeply: expected at most {MAX_GUARD_DEPTH} levels",
+                        0) from None
     for node, depth in _walk_depths(tree):  # long ``a + b + ...`` chains nest to the left
         if depth > MAX_GUARD_DEPTH:
             raise ctx.error(f"guard nested too deeply: expected at most {MAX_GUARD_DEPTH} levels "

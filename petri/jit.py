@@ -1,18 +1,14 @@
 """Compile a net into numba source: ``net(v, p) -> (outcome code, path code)`` per row.
 
-The numba backend of the batch path. As in :mod:`petri.codegen`, the source is printed from
-the checked guard tree and identifiers of our own; user text stays in :class:`JitNet`'s
-tables. Only a :func:`~petri.codegen.cascade` compiles: the function walks its places in
-topological order, evaluating at the token's place the guards of each priority level once;
-the path code is the trie node, indexing :attr:`JitNet.paths`. Anything unusual (a conflict,
-the step bound, no outcome, a division by zero) returns ``(-1, -1)``, and the row is re-run on
-the single-run path, which gives its result or its :class:`~petri.errors.RunError`.
+The numba backend of the batch path, printed like :mod:`petri.codegen` from the checked guard
+tree and identifiers of our own. Only a :func:`~petri.codegen.cascade` compiles: the function
+walks its places in topological order, evaluating at the token's place the guards of each
+priority level once; the path code is the trie node. Anything unusual (a conflict, the step
+bound, no outcome, a division by zero) returns ``(-1, -1)`` and the row is re-run on the
+single-run path, which gives its result or its :class:`~petri.errors.RunError`.
 
-numba is imported only when a function is loaded. The source is written to
-``$XDG_CACHE_HOME/dsmt-grasp/jit/<sha256>.py`` (default ``~/.cache``) and imported from there,
-so numba's ``cache=True`` keeps the machine code beside it across processes. That folder is
-trusted, so it is used only when it belongs to the current user and no one else can write
-to it; otherwise each process uses a fresh private folder (:func:`cache_dir`).
+numba is imported only when a function is loaded, from ``<sha256>.py`` in :func:`cache_dir`,
+so numba's ``cache=True`` keeps the machine code beside it across processes.
 """
 from __future__ import annotations
 
@@ -24,7 +20,7 @@ import stat
 import sys
 import tempfile
 import threading
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from types import ModuleType
@@ -47,7 +43,7 @@ HEADER = "import math\nimport numpy as np\nfrom numba import njit, prange\n\n"
 """The imports every generated module starts with."""
 DECORATOR = "@njit(cache=True, error_model='numpy', nogil=True)"
 """The decorator of the generated scalar functions."""
-INLINE = "@njit(cache=True, error_model='numpy', nogil=True, inline='always')"
+INLINE = DECORATOR[:-1] + ", inline='always')"
 """The decorator of small helpers (inlined by numba at each call: fast, costs compile time)."""
 
 _modules: dict[str, ModuleType] = {}
@@ -65,12 +61,9 @@ def available() -> bool:
 
 def cache_dir() -> Path:
     """The folder of the generated modules: ``$XDG_CACHE_HOME/dsmt-grasp/jit`` (default
-    ``~/.cache``), created with mode 0700; when it is not writable, or it (or its
-    ``dsmt-grasp`` parent) is not owned by the current user or is writable by group or
-    others, a fresh private temporary folder of this process (``tempfile.mkdtemp``, 0700).
-
-    The modules imported from here (and numba's pickled machine code beside them) are
-    trusted, so a folder another user could write to is never used.
+    ``~/.cache``, made with mode 0700). What is imported from it is trusted, so when it is not
+    writable, or it or its parent is not the current user's own or others can write to it,
+    this process's own fresh temporary folder (mode 0700) instead.
     """
     base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
     root = Path(base) / "dsmt-grasp" / "jit"
@@ -132,8 +125,7 @@ def load_module(source: str) -> ModuleType:
 
 
 class NumbaPrinter(Printer):
-    """Guard trees as numba expressions (the operator table's ``numba`` column); ``{p}`` in a
-    spelling is the net's helper prefix (``net_mx``, ``net_div``)."""
+    """Guard trees as numba expressions (the table's ``numba`` column; ``{p}``: the prefix)."""
 
     backend = "numba"
 
@@ -142,9 +134,9 @@ class NumbaPrinter(Printer):
         self.shared: dict[str, str] | None = None
 
     def wrap(self, text: str) -> str:
-        """While :attr:`shared` is a dict (the guards of one place), each distinct call of an
-        ``argmax`` helper becomes a local computed once before them (``argmax`` is pure;
-        calls with a division stay in place, so the division-by-zero check keeps its guard)."""
+        """While :attr:`shared` is a dict (the guards of one place), each distinct ``argmax``
+        call becomes a local computed once before them (but for calls with a division, whose
+        check keeps its guard)."""
         if (self.shared is None or not text.startswith(f"{self.prefix}_argmax")
                 or f"{self.prefix}_div(" in text):
             return text
@@ -159,16 +151,10 @@ class NumbaPrinter(Printer):
         return "math.inf" if value > 0 else "(-math.inf)"
 
 
-def _argmax_arities(trees: Sequence[Node | None]) -> list[int]:
-    """The numbers of values (after ``eps``) of the ``argmax`` calls in ``trees``."""
-    return sorted({len(n.args) - 1 for t in trees if t is not None for n in walk(t)
-                   if isinstance(n, Apply) and n.call and n.op == "argmax"})
-
-
 def _argmax_helper(em: NumbaPrinter, k: int) -> str:
-    """``<prefix>_argmax<k>(e, x0, ..., x<k-1>)`` (``e`` the tolerance), the target of the numba spelling of
-    ``argmax`` (:mod:`petri.guards`), from the same :func:`~petri.guards.argmax_floor` and
-    :func:`~petri.guards.argmax_chain` the other backends spell inline; the floor once."""
+    """``<prefix>_argmax<k>(e, x0, ..., x<k-1>)``, the target of ``argmax``'s numba spelling,
+    from the :func:`~petri.guards.argmax_floor` and :func:`~petri.guards.argmax_chain` the
+    other backends spell inline (the floor computed once)."""
     xs = [f"x{i}" for i in range(k)]
     return (f"{DECORATOR}\ndef {em.prefix}_argmax{k}(e, {', '.join(xs)}):\n"
             f"    f = {argmax_floor(em, 'e', xs)}\n"
@@ -182,12 +168,9 @@ def _has_division(tree: Node | None) -> bool:
 
 @dataclass(frozen=True)
 class JitSource:
-    """The generated source of one net's function and the tables its codes index.
-
-    ``source`` defines ``<name>(v, p)`` and its helpers ``<name>_*`` (no imports: prepend
-    :data:`HEADER`); ``outcomes[code]`` is an outcome label; ``paths[code]`` the fired
-    transition indices of a path code; ``inputs`` and ``params`` the orders of ``v`` and ``p``.
-    """
+    """``source`` defines ``<name>(v, p)`` and its helpers ``<name>_*`` (prepend
+    :data:`HEADER`); ``outcomes[code]`` is an outcome label, ``paths[code]`` the fired
+    transition indices; ``inputs`` and ``params`` the orders of ``v`` and ``p``."""
 
     name: str
     source: str
@@ -197,11 +180,10 @@ class JitSource:
     params: tuple[str, ...]
 
 
-def net_source(machine: Machine, name: str = "net") -> JitSource | None:
-    """The numba source of ``machine`` as ``name(v, p)``; ``None`` unless it is a
+def net_source(machine: Machine) -> JitSource | None:
+    """The numba source of ``machine`` as ``net(v, p)``; ``None`` unless it is a
     :func:`~petri.codegen.cascade` with at most :data:`MAX_PATHS` fired sequences."""
-    if not name.isidentifier():
-        raise ValueError(f"not an identifier: {name!r}")  # pragma: no cover
+    name = "net"
     tables = machine.codegen_tables()
     plan = cascade(tables, MAX_PATHS) if machine.net.outcome_places else None
     if plan is None:
@@ -255,15 +237,17 @@ def net_source(machine: Machine, name: str = "net") -> JitSource | None:
         f"{INLINE}\ndef {name}_div(a, b, bad):\n    if b == 0.0:\n        bad[0] = 1\n"
         "        return 0.0\n    return a / b\n",
     ]
-    helpers += [_argmax_helper(em, k) for k in _argmax_arities([t.guard for t in tables.transitions])]
+    arities = {len(n.args) - 1 for t in tables.transitions if t.guard is not None
+               for n in walk(t.guard) if isinstance(n, Apply) and n.call and n.op == "argmax"}
+    helpers += [_argmax_helper(em, k) for k in sorted(arities)]
     if any(len(plan.nodes_at[p]) > 1 for p in plan.order):
         helpers.append(f"{name}_T = np.array({list(plan.next)!r}, dtype=np.int64)\n")
     source = "\n".join(helpers) + f"\n{DECORATOR}\n" + "\n".join(body) + "\n"
     return JitSource(name, source, outcomes, plan.paths, machine.inputs, tuple(machine.params))
 
 
-_ROWS = """
-@njit(cache=True, error_model='numpy', nogil=True)
+_ROWS = f"""
+{DECORATOR}
 def run_rows(values, p, outcome, path):
     for i in range(values.shape[0]):
         outcome[i], path[i] = net(values[i], p)
@@ -271,24 +255,20 @@ def run_rows(values, p, outcome, path):
 
 
 class JitNet:
-    """A net compiled with numba: ``run(values)`` -> outcome and path codes per row.
-
-    Rows the generated code cannot decide are re-run on ``Machine.bind(params).run_vector``
-    (:func:`petri.batch.rerun`); a net that is not a cascade is a BackendError.
-    """
+    """A net compiled with numba: ``run(values)`` -> outcome and path codes per row (rows it
+    cannot decide re-run by :func:`petri.batch.rerun`); a net not a cascade is a BackendError."""
 
     def __init__(self, net: Machine | Net | FlatNet) -> None:
         self.machine = net if isinstance(net, Machine) else compile_net(net)
         src = net_source(self.machine)
         if src is None:
-            raise BackendError(f"the numba backend runs acyclic state machines with outcome "
-                               f"places only (one token, each place visited once); net "
-                               f"{self.machine.net.name!r} is not one; use petri.batch.BatchMachine")
-        self.jit = src
+            raise BackendError(
+                "the numba backend runs acyclic state machines with outcome places only (one "
+                f"token, each place visited once); net {self.machine.net.name!r} is not one; "
+                "use petri.batch.BatchMachine")
         self.outcomes = src.outcomes
         self.paths = src.paths
         self.module = load_module(HEADER + src.source + _ROWS)
-        self.function = self.module.net
 
     def run(self, values: Any, params: Mapping[str, Any] | None = None, *,
             errors: dict[int, RunError] | None = None):
