@@ -13,6 +13,7 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from graphlib import CycleError, TopologicalSorter
+from itertools import groupby
 from typing import TYPE_CHECKING, Any
 
 from petri.guards import Node, Op, Printer
@@ -21,7 +22,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from petri.engine import Machine
 
 __all__ = ["NetTables", "TransitionTable", "Cascade", "BoundMachine", "generate_source",
-           "build_function", "build_run", "acyclic_state_machine", "cascade", "outcome_table",
+           "build_run", "acyclic_state_machine", "cascade", "outcome_table",
            "MAX_SOURCE"]
 
 MAX_SOURCE = 2_000_000
@@ -68,10 +69,8 @@ class NetTables:
     def levels(self, ts: Sequence[TransitionTable] | None = None
                ) -> list[list[TransitionTable]]:
         """``ts`` (default: all) grouped by priority, lowest number first, file order within."""
-        out: dict[int, list[TransitionTable]] = {}
-        for t in sorted(self.transitions if ts is None else ts, key=lambda t: (t.priority, t.k)):
-            out.setdefault(t.priority, []).append(t)
-        return list(out.values())
+        ordered = sorted(self.transitions if ts is None else ts, key=lambda t: (t.priority, t.k))
+        return [list(level) for _, level in groupby(ordered, key=lambda t: t.priority)]
 
 
 # --------------------------------------------------------------------------- cascades
@@ -82,11 +81,8 @@ def acyclic_state_machine(tables: NetTables) -> bool:
     if sum(tables.initial) != 1:
         return False
     for t in tables.transitions:
-        if len(t.inputs) != 1 or t.inputs[0][1] != 1 or len(t.outputs) > 1:
-            return False
-        if t.tests and t.tests != ((t.inputs[0][0], ">=", 1),):  # inhibitors, capacities
-            return False
-        if t.outputs and t.outputs[0][1] != 1:
+        if (len(t.inputs) != 1 or len(t.outputs) > 1 or any(w != 1 for _, w in t.inputs + t.outputs)
+                or t.tests not in ((), ((t.inputs[0][0], ">=", 1),))):  # inhibitors, capacities
             return False
     try:
         _topological(tables.transitions)
@@ -183,9 +179,8 @@ class PythonPrinter(Printer):
 
 
 def _unpack(names: str, count: int, value: str) -> list[str]:
-    if not count:
-        return []
-    return [f"    {', '.join(f'{names}{i}' for i in range(count))}{',' if count == 1 else ''} = {value}"]
+    targets = "".join(f"{names}{i}, " for i in range(count))
+    return [f"    {targets}= {value}"] if count else []
 
 
 def generate_source(tables: NetTables, params: Sequence[float] | None
@@ -254,54 +249,32 @@ def _dispatch(ts: list[TransitionTable], ind: str, body: list[str]) -> None:
 
 def _groups(level: list[TransitionTable]) -> list[tuple[str, list[TransitionTable]]]:
     """Consecutive transitions of one level with the same token tests, under one ``if``."""
-    out: list[tuple[str, list[TransitionTable]]] = []
-    for t in level:
-        mark = " and ".join(f"m{int(i)} {op} {int(b)}" for i, op, b in t.tests) or "True"
-        if out and out[-1][0] == mark:
-            out[-1][1].append(t)
-        else:
-            out.append((mark, [t]))
-    return out
+    def mark(t: TransitionTable) -> str:
+        return " and ".join(f"m{int(i)} {op} {int(b)}" for i, op, b in t.tests) or "True"
+
+    return [(m, list(ts)) for m, ts in groupby(level, key=mark)]
 
 
 class _Unusual(Exception):
     """Raised inside generated code to hand the run to the interpreter."""
 
 
-def build_function(tables: NetTables, params: Sequence[float] | None,
-                   slow: Callable[..., Any], make: Callable[..., Any],
-                   memo: dict) -> Callable[..., Any] | None:
-    """Generate, compile and return ``run``; ``None`` when the source would be too large.
-
-    ``slow(x[, p])`` runs the interpreter; ``make(key, x[, p])`` builds (and memoises in
-    ``memo``) the result for ``key``, the final marking followed by the fired indices.
-    """
-    source, consts, calls = generate_source(tables, params)
-    if len(source) > MAX_SOURCE:
-        return None
-    try:
-        code = compile(source, "<petri generated run>", "exec")
-    except (SyntaxError, RecursionError, MemoryError):  # nested past the parser's limits
-        return None
-    namespace: dict[str, Any] = {"__builtins__": {"max": max, "min": min, "abs": abs,
-                                                  "bool": bool, "Exception": Exception}}
-    namespace.update(_slow=slow, _make=make, _memo=memo, _U=_Unusual, _k=tuple(consts),
-                     _fs=tuple(calls))
-    exec(code, namespace)  # noqa: S102 - source generated from the checked guard tree only
-    return namespace["run"]
-
-
 def build_run(machine: "Machine", params: tuple[float, ...] | None,
               shape: Callable[[Any], Any]) -> Callable[..., Any]:
     """``machine``'s generated run (``params`` baked in, or taken as ``p``), whose results
-    are ``shape(RunResult)``; the interpreter when no function could be generated."""
+    are ``shape(RunResult)``; the interpreter when the source is too large to compile.
+
+    ``_slow(x[, p])`` runs the interpreter; ``_make(key, x[, p])`` builds (and memoises) the
+    result for ``key``, the final marking followed by the fired indices.
+    """
     memo: dict = {}
     places = len(machine.places)
 
     def slow(x: Sequence[Any], p: Sequence[float] = params) -> Any:  # type: ignore[assignment]
         return shape(machine.interpret(machine.values_of(x), dict(zip(machine.params, p))))
 
-    def make(key: tuple[int, ...], x: Sequence[Any], p: Sequence[float] = params) -> Any:  # type: ignore[assignment]
+    def make(key: tuple[int, ...], x: Sequence[Any],
+             p: Sequence[float] = params) -> Any:  # type: ignore[assignment]
         try:
             r = shape(machine.result_of(key[:places], key[places:]))
         except Exception:
@@ -310,7 +283,19 @@ def build_run(machine: "Machine", params: tuple[float, ...] | None,
             memo[key] = r
         return r
 
-    return build_function(machine.codegen_tables(), params, slow, make, memo) or slow
+    source, consts, calls = generate_source(machine.codegen_tables(), params)
+    if len(source) > MAX_SOURCE:
+        return slow
+    try:
+        code = compile(source, "<petri generated run>", "exec")
+    except (SyntaxError, RecursionError, MemoryError):  # nested past the parser's limits
+        return slow
+    namespace: dict[str, Any] = {"__builtins__": {"max": max, "min": min, "abs": abs,
+                                                  "bool": bool, "Exception": Exception}}
+    namespace.update(_slow=slow, _make=make, _memo=memo, _U=_Unusual, _k=tuple(consts),
+                     _fs=tuple(calls))
+    exec(code, namespace)  # noqa: S102 - source generated from the checked guard tree only
+    return namespace["run"]
 
 
 class BoundMachine:
