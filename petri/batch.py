@@ -173,7 +173,6 @@ class BatchMachine:
         self.outcomes, outcome_of = outcome_table([flat.places[p].outcome
                                                    for p in self.machine.places])
         self._outcome_of = outcome_of
-        self._k_of_path = {t.path: k for k, t in enumerate(flat.transitions)}
         self._lock = threading.Lock()
         self._paths: list[tuple[int, ...]] = []
         self._path_index: dict[tuple[int, ...], int] = {}
@@ -253,8 +252,7 @@ class BatchMachine:
         if bad.any():
             row = (lambda i: [c[i] for c in cols]) if rows is None else rows.__getitem__
             rerun(self.bound, np.flatnonzero(bad), row, outcome, path, self.outcomes,
-                  lambda fired: self._path_id(tuple(self._k_of_path[p] for p in fired)),
-                  errors, offset)
+                  self._path_id, errors, offset)
         return outcome, path
 
     def _fire(self, guards: list[np.ndarray], bad: np.ndarray, n: int):
@@ -319,23 +317,23 @@ class BatchMachine:
         return outcome, ids[inverse.reshape(-1)].astype(np.int32)
 
 
-
 def rerun(bound: Any, rows: Sequence[int], row: Any, outcome: np.ndarray, path: np.ndarray,
           outcomes: Sequence[str], path_code: Any, errors: dict[int, RunError] | None = None,
           offset: int = 0) -> None:
     """Re-run the unusual ``rows`` (``row(i)``: their input values) on ``bound.run_vector``,
-    writing their codes (``path_code(fired)``); a RunError names the first row, or goes into
-    ``errors`` (codes -1 and the empty path)."""
+    writing their codes (``path_code(fired transition indices)``); a RunError names the first
+    row, or goes into ``errors`` (codes -1 and the empty path)."""
+    k_of = {t.path: k for k, t in enumerate(bound.machine.net.transitions)}
     for i in rows:
         try:
-            label, fired, _ = bound.run_vector([float(x) for x in row(i)])
+            label, paths, _ = bound.run_vector([float(x) for x in row(i)])
         except RunError as exc:
             if errors is None:
                 raise type(exc)(f"row {offset + int(i)}: {exc}") from None
             errors[offset + int(i)] = exc
             outcome[i], path[i] = -1, path_code(())
             continue
-        outcome[i], path[i] = outcomes.index(label), path_code(fired)
+        outcome[i], path[i] = outcomes.index(label), path_code(tuple(k_of[p] for p in paths))
 
 
 BACKENDS = ("auto", "interpreter", "compiled", "numpy", "numba")

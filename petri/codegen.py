@@ -6,7 +6,8 @@ temporaries); user text (names, paths, labels) never enters it. The function fir
 priority like the interpreter, each guard evaluated at most once per run; anything unusual
 (a conflict, the step bound, an exception, a bad input) hands the run to
 ``Machine.interpret``, so results and errors are the interpreter's. :func:`cascade` is the
-plan of an acyclic state machine that :mod:`petri.batch` and :mod:`petri.jit` both walk.
+plan of an acyclic state machine: :mod:`petri.jit` walks it, and its fired sequences are the
+first path codes of :mod:`petri.jit` and :mod:`petri.batch` alike.
 """
 from __future__ import annotations
 

@@ -873,7 +873,8 @@ def compile_guard(text: str, *, names: Collection[str] = (), functions: Collecti
     petri.errors.GuardError: <guard>:1:1: unknown name 'y' in guard: expected a param or data place (x)
     """
     ctx = _Ctx(text, locate)
-    checked, kind = _check(ctx, parse_guard(text, locate=locate), frozenset(names), frozenset(functions), binder)
+    checked, kind = _check(ctx, parse_guard(text, locate=locate), frozenset(names),
+                           frozenset(functions), binder)
     if kind != "bool":
         raise ctx.error("a guard must be a condition (a comparison, 'and', 'or', 'not', true, "
                         "false), not a number", 0)

@@ -287,8 +287,7 @@ class JitNet:
         path = np.empty(len(v), dtype=np.int32)
         if len(v):
             self.module.run_rows(v, p, outcome, path)
-        k_of = {t.path: k for k, t in enumerate(self.machine.net.transitions)}
         index = {f: i for i, f in enumerate(self.paths)}
         rerun(bound, np.flatnonzero(outcome < 0), v.__getitem__, outcome, path, self.outcomes,
-              lambda fired: index[tuple(k_of[f] for f in fired)], errors)
+              index.__getitem__, errors)
         return outcome, path
