@@ -169,11 +169,6 @@ class PythonPrinter(Printer):
         super().__init__(params=params)
         self.calls: list[Callable[..., Any]] = []
 
-    def compare(self, texts: list[str], ops: Sequence[str]) -> str:
-        if len(ops) == 1:
-            return super().compare(texts, ops)
-        return "(" + " ".join(x for pair in zip(texts, ops) for x in pair) + f" {texts[-1]})"
-
     def unknown(self, op: Op, texts: list[str]) -> str:
         self.calls.append(op.python)
         return f"_f{len(self.calls) - 1}({', '.join(texts)})"

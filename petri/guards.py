@@ -643,6 +643,13 @@ def _check(ctx: _Ctx, node: Node, names: Collection[str], functions: Collection[
 
 # --------------------------------------------------------------------------- compiling
 
+
+def _pairs(chain: Compare) -> Apply:
+    """What a chain ``a < b <= c`` means: ``a < b and b <= c`` (operands are pure)."""
+    xs = chain.operands
+    return Apply("and", tuple(Apply(op, (a, b), pos=chain.pos)
+                              for op, a, b in zip(chain.ops, xs, xs[1:])), pos=chain.pos)
+
 Env = Mapping[str, float]
 Fn = Callable[[Env], float]
 
@@ -656,21 +663,8 @@ def _closure(node: Node, lookup: Callable[[Node], str]) -> Fn:
         case Name() | KeyedRead():
             k = lookup(node)
             return lambda env, k=k: env[k]
-        case Compare(operands=xs, ops=ops):
-            fs = [_closure(x, lookup) for x in xs]
-            pairs = tuple(zip((OPERATORS[o].python for o in ops), fs[1:]))
-            first = fs[0]
-
-            def chain(env: Env) -> bool:  # each operand evaluated once
-                left = first(env)
-                for fn, f in pairs:
-                    right = f(env)
-                    if not fn(left, right):
-                        return False
-                    left = right
-                return True
-
-            return chain
+        case Compare():
+            return _closure(_pairs(node), lookup)
         case Apply(op="and", call=False, args=xs):
             fs = tuple(_closure(x, lookup) for x in xs)
             return lambda env: all(f(env) for f in fs)
@@ -764,16 +758,15 @@ class Printer:
                 return "True" if v else "False"
             case Name() | KeyedRead():
                 return self.leaf(node)
-            case Compare(operands=xs, ops=ops):
-                return self.compare([self.expr(x) for x in xs], ops)
+            case Compare(operands=xs, ops=ops) if self.backend == "python" and len(ops) > 1:
+                texts = [self.expr(x) for x in xs]  # Python's own chain: each operand once
+                pairs = " ".join(x for pair in zip(texts, ops) for x in pair)
+                return f"({pairs} {texts[-1]})"
+            case Compare():
+                return self.expr(_pairs(node))
         op, args = node.entry, node.args  # type: ignore[union-attr]
         atomic = all(isinstance(x, (Name, KeyedRead, Num)) for x in args)
         return self.apply(op, [self.expr(x) for x in args], atomic)
-
-    def compare(self, texts: list[str], ops: Sequence[str]) -> str:
-        """A chain ``a < b <= c``: the pairs joined by ``and`` (operands are pure)."""
-        terms = [self.apply(OPERATORS[op], [a, b]) for op, a, b in zip(ops, texts, texts[1:])]
-        return self.apply(OPERATORS["and"], terms)
 
     def apply(self, op: Op, texts: list[str], atomic: bool = False) -> str:
         """``op`` applied to argument texts, as its template for this backend says."""
@@ -840,7 +833,7 @@ class Guard:
         without it a name is its own key and a keyed read uses its input key.
         """
         if lookup is None:
-            return _closure(self.tree, lambda n: n.id if isinstance(n, Name) else n.key)  # type: ignore[union-attr]
+            return _closure(self.tree, lambda n: n.key if isinstance(n, KeyedRead) else n.text)
         table = dict(lookup)
         return _closure(self.tree, lambda n: table[n.text])
 
