@@ -263,7 +263,7 @@ class BatchMachine:
         levels = tables.levels()
         history = []
         for step in range(tables.max_steps + 1):
-            most = marking.max(axis=1)  # a transition whose inputs no row holds is skipped
+            most = marking.max(axis=1, initial=0)  # transitions whose inputs no row holds: skipped
             found = np.zeros(n, dtype=bool)
             choice = np.full(n, -1, dtype=np.int32)
             looked = []

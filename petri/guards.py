@@ -164,10 +164,9 @@ class Op:
     ``python`` is the meaning (the interpreter calls it; an exception it raises ends the run
     with a :class:`~petri.errors.RunError`). ``spell`` is its spelling per backend: a
     template over the argument texts ``{0}``, ``{1}`` (folded left to right for more
-    arguments) or ``{*}`` (all, joined by ``", "``), or a function ``(printer, texts) ->
-    text`` built through ``printer.apply``. A backend without a spelling refuses the op
-    (generated Python calls ``python`` instead). ``leaves``: faster spellings when every
-    argument is a name or a number (``{t}``: a fresh temporary of generated Python).
+    arguments) or ``{*}`` (all), or a function ``(printer, texts) -> text``; a backend
+    without one refuses the op (generated Python calls ``python``). ``leaves``: faster
+    spellings when every argument is a name or a number (``{t}``: a fresh temporary).
 
     Examples
     --------
@@ -407,13 +406,12 @@ def _matching_paren(text: str, start: int) -> int:
             return j
     return -1
 
+
 # --------------------------------------------------------------------------- parser
 
-_GRAMMAR: tuple[tuple[frozenset[str], str], ...] = (
-    (frozenset({"or"}), "chain"), (frozenset({"and"}), "chain"), (frozenset({"not"}), "prefix"),
-    (frozenset({"<", "<=", ">", ">=", "==", "!="}), "compare"),
-    (frozenset({"+", "-"}), "left"), (frozenset({"*", "/"}), "left"),
-    (frozenset({"-", "+"}), "prefix"))
+_GRAMMAR = ((("or",), "chain"), (("and",), "chain"), (("not",), "prefix"),
+            (("<", "<=", ">", ">=", "==", "!="), "compare"), (("+", "-"), "left"),
+            (("*", "/"), "left"), (("-", "+"), "prefix"))
 """The grammar of the module docstring, loosest level first: an n-ary ``and``/``or``, a
 prefix operator (``not``, signs), a comparison chain, a left-associative binary operator."""
 _PREFIX = {"not": "not", "-": "neg", "+": "pos"}
