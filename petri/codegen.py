@@ -175,8 +175,8 @@ class PythonPrinter(Printer):
 
 
 def _unpack(names: str, count: int, value: str) -> list[str]:
-    targets = "".join(f"{names}{i}, " for i in range(count))
-    return [f"    {targets}= {value}"] if count else []
+    targets = ", ".join(f"{names}{i}" for i in range(count)) + ("," if count == 1 else "")
+    return [f"    {targets} = {value}"] if count else []
 
 
 def generate_source(tables: NetTables, params: Sequence[float] | None

@@ -330,12 +330,11 @@ _BAD = {
 """What to say about a pair or a character that is not in the language."""
 
 
+@dataclass(frozen=True)
 class _Ctx:
-    """The guard text and how to turn an offset into a location, for error messages."""
+    """How to turn an offset of the guard text into a location, for error messages."""
 
-    def __init__(self, text: str, locate: Locate | None) -> None:
-        self.text = text
-        self.locate = locate
+    locate: Locate | None
 
     def error(self, message: str, pos: int) -> GuardError:
         if self.locate is not None:
@@ -356,7 +355,7 @@ def tokenize(text: str, *, locate: Locate | None = None) -> list[Token]:
     >>> tokenize("m(Sp&(Pa|Cy))")[0].arg
     'Sp&(Pa|Cy)'
     """
-    ctx = _Ctx(text, locate)
+    ctx = _Ctx(locate)
     out: list[Token] = []
     i, n = 0, len(text)
     while i < n:
@@ -551,7 +550,7 @@ def parse_guard(text: str, *, locate: Locate | None = None) -> Node:
     >>> parse_guard("x >= t_B - eps")
     Compare(operands=(Name(id='x'), Apply(op='-', args=(Name(id='t_B'), Name(id='eps')))), ops=('>=',))
     """
-    ctx = _Ctx(text, locate)
+    ctx = _Ctx(locate)
     if len(text) > MAX_GUARD_CHARS:
         raise ctx.error(f"guard too long: {len(text)} characters, expected at most "
                         f"{MAX_GUARD_CHARS}", 0)
@@ -863,7 +862,7 @@ def compile_guard(text: str, *, names: Collection[str] = (), functions: Collecti
     ...
     petri.errors.GuardError: <guard>:1:1: unknown name 'y' in guard: expected a param or data place (x)
     """
-    ctx = _Ctx(text, locate)
+    ctx = _Ctx(locate)
     checked, kind = _check(ctx, parse_guard(text, locate=locate), frozenset(names),
                            frozenset(functions), binder)
     if kind != "bool":
