@@ -177,6 +177,7 @@ class BatchMachine:
         self._paths: list[tuple[int, ...]] = []
         self._path_index: dict[tuple[int, ...], int] = {}
         plan = cascade(self._tables, _MAX_PATHS)
+        self._trie = None if plan is None else np.array(plan.next, dtype=np.int32)
         for fired in plan.paths if plan is not None else ():  # a cascade's trie: the first codes
             self._path_id(fired)
 
@@ -262,13 +263,14 @@ class BatchMachine:
         marking = np.repeat(np.array(tables.initial, dtype=np.int64)[:, None], n, axis=1)
         levels = tables.levels()
         history = []
+        node = np.zeros(n, dtype=np.int32)  # a cascade's trie node: the path code so far
         for step in range(tables.max_steps + 1):
             most = marking.max(axis=1, initial=0)  # transitions whose inputs no row holds: skipped
             found = np.zeros(n, dtype=bool)
             choice = np.full(n, -1, dtype=np.int32)
             looked = []
             for level in levels:
-                count = np.zeros(n, dtype=np.uint8)
+                seen = np.zeros(n, dtype=bool)
                 for t in level:
                     if any(most[i] < w for i, w in t.inputs):
                         continue
@@ -276,11 +278,13 @@ class BatchMachine:
                     e = guards[t.k] & ~found
                     for i, op, b in t.tests:  # petri.semantics.conditions
                         e &= TOKEN_TESTS[op](marking[i], b)
-                    count += e
-                    choice[e & (choice < 0)] = t.k
-                if tables.choice != "first":  # several: the single path decides
-                    bad |= count > 1
-                found |= count > 0
+                    if tables.choice == "first":
+                        e &= ~seen
+                    else:  # several enabled: the single path decides
+                        bad |= seen & e
+                    seen |= e
+                    np.copyto(choice, t.k, where=e)
+                found |= seen
             if not found.any():
                 break
             if step == tables.max_steps:
@@ -293,7 +297,11 @@ class BatchMachine:
                         marking[i] -= rows * w
                     for i, w in t.outputs:
                         marking[i] += rows * w
-            history.append(choice)
+            if self._trie is not None:  # a cascade: its trie node is the path code
+                after = self._trie[node * len(tables.transitions) + np.maximum(choice, 0)]
+                node = np.where(choice >= 0, after, node)
+            else:
+                history.append(choice)
         outcome = np.full(n, -1, dtype=np.int32)
         count = np.zeros(n, dtype=np.int32)
         for i, label in enumerate(self._outcome_of):
@@ -302,6 +310,8 @@ class BatchMachine:
                 count += hit
                 outcome[hit] = label
         bad |= count != 1
+        if self._trie is not None:
+            return outcome, node
         if not history:
             return outcome, np.full(n, self._path_id(()), dtype=np.int32)
         fired = np.stack(history, axis=1)
