@@ -647,6 +647,7 @@ def _pairs(chain: Compare) -> Apply:
     return Apply("and", tuple(Apply(op, (a, b), pos=chain.pos)
                               for op, a, b in zip(chain.ops, xs, xs[1:])), pos=chain.pos)
 
+
 Env = Mapping[str, float]
 Fn = Callable[[Env], float]
 
