@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import hashlib
 import importlib.util
-import math
 import os
 import stat
 import sys
@@ -141,14 +140,6 @@ class NumbaPrinter(Printer):
                 or f"{self.prefix}_div(" in text):
             return text
         return self.shared.setdefault(text, f"a{len(self.shared)}")
-
-    def number(self, value: float) -> str:
-        value = float(value)
-        if math.isfinite(value):
-            return repr(value)
-        if math.isnan(value):
-            return "math.nan"
-        return "math.inf" if value > 0 else "(-math.inf)"
 
 
 def _argmax_helper(em: NumbaPrinter, k: int) -> str:
