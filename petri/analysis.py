@@ -25,18 +25,8 @@ from petri.model import FlatNet, FlatTransition, Marking, Net
 from petri.sampling import Sampler, SamplingResult, conflict_pair, sample_net, short_inputs
 from petri.statespace import MAYBE, StateSpace, statespace
 
-__all__ = [
-    "Finding",
-    "Report",
-    "Skeleton",
-    "MAX_MARKINGS",
-    "check",
-    "check_path",
-    "net_graph",
-    "structure",
-    "skeleton",
-    "structural_conflicts",
-]
+__all__ = ["Finding", "Report", "Skeleton", "MAX_MARKINGS", "check", "check_path", "net_graph",
+           "structure", "skeleton", "structural_conflicts"]
 
 MAX_MARKINGS = 1_000_000
 """Default bound on the markings the skeleton exploration visits."""
@@ -200,14 +190,8 @@ def structural_conflicts(flat: FlatNet) -> list[tuple[FlatTransition, FlatTransi
 
 @dataclass
 class Skeleton:
-    """The reachability graph of the control skeleton: guards abstracted, every transition
-    with enough tokens may fire, except that a guard-free one certainly fires before any of
-    a higher priority number (:data:`petri.statespace.MAYBE` guards).
-
-    ``space`` is the explored :class:`~petri.statespace.StateSpace` (flat place names in
-    :attr:`places`); ``unbounded`` names the places that grow without bound (ω), else
-    ``None``.
-    """
+    """The reachability graph of the control skeleton (:func:`skeleton`): ``space`` the explored
+    :class:`~petri.statespace.StateSpace`, ``unbounded`` the places with ω, else ``None``."""
 
     space: StateSpace
     flat: FlatNet
@@ -220,35 +204,29 @@ class Skeleton:
 
     @property
     def graph(self) -> nx.MultiDiGraph:
-        """The graph with :class:`~petri.model.Marking` nodes and ``path`` on each edge."""
-        marks = self._markings(dead_only=False)
-        g = nx.MultiDiGraph()
-        g.add_nodes_from(marks)
-        src, dst, via = self.space.edge_list()
-        g.add_edges_from((marks[a], marks[b], {"path": self.space.transitions[t]})
-                         for a, b, t in zip(src, dst, via))
-        return g
+        """:meth:`StateSpace.graph` with :class:`~petri.model.Marking` nodes."""
+        return nx.relabel_nodes(self.space.graph(), dict(enumerate(self._markings())))
 
     def fired(self) -> set[str]:
         return set(self.space.transitions) - set(self.space.dead_transitions)
 
     def terminal(self) -> list[Marking]:
         """The dead markings (nothing may fire)."""
-        return self._markings(dead_only=True)
+        return self._markings(self.space.dead_states())
 
-    def _markings(self, dead_only: bool) -> list[Marking]:
+    def _markings(self, states: Any = None) -> list[Marking]:
         rows = self.space.markings()
         return [Marking({p: int(v) for p, v in zip(self.flat.places, rows[s]) if v > 0})
-                for s in (self.space.dead_states() if dead_only else range(len(rows)))]
+                for s in (range(len(rows)) if states is None else states)]
 
     def bounds(self) -> dict[str, int]:
         return {p: b for p, b in zip(self.flat.places, self.space.bounds.values()) if b}
 
 
 def skeleton(flat: FlatNet, *, max_markings: int = MAX_MARKINGS) -> Skeleton:
-    """Explore the control skeleton, up to ``max_markings`` markings (with the compiled
-    explorer of :mod:`petri.statespace`: linear in the markings, so a place with thousands
-    of tokens is no problem); growth without bound ends the search with the growing places.
+    """Explore the control skeleton (guards abstracted: any transition with enough tokens may
+    fire, but a guard-free one pre-empts higher priority numbers; :data:`MAYBE` guards), up
+    to ``max_markings`` markings.
 
     Examples
     --------
@@ -267,8 +245,8 @@ def skeleton(flat: FlatNet, *, max_markings: int = MAX_MARKINGS) -> Skeleton:
 
 
 def _skeleton_findings(flat: FlatNet, sk: Skeleton, max_markings: int) -> tuple[list[Finding], list[Finding]]:
-    """Findings and warnings of the skeleton. For a net without outcome places a dead
-    marking is a normal end and growth without bound is worth a warning, not a failure."""
+    """Findings and warnings of the skeleton (for a net without outcome places a dead marking
+    is a normal end, and growth without bound a warning)."""
     out: list[Finding] = []
     outcomes = set(flat.outcome_places)
     if sk.unbounded is not None:
@@ -356,16 +334,12 @@ def check(
     except InvariantLimit as exc:
         report.warnings.append(Finding("invariants", str(exc)))
     report.stats.update(
-        places=len(flat.places),
-        transitions=len(flat.transitions),
-        data_places=len(flat.data),
+        places=len(flat.places), transitions=len(flat.transitions), data_places=len(flat.data),
         markings=sk.space.states if sk.space.states is not None else len(sk.space.markings()),
         skeleton_complete=sk.complete,
         bounds=sk.bounds() if sk.complete and sk.unbounded is None else None,
-        samples=0,
-        sampling_stopped=None,
-        initial={p: pl.tokens for p, pl in flat.places.items() if pl.tokens},
-    )
+        samples=0, sampling_stopped=None,
+        initial={p: pl.tokens for p, pl in flat.places.items() if pl.tokens})
 
     choice = flat.choice
     conflicts = structural_conflicts(flat) if choice == "error" else []

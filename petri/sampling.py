@@ -54,8 +54,8 @@ def input_ranges(flat: FlatNet) -> dict[str, tuple[float, float]]:
 
 
 class UniformSampler:
-    """Uniform values per input key on its range (default ``[low, high]`` for every key);
-    edge cases all-low, all-high, all-mid.
+    """Uniform values per input key on its range ([0, 1] where ``ranges`` gives none); edge
+    cases all-low, all-high, all-mid.
 
     Examples
     --------
@@ -67,12 +67,10 @@ class UniformSampler:
     ([10.0, 35.0, 22.5], True)
     """
 
-    def __init__(self, keys: Iterable[str], low: float = 0.0, high: float = 1.0, *,
+    def __init__(self, keys: Iterable[str], *,
                  ranges: Mapping[str, tuple[float, float]] | None = None) -> None:
         self.keys = tuple(keys)
-        self.low, self.high = float(low), float(high)
-        given = dict(ranges or {})
-        self.ranges = {k: tuple(map(float, given.get(k, (self.low, self.high)))) for k in self.keys}
+        self.ranges = {k: tuple(map(float, (ranges or {}).get(k, (0.0, 1.0)))) for k in self.keys}
 
     @property
     def edge_cases(self) -> list[dict[str, float]]:

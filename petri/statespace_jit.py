@@ -55,7 +55,6 @@ OMEGA = np.int64(1) << np.int64(62)
 """The unpacked token count that stands for ω (more than any place can hold)."""
 
 _SEED = np.uint64(0x9E3779B97F4A7C15)
-_NEVER = np.uint64(0xFFFFFFFFFFFFFFFF)  # no table entry holds it
 COMPLETE, MAX_STATES, OVERFLOW, FULL = 0, 1, 2, 3
 """What :func:`walk` ends with: done, ``max_states`` reached, a field too small, arrays full."""
 
@@ -178,11 +177,7 @@ def walk(cur, states, table, row, dst, via, tree, word, shift, fmask, cond, csta
             hs[c] = _SEED
             for w in range(n_words):
                 hs[c] = mix(hs[c], succ[c, w])
-        mask, touch = table.shape[0] - 1, np.uint64(0)
-        for c in range(n):  # touch their slots first, so the cache misses overlap
-            touch |= table[np.int64(hs[c] & np.uint64(mask)), 0]
-        if touch == _NEVER:  # (never true: it keeps the loads)
-            cur[3] = 0
+        mask = table.shape[0] - 1
         for c in range(n if status == COMPLETE else 0):  # look them up (written here: a call
             slot = np.int64(hs[c] & np.uint64(mask))     # would count references)
             while table[slot, 0] != 0:
