@@ -17,7 +17,7 @@ import html
 import os
 import textwrap
 from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -25,7 +25,7 @@ import graphviz
 
 from petri._common import as_flat, guard_text, local_name
 from petri.errors import PetriError
-from petri.model import FlatNet, Net
+from petri.model import FlatNet, FlatTransition, Net
 
 __all__ = ["RenderError", "FORMATS", "ElementIds", "element_ids", "render_net", "render_trace",
            "write"]
@@ -49,6 +49,8 @@ _PARAMS_FILL = "#e6f4ea"
 _SUBNET_FILL = "#f4f6fa"
 _SUBNET_LINE = "#9aa5b8"
 _TOKEN = "\u25cf"
+_GREYED = {"fillcolor": _GREY_FILL, "color": _GREY, "fontcolor": _GREY}
+"""What did not fire in a trace: a transition, a collapsed sub-net."""
 
 
 class RenderError(PetriError, RuntimeError):
@@ -124,33 +126,32 @@ def _fmt(value: Any) -> str:
     return f"{value:.4g}" if isinstance(value, (int, float)) else str(value)
 
 
+def _node(g: graphviz.Digraph, node_id: str, css: str, lines: Iterable[Any], tooltip: str,
+          **attrs: str) -> None:
+    """A node with its label, tooltip, SVG ``id`` and ``class`` (SPEC section 13)."""
+    g.node(node_id, label=_label(lines), tooltip=_label([tooltip]), id=node_id,
+           **{"class": css}, **attrs)
+
+
+@dataclass
 class _Picture:
-    """Builds one Digraph from a flat net and optional trace facts."""
+    """Builds one Digraph from a flat net and, for a trace, ``order`` (each transition's steps)."""
 
-    def __init__(
-        self,
-        flat: FlatNet,
-        *,
-        order: Mapping[str, list[int]] | None = None,
-        marking: Mapping[str, int] | None = None,
-        values: Mapping[str, Any] | None = None,
-        params: Mapping[str, Any] | None = None,
-        show_reads: bool = False,
-        collapse: Iterable[tuple[str, ...]] = (),
-        legend: bool = True,
-    ) -> None:
-        self.flat = flat
-        self.order = order
-        self.marking = flat.initial_marking if marking is None else marking
-        self.values = values or {}
-        self.params = {**flat.params, **(params or {})}
-        self.show_reads = show_reads
-        self.collapsed = sorted(set(collapse), key=len)
-        self.legend = legend
-        self.ids = element_ids(flat)
-        self.transitions = {t.path: t for t in flat.transitions}
+    flat: FlatNet
+    order: Mapping[str, list[int]] | None = None
+    marking: Mapping[str, int] | None = None
+    values: Mapping[str, Any] = field(default_factory=dict)
+    params: Mapping[str, Any] = field(default_factory=dict)
+    show_reads: bool = False
+    collapsed: Sequence[tuple[str, ...]] = ()  # outermost first (:func:`_outermost`)
+    legend: bool = True
 
-    def _node(self, kind: str, name: str) -> str:
+    def __post_init__(self) -> None:
+        self.marking = self.flat.initial_marking if self.marking is None else self.marking
+        self.params = {**self.flat.params, **self.params}
+        self.ids = element_ids(self.flat)
+
+    def _end(self, kind: str, name: str) -> str:
         """The id an arc to ``name`` goes to: its own, or that of a collapsed sub-net hiding it."""
         cluster = _cluster_of(local_name(self.flat, name) if kind == "t" else name)
         hidden = next((c for c in self.collapsed if cluster[:len(c)] == c), None)
@@ -166,16 +167,18 @@ class _Picture:
                nodesep="0.25", ranksep="0.45", newrank="true")
         g.attr("node", fontname=_FONT, fontsize="10")
         g.attr("edge", fontname=_FONT, fontsize="9", arrowsize="0.7")
-
-        tree: dict[tuple[str, ...], list[tuple[str, str]]] = {c: [] for c in _clusters(flat)}
+        tree: dict[tuple[str, ...], list[tuple[str, Any]]] = {c: [] for c in _clusters(flat)}
         members = [*(("p", n, n) for n in flat.places), *(("d", n, n) for n in flat.data),
-                   *(("t", t.path, local_name(flat, t.path)) for t in flat.transitions)]
-        for kind, name, local in members:
-            tree.setdefault(_cluster_of(local), []).append((kind, name))
+                   *(("t", t, local_name(flat, t.path)) for t in flat.transitions)]
+        for kind, item, local in members:
+            tree.setdefault(_cluster_of(local), []).append((kind, item))
         self._emit_cluster(g, (), tree)
         self._emit_arcs(g)
         if self.params:
-            self._params(g)
+            lines = ["params"] + [f"{k} = {_fmt(v)}" for k, v in sorted(self.params.items())]
+            _node(g, "params", "params", lines, "the params this picture is drawn with",
+                  shape="note", style="filled", fillcolor=_PARAMS_FILL, color="#6a9a70",
+                  fontsize="9")
         if self.legend:
             self._legend(g)
         return g
@@ -184,11 +187,11 @@ class _Picture:
 
     def _emit_cluster(self, g: graphviz.Digraph, prefix: tuple[str, ...], tree) -> None:
         members = tree.get(prefix, [])
-        for kind, name in members:
+        for kind, item in members:
             if kind == "p":
-                self._place(g, name)
+                self._place(g, item)
             elif kind == "t":
-                self._transition(g, name)
+                self._transition(g, item)
         data = [name for kind, name in members if kind == "d"]
         if data:
             with g.subgraph(name="cluster_" + _esc("__".join((*prefix, "data")))) as sub:
@@ -209,22 +212,20 @@ class _Picture:
                 self._emit_cluster(sub, child, tree)
 
     def _collapsed(self, g: graphviz.Digraph, prefix: tuple[str, ...], tree) -> None:
-        """One box for a whole sub-net."""
-        inside = [(kind, name) for c, members in tree.items() if c[: len(prefix)] == prefix
-                  for kind, name in members]
+        """One box for a whole sub-net (grey in a trace: nothing in it fired)."""
+        inside = [(kind, item) for c, members in tree.items() if c[: len(prefix)] == prefix
+                  for kind, item in members]
         n_transitions = sum(1 for kind, _ in inside if kind == "t")
-        tokens = sum(self.marking.get(name, 0) for kind, name in inside if kind == "p")
+        tokens = sum(self.marking.get(item, 0) for kind, item in inside if kind == "p")
         path = "/".join(prefix)
         why = "sub-net, nothing fired" if self.order is not None else "sub-net"
         lines = [path, f"({why}: {n_transitions} transition{'s' if n_transitions != 1 else ''})"]
         if tokens:
             lines.append(_dots(tokens))
-        greyed = self.order is not None
-        g.node(self.ids.subnets[path], label=_label(lines), shape="box3d", style="filled",
-               fillcolor=_GREY_FILL if greyed else _SUBNET_FILL,
-               color=_GREY if greyed else _SUBNET_LINE, fontcolor=_GREY if greyed else "black",
-               tooltip=_label([f"{path} (collapsed)"]), id=self.ids.subnets[path],
-               **{"class": "subnet"})
+        look = _GREYED if self.order is not None else {
+            "fillcolor": _SUBNET_FILL, "color": _SUBNET_LINE, "fontcolor": "black"}
+        _node(g, self.ids.subnets[path], "subnet", lines, f"{path} (collapsed)", shape="box3d",
+              style="filled", **look)
 
     def _place(self, g: graphviz.Digraph, name: str) -> None:
         place = self.flat.places[name]
@@ -234,16 +235,12 @@ class _Picture:
             lines.append(f"\u2192 {place.outcome}")
         if tokens:
             lines.append(_dots(tokens))
-        attrs = {"shape": "doublecircle" if place.outcome is not None else "circle",
-                 "label": _label(lines), "width": "0.5", "margin": "0.02",
-                 "tooltip": _label([name]), "id": self.ids.places[name], "class": "place"}
-        if tokens and self.order is not None:
-            attrs.update(color=_FIRED, penwidth="2")
-        g.node(self.ids.places[name], **attrs)
+        look = {"color": _FIRED, "penwidth": "2"} if tokens and self.order is not None else {}
+        _node(g, self.ids.places[name], "place", lines, name, width="0.5", margin="0.02",
+              shape="doublecircle" if place.outcome is not None else "circle", **look)
 
-    def _transition(self, g: graphviz.Digraph, path: str) -> None:
-        t = self.transitions[path]
-        lines = [_tail(path)]
+    def _transition(self, g: graphviz.Digraph, t: FlatTransition) -> None:
+        lines = [_tail(t.path)]
         guard = guard_text(t)
         if guard:
             lines += textwrap.wrap(f"[{guard}]", _WRAP)
@@ -252,19 +249,16 @@ class _Picture:
             extras.append(f"stage {t.stage}")
         if extras:
             lines.append(", ".join(extras))
-        attrs = {"shape": "box", "style": "filled", "fillcolor": _TRANSITION_FILL,
-                 "color": _TRANSITION_LINE, "height": "0.3", "margin": "0.08,0.04",
-                 "tooltip": _label([path]), "id": self.ids.transitions[path],
-                 "class": "transition"}
+        look = {"fillcolor": _TRANSITION_FILL, "color": _TRANSITION_LINE}
         if self.order is not None:
-            steps = self.order.get(path)
+            steps = self.order.get(t.path)
             if steps:
                 lines[0] = f"{', '.join(map(str, steps))}. {lines[0]}"
-                attrs.update(fillcolor=_FIRED_FILL, color=_FIRED, penwidth="2.5")
+                look = {"fillcolor": _FIRED_FILL, "color": _FIRED, "penwidth": "2.5"}
             else:
-                attrs.update(fillcolor=_GREY_FILL, color=_GREY, fontcolor=_GREY)
-        attrs["label"] = _label(lines)
-        g.node(self.ids.transitions[path], **attrs)
+                look = _GREYED
+        _node(g, self.ids.transitions[t.path], "transition", lines, t.path, shape="box",
+              style="filled", height="0.3", margin="0.08,0.04", **look)
 
     def _data(self, g: graphviz.Digraph, name: str) -> None:
         data = self.flat.data[name]
@@ -272,15 +266,8 @@ class _Picture:
         lines = [shown] if _tail(name) == shown else [_tail(name), shown]
         if data.key in self.values:
             lines.append(f"= {_fmt(self.values[data.key])}")
-        g.node(self.ids.data[name], label=_label(lines), shape="note", style="filled",
-               fillcolor=_DATA_FILL, color=_DATA_LINE, fontsize="9",
-               tooltip=_label([data.key]), id=self.ids.data[name], **{"class": "data"})
-
-    def _params(self, g: graphviz.Digraph) -> None:
-        lines = ["params"] + [f"{k} = {_fmt(v)}" for k, v in sorted(self.params.items())]
-        g.node("params", label=_label(lines), shape="note", style="filled",
-               fillcolor=_PARAMS_FILL, color="#6a9a70", fontsize="9", id="params",
-               tooltip="the params this picture is drawn with", **{"class": "params"})
+        _node(g, self.ids.data[name], "data", lines, data.key, shape="note", style="filled",
+              fillcolor=_DATA_FILL, color=_DATA_LINE, fontsize="9")
 
     def _legend(self, g: graphviz.Digraph) -> None:
         """A small key to the picture (an HTML-like table: its cells take the colours)."""
@@ -311,30 +298,25 @@ class _Picture:
             greyed = self.order is not None and not fired
             style = ({"color": _FIRED, "penwidth": "2"} if fired
                      else ({"color": _GREY} if greyed else {}))
-            tid = self._node("t", t.path)
+            tid = self._end("t", t.path)
             own = tid == self.ids.transitions[t.path]
             css = {"class": f"arc arc-{tid}"}
-            for place, weight in t.inputs.items():
-                self._arc(g, drawn, self._node("p", place), tid, own, weight, style, css)
-            for place, weight in t.outputs.items():
-                self._arc(g, drawn, tid, self._node("p", place), own, weight, style, css)
+            ends = [(self._end("p", p), tid, w) for p, w in t.inputs.items()]
+            for tail, head, weight in ends + [(tid, self._end("p", p), w)
+                                              for p, w in t.outputs.items()]:
+                if tail == head or (not own and (tail, head) in drawn):
+                    continue  # both ends in one collapsed sub-net, or that sub-net's arc drawn
+                drawn.add((tail, head))
+                label = {"label": str(weight)} if weight > 1 and own else {}
+                g.edge(tail, head, **label, **style, **css)
             if self.show_reads and not greyed and own:
                 color = _FIRED if fired else "#c8b870"
                 for data in dict.fromkeys(v for v in t.names.values() if v in self.flat.data):
-                    source = self._node("d", data)
+                    source = self._end("d", data)
                     if source != self.ids.data[data]:
                         continue  # the data place is inside a collapsed sub-net
                     g.edge(source, tid, style="dashed", color=color, arrowhead="vee",
                            arrowsize="0.5", constraint="false", **{"class": "read"})
-
-    @staticmethod
-    def _arc(g, drawn, tail: str, head: str, own: bool, weight: int, style, css) -> None:
-        """One arc; one of a collapsed sub-net only once per pair of ends, unweighted."""
-        if tail == head or (not own and (tail, head) in drawn):
-            return  # both ends inside one collapsed sub-net, or drawn already
-        drawn.add((tail, head))
-        label = {"label": str(weight)} if weight > 1 and own else {}
-        g.edge(tail, head, **label, **style, **css)
 
 
 def _outermost(clusters: Iterable[tuple[str, ...]]) -> list[tuple[str, ...]]:
@@ -373,8 +355,8 @@ def render_net(net_or_flat: Net | FlatNet, *, show_reads: bool = False,
             raise RenderError(f"cannot collapse {', '.join(map(repr, unknown))}: no such "
                               f"sub-net in {flat.name!r}; sub-nets: {', '.join(known) or 'none'}")
         chosen = _outermost(known[c] for c in collapse)
-    return _Picture(flat, show_reads=show_reads, collapse=chosen, legend=legend,
-                    params=params).build()
+    return _Picture(flat, show_reads=show_reads, collapsed=chosen, legend=legend,
+                    params=params or {}).build()
 
 
 def render_trace(
@@ -415,7 +397,7 @@ def render_trace(
     shown = {**(trace.inputs if trace else {}), **(values or {})}
     return _Picture(flat, order=order, marking=run.marking, values=shown,
                     params=dict(trace.params) if trace else {}, show_reads=show_reads,
-                    collapse=collapse, legend=legend).build()
+                    collapsed=collapse, legend=legend).build()
 
 
 def write(graph: graphviz.Digraph, path: str | os.PathLike[str]) -> Path:
