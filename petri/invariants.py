@@ -94,11 +94,10 @@ def farkas(matrix: np.ndarray, *, max_rows: int = MAX_ROWS) -> list[dict[int, in
         for i in pos:
             for j in neg:
                 support = supports[i] | supports[j]
-                if any((s & ~support) == 0 for k, s in enumerate(supports) if k != i and k != j):
-                    continue  # contains another row's support: not minimal
-                pairs.append((i, j, support))
-        i_s = np.array([p[0] for p in pairs], np.int64)
-        j_s = np.array([p[1] for p in pairs], np.int64)
+                if not any((s & ~support) == 0  # else it contains another row's: not minimal
+                           for k, s in enumerate(supports) if k != i and k != j):
+                    pairs.append((i, j))
+        i_s, j_s = np.array(pairs, np.int64).reshape(-1, 2).T
         fi, fj = -rest[j_s, col][:, None], rest[i_s, col][:, None]
         new_rest = fi * rest[i_s] + fj * rest[j_s]
         new_w = fi * weights[i_s] + fj * weights[j_s]
@@ -106,11 +105,10 @@ def farkas(matrix: np.ndarray, *, max_rows: int = MAX_ROWS) -> list[dict[int, in
         g[g == 0] = 1
         rest = np.concatenate([rest[keep], new_rest // g])
         weights = np.concatenate([weights[keep], new_w // g])
-        supports = [supports[k] for k in keep] + [p[2] for p in pairs]
-        order = _minimal(supports, len(keep))
-        rest, weights = rest[order], weights[order]
+        supports = [supports[k] for k in keep] + [supports[i] | supports[j] for i, j in pairs]
+        order = [*range(len(keep)), *_minimal(supports[len(keep):], len(keep))]
+        rest, weights = np.delete(rest[order], col, axis=1), weights[order]
         supports = [supports[k] for k in order]
-        rest = np.delete(rest, col, axis=1)
         if len(supports) > max_rows:
             raise InvariantLimit(_limit_message(max_rows))
         if weights.dtype != object and weights.size and (
@@ -121,16 +119,15 @@ def farkas(matrix: np.ndarray, *, max_rows: int = MAX_ROWS) -> list[dict[int, in
     return sorted(out, key=sorted)
 
 
-def _minimal(supports: list[int], old: int) -> list[int]:
-    """Indices of the supports that contain no other (one of each equal support), in order;
-    the first ``old`` are minimal among themselves, so only pairs with a new one are compared."""
+def _minimal(new: list[int], offset: int) -> list[int]:
+    """``offset`` + the indices of the ``new`` supports that contain no other new one (one of
+    each equal support), in order. A kept row contains no new one: it would contain a row the
+    new one combines, and the rows were minimal."""
     fresh: list[int] = []
-    for k in sorted(range(old, len(supports)), key=lambda k: (supports[k].bit_count(), k)):
-        s = supports[k]
-        if not any((supports[j] & ~s) == 0 for j in fresh):
+    for k in sorted(range(len(new)), key=lambda k: (new[k].bit_count(), k)):
+        if not any((new[j] & ~new[k]) == 0 for j in fresh):
             fresh.append(k)
-    kept = [k for k in range(old) if not any((supports[j] & ~supports[k]) == 0 for j in fresh)]
-    return kept + sorted(fresh)
+    return [offset + k for k in sorted(fresh)]
 
 
 def _limit_message(max_rows: int) -> str:

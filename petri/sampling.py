@@ -18,6 +18,8 @@ from typing import Any
 
 import numpy as np
 
+from petri._common import as_flat
+from petri.engine import compile as compile_machine
 from petri.errors import ConflictError, RunError, StepBoundError
 from petri.model import FlatNet, Marking, Net
 
@@ -32,9 +34,8 @@ EXPLORE_STATES = 100_000
 
 
 def input_ranges(flat: FlatNet) -> dict[str, tuple[float, float]]:
-    """Each input key's sampling range: the data place's declared ``[min, max]``, [0, 1]
-    where it declares neither, one unit from the bound it declares alone (the tightest when
-    several data places share a key).
+    """Each input key's sampling range: its data place's ``[min, max]``, [0, 1] where it declares
+    neither, one unit from the bound it declares alone (the tightest of data places sharing it).
 
     >>> from petri.model import DataPlace, FlatNet
     >>> input_ranges(FlatNet("n", {}, (), {}, {"t": DataPlace("t", None, "t", low=10, high=35),
@@ -87,10 +88,9 @@ class UniformSampler:
 @dataclass
 class SamplingResult:
     """What the samples showed: ``enabled`` counts per transition path; ``together`` and
-    ``conflicts`` map a pair of paths (a frozenset) to the first input that enabled both at one
-    marking, or hit their equal-priority conflict; ``findings`` the first counterexample of
-    each other kind; ``stopped`` why sampling ended early (``None``: every sample ran).
-    """
+    ``conflicts`` map a pair of paths to the first input that enabled both at one marking, or
+    hit their conflict; ``findings`` the first counterexample of each other kind; ``stopped``
+    why sampling ended early (``None``: every sample ran)."""
 
     count: int = 0
     failures: int = 0
@@ -105,11 +105,11 @@ class _Guards:
     """Each transition's guard on a sample (one that fails counts false), and the transitions
     a marking enables under them (:func:`petri.semantics.is_enabled`; every priority)."""
 
-    def __init__(self, flat: FlatNet, params: Mapping[str, float] | None = None) -> None:
+    def __init__(self, flat: FlatNet, params: Mapping[str, float]) -> None:
         from petri.semantics import capacities
 
         self.flat = flat
-        self.params = {k: float(v) for k, v in (params or {}).items()}
+        self.params = {k: float(v) for k, v in params.items()}
         self.capacity = capacities(flat)
         self.checks = [(t, None if t.guard is None else t.guard.compile(dict(t.names)))
                        for t in flat.transitions]
@@ -145,26 +145,20 @@ def conflict_pair(machine: Any, counts: Sequence[int], values: Mapping[str, floa
         return []
 
 
-_KINDS = (  # a StepBoundError or ConflictError is told by its class
-    ("no outcome", "no-outcome"),
-    ("several outcome", "several-outcomes"),
-    ("division by zero", "guard-arithmetic"),
-    ("overflow", "guard-arithmetic"),
-)
+_KINDS = {"no outcome": "no-outcome", "several outcome": "several-outcomes",
+          "division by zero": "guard-arithmetic", "overflow": "guard-arithmetic"}
+"""The finding kind of a failed run by a word of its message (conflicts and step bounds are
+told by their class)."""
 
 
 def _kind(exc: Exception) -> str:
-    if isinstance(exc, ConflictError):
-        return "conflict"
-    if isinstance(exc, StepBoundError):
-        return "step-bound"
-    text = str(exc).lower()
-    return next((kind for word, kind in _KINDS if word in text), "run-error")
+    if isinstance(exc, (ConflictError, StepBoundError)):
+        return "conflict" if isinstance(exc, ConflictError) else "step-bound"
+    return next((kind for word, kind in _KINDS.items() if word in str(exc).lower()), "run-error")
 
 
 def short_inputs(values: Mapping[str, float], limit: int = 8) -> str:
-    """The non-zero inputs of a sample, rounded, at most ``limit`` of them (a message names
-    a counterexample, it does not dump every input).
+    """The non-zero inputs of a sample, rounded, at most ``limit`` of them (for a message).
 
     >>> short_inputs({"a": 0.0, "b": 0.1234567, "c": 2.0})
     '{b: 0.123457, c: 2}'
@@ -208,9 +202,6 @@ def sample_net(
     >>> result.count, result.failures, sorted(result.enabled)
     (23, 0, ['tiny/down', 'tiny/up'])
     """
-    from petri._common import as_flat
-    from petri.engine import compile as compile_machine
-
     machine = compile_machine(as_flat(net_or_flat), binder=binder)
     flat: FlatNet = machine.net
     keys = tuple(machine.inputs)

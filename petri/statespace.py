@@ -69,12 +69,11 @@ class StateSpaceError(PetriError, ValueError):
 
 
 def rule(flat: FlatNet) -> tuple[Any, ...]:
-    """The firing rule of ``flat`` (:func:`petri.semantics.conditions` and
-    :func:`~petri.semantics.effect`, the one definition) as the explorer's arrays: ``cond,
-    cstart, eff, estart, prio, order, grow_ok, consumer_prio``. Transition ``k``'s token
-    conditions are ``cond[cstart[k]:cstart[k + 1]]`` (``place, low, high``), its effect
-    likewise (``place, change``); ``order`` is by (priority, file order); per place,
-    ``grow_ok`` (no upper test) and the lowest priority number of a consumer.
+    """The firing rule (:func:`petri.semantics.conditions` and :func:`~petri.semantics.effect`)
+    as the explorer's arrays ``cond, cstart, eff, estart, prio, order, grow_ok, consumer_prio``:
+    transition ``k``'s token conditions ``cond[cstart[k]:cstart[k + 1]]`` (``place, low,
+    high``), its effect likewise (``place, change``); ``order`` by (priority, file order); per
+    place ``grow_ok`` (no upper test) and the lowest priority number of a consumer.
 
     >>> from petri.model import FlatNet, FlatTransition, Place
     >>> cond, _, eff, _, _, _, grow_ok, _ = rule(FlatNet("n", {"a": Place("a", 1), "b": Place("b")},
@@ -111,8 +110,7 @@ def rule(flat: FlatNet) -> tuple[Any, ...]:
 
 def guard_mask(net_or_flat: Net | FlatNet, values: Mapping[str, Any] | None = None,
                params: Mapping[str, Any] | None = None, *, binder: Any = None) -> np.ndarray:
-    """Each transition's guard for these inputs (1 true, 0 false; an input left out counts
-    0), evaluated by the engine (:meth:`petri.engine.Machine.guard_values`)."""
+    """Each transition's guard (:meth:`petri.engine.Machine.guard_values`; inputs left out 0)."""
     from petri.engine import compile as compile_machine
 
     machine = compile_machine(as_flat(net_or_flat), binder=binder)
@@ -126,8 +124,7 @@ def guard_mask(net_or_flat: Net | FlatNet, values: Mapping[str, Any] | None = No
 
 
 def _structural_bounds(flat: FlatNet) -> dict[str, int]:
-    """Bounds the P-invariants prove (``y·M0 // y_p`` for a place in an invariant's support),
-    and the capacities."""
+    """The capacities, and the bounds P-invariants prove (``y·M0 // y_p`` on their supports)."""
     from petri.invariants import InvariantLimit, p_invariants
 
     m0 = {p: place.tokens for p, place in flat.places.items()}
@@ -166,13 +163,10 @@ def _decode(words: Any, layout: tuple[Any, ...], p: Any = slice(None)) -> Any:
 
 @dataclass
 class StateSpace:
-    """The explored state space of a net for given inputs (see :func:`statespace`).
-
-    Counts are lower bounds unless ``complete``. For an unbounded net ``bounded`` is false,
-    ``unbounded_places`` names the places that grow without bound (ω) and ``states``/``edges``
-    are ``None``. Names are paths as in traces (``net/place``). ``conflict`` is the marking
-    (in :attr:`places` order) of the first state where several transitions may fire.
-    """
+    """The explored state space (:func:`statespace`); counts are lower bounds unless
+    ``complete``. An unbounded net has ``bounded`` false, its ω places in ``unbounded_places``
+    and ``states``/``edges`` ``None``. Names are paths (``net/place``); ``conflict`` is the
+    marking (:attr:`places` order) of the first state where several transitions may fire."""
 
     net: str
     places: tuple[str, ...]
@@ -225,8 +219,7 @@ class StateSpace:
         return self._graph
 
     def markings(self) -> Any:
-        """Every state's marking, one row per state in BFS order (columns: :attr:`places`);
-        ω is ``-1``."""
+        """Every state's marking, a row per state in BFS order (columns :attr:`places`, ω -1)."""
         words, layout, *_ = self._kept()
         return _decode(words, layout)
 
@@ -241,8 +234,8 @@ class StateSpace:
         return np.flatnonzero(np.diff(self._kept()[2]) == 0)
 
     def graph(self):
-        """The reachability graph as a networkx ``MultiDiGraph``: nodes are state numbers
-        (0 the initial marking) with a ``marking`` attribute, edges carry ``transition``."""
+        """The graph as a networkx ``MultiDiGraph``: state numbers (0 the initial marking) with
+        a ``marking`` label, edges with their ``transition``."""
         import networkx as nx
 
         g = nx.MultiDiGraph(name=self.net)
@@ -262,8 +255,8 @@ class StateSpace:
         return "\n".join([*lines, "}"]) + "\n"
 
     def graph_json(self) -> dict[str, Any]:
-        """The graph as JSON data: ``markings`` (by state), ``graph_edges`` (source, target,
-        transition), beside :meth:`to_json`'s keys."""
+        """:meth:`to_json` with ``places``, ``markings`` and ``graph_edges`` (source, target,
+        transition)."""
         return {**self.to_json(), "places": list(self.places),
                 "markings": [{p: (None if v < 0 else int(v)) for p, v in zip(self.places, row) if v}
                              for row in self.markings()],
@@ -305,14 +298,12 @@ def statespace(
     mask: Sequence[int] | None = None,
     compiled: bool = True,
 ) -> StateSpace:
-    """Explore the reachability (or, for an unbounded net, coverability) graph of a net.
+    """Explore the reachability (for an unbounded net, coverability) graph of a net.
 
-    ``values`` (input key -> value; absent inputs count 0) and ``params`` fix every guard
-    (:func:`guard_mask`), or ``mask`` gives each transition's: 1, 0 or :data:`MAYBE` (may
-    fire, never pre-empting a higher priority number). The search stops after ``max_states``
-    states (``complete`` false, the counts lower bounds); ``keep_graph`` keeps the markings
-    and edges for :meth:`StateSpace.graph` and the exports; ``compiled=False`` runs the same
-    kernel as plain Python.
+    ``values`` (absent inputs count 0) and ``params`` fix every guard (:func:`guard_mask`), or
+    ``mask`` gives each: 1, 0 or :data:`MAYBE` (may fire, pre-empting no higher priority
+    number). The search stops after ``max_states`` states; ``keep_graph`` keeps the graph for
+    :meth:`StateSpace.graph` and the exports; ``compiled=False`` runs the kernel as Python.
     """
     from petri import statespace_jit as jit
 
@@ -343,10 +334,8 @@ def statespace(
                                   f"2**{_MAX_BITS - 1} tokens: the explorer cannot count them")
         bits[bad] = min(_MAX_BITS, bits[bad] * 2)
     complete, paths = status == jit.COMPLETE, tuple(f"{flat.name}/{p}" for p in places)
-    bounds = []
-    for p in range(len(places)):
-        counts = _decode(words, layout, p)
-        bounds.append(None if (counts < 0).any() else int(counts.max(initial=0)))
+    columns = (_decode(words, layout, p) for p in range(len(places)))  # one at a time: memory
+    bounds = [None if (c < 0).any() else int(c.max(initial=0)) for c in columns]
     omega = [p for p, b in zip(paths, bounds) if b is None]
     fired = np.bincount(via, minlength=len(flat.transitions)) > 0
     out_degree = np.diff(row)
