@@ -71,33 +71,26 @@ class Report:
 
     def to_json(self) -> dict[str, Any]:
         """The report as JSON-ready data."""
-        return {
-            "net": self.net,
-            "ok": self.ok,
-            "exit_status": self.exit_status,
-            "load_error": self.load_error,
-            "findings": [f.to_json() for f in self.findings],
-            "warnings": [w.to_json() for w in self.warnings],
-            "invariants": self.invariants,
-            "stats": self.stats,
-        }
+        return {"net": self.net, "ok": self.ok, "exit_status": self.exit_status,
+                "load_error": self.load_error,
+                "findings": [f.to_json() for f in self.findings],
+                "warnings": [w.to_json() for w in self.warnings],
+                "invariants": self.invariants, "stats": self.stats}
 
     def lines(self) -> list[str]:
         """A human-readable report, one line per finding or warning, then a summary line."""
         if self.load_error is not None:
             return [f"{self.net}: does not load: {self.load_error}"]
         out = [f"finding {f}" for f in self.findings] + [f"warning {w}" for w in self.warnings]
-        for inv in self.invariants:
-            out.append("invariant " + invariant_text(inv, self.stats.get("initial")))
+        out += ["invariant " + invariant_text(inv, self.stats.get("initial"))
+                for inv in self.invariants]
         s = self.stats
         if s.get("sampling_stopped"):
             out.append(f"note {s['sampling_stopped']}")
-        out.append(
+        return out + [
             f"{self.net}: {len(self.findings)} finding(s), {len(self.warnings)} warning(s); "
             f"{s.get('places', 0)} places, {s.get('transitions', 0)} transitions, "
-            f"{s.get('markings', 0)} markings, {s.get('samples', 0)} samples"
-        )
-        return out
+            f"{s.get('markings', 0)} markings, {s.get('samples', 0)} samples"]
 
     def format(self) -> str:
         return "\n".join(self.lines())
@@ -110,10 +103,8 @@ class Report:
 
 
 def net_graph(flat: FlatNet) -> nx.DiGraph:
-    """The net as a bipartite DiGraph: nodes ``("p", place)``, ``("t", path)``, ``("d", data)``.
-
-    Arcs carry ``weight``; read arcs (data place -> transition whose guard reads it) carry
-    ``read=True``.
+    """The net as a bipartite DiGraph: nodes ``("p", place)``, ``("t", path)``, ``("d", data)``,
+    arcs with their ``weight``, read arcs (data place -> a guard reading it) ``read=True``.
 
     Examples
     --------
@@ -176,13 +167,9 @@ def structural_conflicts(flat: FlatNet) -> list[tuple[FlatTransition, FlatTransi
     for k, t in enumerate(ts):
         for p in t.inputs:
             consumers.setdefault((p, t.priority), []).append(k)
-    out = []
-    for k, a in enumerate(ts):  # only transitions that share a place are compared
-        partners = sorted({j for p in a.inputs for j in consumers[(p, a.priority)] if j > k})
-        for j in partners:
-            b = ts[j]
-            out.append((a, b, next(p for p in a.inputs if p in b.inputs)))
-    return out
+    return [(a, ts[j], next(p for p in a.inputs if p in ts[j].inputs))
+            for k, a in enumerate(ts)  # only transitions that share a place are compared
+            for j in sorted({j for p in a.inputs for j in consumers[(p, a.priority)] if j > k})]
 
 
 # --------------------------------------------------------------------------- skeleton
@@ -249,15 +236,12 @@ def _skeleton_findings(flat: FlatNet, sk: Skeleton, max_markings: int) -> tuple[
     is a normal end, and growth without bound a warning)."""
     out: list[Finding] = []
     outcomes = set(flat.outcome_places)
-    if sk.unbounded is not None:
-        item = Finding("unbounded", f"the skeleton is unbounded: place(s) {', '.join(sk.unbounded)} "
-                                    "grow without bound (a Karp-Miller ω marking)", sk.unbounded[0])
-    elif not sk.complete:
-        item = Finding("state-space", f"the skeleton has more than {max_markings} reachable "
-                       "markings: exploration stopped, boundedness and dead ends not decided")
-    else:
-        item = None
-    if item is not None:
+    if sk.unbounded is not None or not sk.complete:
+        item = (Finding("unbounded", f"the skeleton is unbounded: place(s) "
+                        f"{', '.join(sk.unbounded)} grow without bound (a Karp-Miller ω marking)",
+                        sk.unbounded[0]) if sk.unbounded is not None else
+                Finding("state-space", f"the skeleton has more than {max_markings} reachable "
+                        "markings: exploration stopped, boundedness and dead ends not decided"))
         return ([item], []) if outcomes else ([], [item])
     if outcomes:
         for m in sk.terminal():
