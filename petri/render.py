@@ -30,9 +30,8 @@ from petri.model import FlatNet, FlatTransition, Net
 __all__ = ["RenderError", "FORMATS", "ElementIds", "element_ids", "render_net", "render_trace",
            "write"]
 
-FORMATS: Mapping[str, str | None] = {
-    ".svg": "svg", ".png": "png", ".pdf": "pdf", ".dot": None, ".gv": None,
-}
+FORMATS: Mapping[str, str | None] = {".svg": "svg", ".png": "png", ".pdf": "pdf", ".dot": None,
+                                     ".gv": None}
 """File extension -> Graphviz output format (``None``: DOT source, no binary needed)."""
 
 _FONT = "Helvetica"
@@ -42,10 +41,8 @@ _FIRED_FILL = "#ffe8cc"
 _GREY = "#a0a0a0"
 _GREY_FILL = "#f2f2f2"
 _TRANSITION_FILL = "#dde6f5"
-_TRANSITION_LINE = "#4a5a78"
 _DATA_FILL = "#fff8d6"
 _DATA_LINE = "#b0a060"
-_PARAMS_FILL = "#e6f4ea"
 _SUBNET_FILL = "#f4f6fa"
 _SUBNET_LINE = "#9aa5b8"
 _TOKEN = "\u25cf"
@@ -59,8 +56,7 @@ class RenderError(PetriError, RuntimeError):
 
 @dataclass(frozen=True)
 class ElementIds:
-    """The node ids (SVG ``<g id=...>``) by place, transition path, data place and sub-net
-    path (``sub_p2/inner``; the id of its box when collapsed)."""
+    """The node ids (SVG ``<g id=...>``) by place, transition path, data place and sub-net path."""
 
     places: Mapping[str, str]
     transitions: Mapping[str, str]
@@ -80,8 +76,8 @@ def _clusters(flat: FlatNet) -> list[tuple[str, ...]]:
 
 
 def element_ids(net_or_flat: Net | FlatNet) -> ElementIds:
-    """The node id of each element of the picture, fixed by the element's position in the
-    flat net: ``p<i>`` places, ``t<i>`` transitions, ``d<i>`` data places, ``s<i>`` sub-nets.
+    """The node id of each element, by its position in the flat net: ``p<i>`` places, ``t<i>``
+    transitions, ``d<i>`` data places, ``s<i>`` sub-nets (the box of one collapsed).
 
     Examples
     --------
@@ -177,7 +173,7 @@ class _Picture:
         if self.params:
             lines = ["params"] + [f"{k} = {_fmt(v)}" for k, v in sorted(self.params.items())]
             _node(g, "params", "params", lines, "the params this picture is drawn with",
-                  shape="note", style="filled", fillcolor=_PARAMS_FILL, color="#6a9a70",
+                  shape="note", style="filled", fillcolor="#e6f4ea", color="#6a9a70",
                   fontsize="9")
         if self.legend:
             self._legend(g)
@@ -249,7 +245,7 @@ class _Picture:
             extras.append(f"stage {t.stage}")
         if extras:
             lines.append(", ".join(extras))
-        look = {"fillcolor": _TRANSITION_FILL, "color": _TRANSITION_LINE}
+        look = {"fillcolor": _TRANSITION_FILL, "color": "#4a5a78"}
         if self.order is not None:
             steps = self.order.get(t.path)
             if steps:
@@ -344,19 +340,14 @@ def render_net(net_or_flat: Net | FlatNet, *, show_reads: bool = False,
     True
     """
     flat = as_flat(net_or_flat)
-    if collapse is True:
-        chosen = _outermost(_clusters(flat))
-    elif collapse is False:
-        chosen = []
-    else:
-        known = {"/".join(c): c for c in _clusters(flat)}
-        unknown = [c for c in collapse if c not in known]
-        if unknown:
-            raise RenderError(f"cannot collapse {', '.join(map(repr, unknown))}: no such "
-                              f"sub-net in {flat.name!r}; sub-nets: {', '.join(known) or 'none'}")
-        chosen = _outermost(known[c] for c in collapse)
-    return _Picture(flat, show_reads=show_reads, collapsed=chosen, legend=legend,
-                    params=params or {}).build()
+    known = {"/".join(c): c for c in _clusters(flat)}
+    names = list(known) if collapse is True else [] if collapse is False else list(collapse)
+    unknown = [c for c in names if c not in known]
+    if unknown:
+        raise RenderError(f"cannot collapse {', '.join(map(repr, unknown))}: no such "
+                          f"sub-net in {flat.name!r}; sub-nets: {', '.join(known) or 'none'}")
+    return _Picture(flat, show_reads=show_reads, collapsed=_outermost(known[c] for c in names),
+                    legend=legend, params=params or {}).build()
 
 
 def render_trace(
