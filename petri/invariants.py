@@ -10,7 +10,7 @@ on integer rows, keeping only minimal supports; the work is bounded (:data:`MAX_
 """
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 import numpy as np
 
 from petri.errors import PetriError
@@ -166,8 +166,7 @@ def t_invariants(flat: FlatNet | Net, *, max_rows: int = MAX_ROWS) -> list[dict[
     return [{transitions[i]: w for i, w in y.items()} for y in farkas(matrix.T, max_rows=max_rows)]
 
 
-def invariant_text(invariant: Mapping[str, int], marking: Mapping[str, int] | None = None,
-                   names: Sequence[str] | None = None) -> str:
+def invariant_text(invariant: Mapping[str, int], marking: Mapping[str, int] | None = None) -> str:
     """A P-invariant as an equation with the token count it keeps in ``marking`` (place ->
     tokens): ``crit1 + crit2 + lock = 1``; without a marking the sum alone.
 

@@ -79,10 +79,8 @@ class UniformSampler:
         return [{k: f(self.ranges[k]) for k in self.keys} for f in pick]
 
     def __call__(self, rng: np.random.Generator) -> dict[str, float]:
-        lows = np.array([self.ranges[k][0] for k in self.keys])
-        highs = np.array([self.ranges[k][1] for k in self.keys])
-        draws = rng.uniform(lows, highs) if self.keys else []
-        return {k: float(v) for k, v in zip(self.keys, draws)}
+        lows, highs = np.array([self.ranges[k] for k in self.keys]).reshape(-1, 2).T
+        return {k: float(v) for k, v in zip(self.keys, rng.uniform(lows, highs))}
 
 
 @dataclass
