@@ -139,7 +139,7 @@ class _Picture:
     values: Mapping[str, Any] = field(default_factory=dict)
     params: Mapping[str, Any] = field(default_factory=dict)
     show_reads: bool = False
-    collapsed: Sequence[tuple[str, ...]] = ()  # outermost first (:func:`_outermost`)
+    collapsed: Sequence[tuple[str, ...]] = ()  # outermost first: one inside another is hidden
     legend: bool = True
 
     def __post_init__(self) -> None:
@@ -315,14 +315,6 @@ class _Picture:
                            arrowsize="0.5", constraint="false", **{"class": "read"})
 
 
-def _outermost(clusters: Iterable[tuple[str, ...]]) -> list[tuple[str, ...]]:
-    chosen: list[tuple[str, ...]] = []
-    for c in sorted(clusters, key=len):
-        if not any(c[: len(o)] == o for o in chosen):
-            chosen.append(c)
-    return chosen
-
-
 def render_net(net_or_flat: Net | FlatNet, *, show_reads: bool = False,
                collapse: bool | Iterable[str] = False, legend: bool = True,
                params: Mapping[str, Any] | None = None) -> graphviz.Digraph:
@@ -346,8 +338,9 @@ def render_net(net_or_flat: Net | FlatNet, *, show_reads: bool = False,
     if unknown:
         raise RenderError(f"cannot collapse {', '.join(map(repr, unknown))}: no such "
                           f"sub-net in {flat.name!r}; sub-nets: {', '.join(known) or 'none'}")
-    return _Picture(flat, show_reads=show_reads, collapsed=_outermost(known[c] for c in names),
-                    legend=legend, params=params or {}).build()
+    chosen = sorted({known[c] for c in names}, key=len)
+    return _Picture(flat, show_reads=show_reads, collapsed=chosen, legend=legend,
+                    params=params or {}).build()
 
 
 def render_trace(
@@ -383,8 +376,7 @@ def render_trace(
     for step, path in enumerate(run.fired, start=1):
         order.setdefault(path, []).append(step)
     entered = _prefixes(local_name(flat, p) for p in run.fired)
-    collapse = (_outermost(c for c in _clusters(flat) if c not in entered)
-                if collapse_unfired else [])
+    collapse = [c for c in _clusters(flat) if c not in entered] if collapse_unfired else []
     shown = {**(trace.inputs if trace else {}), **(values or {})}
     return _Picture(flat, order=order, marking=run.marking, values=shown,
                     params=dict(trace.params) if trace else {}, show_reads=show_reads,
