@@ -126,9 +126,10 @@ def guard_mask(net_or_flat: Net | FlatNet, values: Mapping[str, Any] | None = No
 def _structural_bounds(flat: FlatNet) -> dict[str, int]:
     """The capacities, and the bounds P-invariants prove (``y·M0 // y_p`` on their supports)."""
     from petri.invariants import InvariantLimit, p_invariants
+    from petri.semantics import capacities
 
     m0 = {p: place.tokens for p, place in flat.places.items()}
-    out = {p: place.capacity for p, place in flat.places.items() if place.capacity is not None}
+    out = capacities(flat)
     try:
         invariants = p_invariants(flat)
     except InvariantLimit:  # too large: a net no transition of which adds tokens keeps them
