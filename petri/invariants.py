@@ -16,6 +16,7 @@ import numpy as np
 from petri.errors import PetriError
 from petri._common import as_flat
 from petri.model import FlatNet, Net
+from petri.semantics import effect
 
 __all__ = ["incidence_matrix", "farkas", "p_invariants", "t_invariants", "invariant_text",
            "InvariantLimit", "MAX_ROWS", "MAX_CELLS"]
@@ -49,11 +50,9 @@ def incidence_matrix(flat: FlatNet | Net) -> tuple[tuple[str, ...], tuple[str, .
     transitions = tuple(t.path for t in flat.transitions)
     row = {p: i for i, p in enumerate(places)}
     matrix = np.zeros((len(places), len(transitions)), dtype=np.int64)
-    for j, t in enumerate(flat.transitions):
-        for p, w in t.inputs.items():
-            matrix[row[p], j] -= w
-        for p, w in t.outputs.items():
-            matrix[row[p], j] += w
+    for j, t in enumerate(flat.transitions):  # the change a firing makes (the one definition)
+        for p, d in effect(t).items():
+            matrix[row[p], j] = d
     return places, transitions, matrix
 
 
