@@ -37,6 +37,10 @@ _TYPE_NAMES = {"integer": "an integer", "number": "a number", "string": "text",
 _ITEMS = {"transitions": ("transition", "id"), "cases": ("case", "name")}
 _SINGULAR = {"places": "place", "params": "param", "reads": "data place", "inputs": "input"}
 _ROOTS = {"net": "the net", "netest": "a net test"}
+_MUST = {"maximum": "be at most {:,} (token counts and arc weights are bounded), got {got}",
+         "minimum": "be at least {}, got {got}", "enum": "be one of: {}, got {got}",
+         "minLength": "not be empty"}
+"""What a value breaking each schema keyword must be (the keyword's value in ``{}``)."""
 
 
 def schema_path(kind: str = "net") -> Path:
@@ -103,11 +107,12 @@ def _schema_error(err: jsonschema.ValidationError, doc: Any, root: str) -> LoadE
         return LoadError.at(f"unknown key {describe(key)} in {what}; expected one of: "
                             f"{', '.join(sorted(err.schema['properties']))}",
                             loc_of(err.instance, key, of_key=True))
-    if "propertyNames" in err.relative_schema_path:
-        return LoadError.at(
-            f"invalid name {describe(err.instance)} in {what}: expected a letter or '_' then "
-            "letters, digits, '_'" + ("" if path[-1:] in (["params"], ["reads"]) else ", '.', '-'"),
-            loc_of(container[path[-1]] if path else doc, err.instance, of_key=True))
+    if validator == "pattern":  # a name: a value, or a key ('propertyNames')
+        if "propertyNames" in err.relative_schema_path:
+            loc = loc_of(container[path[-1]] if path else doc, err.instance, of_key=True)
+        return LoadError.at(f"invalid name {got} in {what}: expected a letter or '_' then "
+                            "letters, digits, '_'" + (", '.', '-'" if "." in err.validator_value
+                                                       else ""), loc)
     if validator == "required":
         missing = next(k for k in err.validator_value if k not in err.instance)
         return LoadError.at(f"missing key {missing!r} in {what}", loc)
@@ -117,19 +122,10 @@ def _schema_error(err: jsonschema.ValidationError, doc: Any, root: str) -> LoadE
             isinstance(err.instance, (bool, int, float)) else ""
         return LoadError.at(f"{what} must be {' or '.join(_TYPE_NAMES[w] for w in wants)}, "
                             f"got {got}{hint}", loc)
-    if validator == "maximum":
-        return LoadError.at(f"{what} must be at most {err.validator_value:,} (token counts and "
-                            f"arc weights are bounded), got {got}", loc)
-    if validator == "minimum":
-        return LoadError.at(f"{what} must be at least {err.validator_value}, got {got}", loc)
-    if validator == "enum":
-        return LoadError.at(f"{what} must be one of: {', '.join(err.validator_value)}, got {got}",
-                            loc)
-    if validator == "minLength":
-        return LoadError.at(f"{what} must not be empty", loc)
-    if validator == "pattern":
-        return LoadError.at(f"invalid name {got} in {what}: expected a letter or '_' then "
-                            "letters, digits, '_', '.', '-'", loc)
+    if validator in _MUST:
+        value = err.validator_value
+        shown = ", ".join(value) if isinstance(value, list) else value
+        return LoadError.at(f"{what} must " + _MUST[validator].format(shown, got=got), loc)
     if validator is None or err.schema is False:
         # jsonschema reports a false sub-schema of 'properties' at the owning mapping
         owner = container[path[-1]] if path else doc

@@ -13,6 +13,8 @@ import os
 import re
 import stat
 import xml.etree.ElementTree as ET
+from collections import Counter
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -20,6 +22,7 @@ from petri._common import as_flat, guard_text, tool_version
 from petri.errors import LoadError
 from petri.guards import compile_guard, split_keyed_read
 from petri.model import DataPlace, FlatNet, FlatTransition, Net, ParamRange, Place, frozen_map
+from petri.yamlio import decode_utf8
 
 __all__ = ["PNML_NS", "PTNET_TYPE", "TOOL", "MAX_BYTES", "to_pnml", "write_pnml", "from_pnml",
            "read_pnml", "xml_id"]
@@ -73,12 +76,23 @@ def _text(parent: ET.Element, tag: str, value: str) -> None:
     _sub(_sub(parent, tag), "text", value)
 
 
-def _tool(parent: ET.Element) -> ET.Element:
-    return _sub(parent, "toolspecific", tool=TOOL, version=tool_version())
+def _tool(parent: ET.Element, labels: dict[str, Any] | None = None) -> ET.Element:
+    """Our toolspecific block under ``parent``, with ``<key>value</key>`` per label set."""
+    info = _sub(parent, "toolspecific", tool=TOOL, version=tool_version())
+    for key, value in (labels or {}).items():
+        if value is not None:
+            _sub(info, key, str(value))
+    return info
 
 
 def _floats(**values: float | None) -> dict[str, str]:
     return {k: repr(float(v)) for k, v in values.items() if v is not None}
+
+
+_PLACE_LABELS = {"outcome": str, "capacity": int}
+_TRANSITION_LABELS = {"path": str, "priority": int, "stage": str, "guard": str}
+"""What our toolspecific blocks say of a place and of a transition: the label and its type
+(written by :func:`to_pnml`, read back by :func:`from_pnml`)."""
 
 
 def to_pnml(net_or_flat: Net | FlatNet) -> str:
@@ -101,9 +115,7 @@ def to_pnml(net_or_flat: Net | FlatNet) -> str:
     taken: set[str] = set()
     net = _sub(root, "net", id=xml_id("net", flat.name, taken), type=PTNET_TYPE)
     _text(net, "name", flat.name)
-    extra = _tool(net)
-    if flat.choice != "error":
-        _sub(extra, "choice", flat.choice)
+    extra = _tool(net, {"choice": None if flat.choice == "error" else flat.choice})
     for name, value in flat.params.items():
         span = flat.param_ranges.get(name)
         _sub(extra, "param", name=name, **_floats(value=value, min=span and span.low,
@@ -115,29 +127,22 @@ def to_pnml(net_or_flat: Net | FlatNet) -> str:
     page = _sub(net, "page", id=xml_id("page", flat.name, taken))
     ids: dict[str, str] = {}
     for name, place in flat.places.items():
-        pid = ids[name] = xml_id("p", name, taken)
-        element = _sub(page, "place", id=pid)
+        element = _sub(page, "place", id=xml_id("p", name, taken))
+        ids[name] = element.get("id")
         _text(element, "name", name)
         if place.tokens:
             _text(element, "initialMarking", str(place.tokens))
-        if place.outcome is not None or place.capacity is not None:
-            info = _tool(element)
-            if place.outcome is not None:
-                _sub(info, "outcome", place.outcome)
-            if place.capacity is not None:
-                _sub(info, "capacity", str(place.capacity))
+        labels = {key: getattr(place, key) for key in _PLACE_LABELS}
+        if any(v is not None for v in labels.values()):
+            _tool(element, labels)
     arcs: list[tuple[str, str, int]] = []
     for t in flat.transitions:
         tid = xml_id("t", t.path, taken)
         element = _sub(page, "transition", id=tid)
         _text(element, "name", t.path)
-        info = _tool(element)
-        _sub(info, "path", t.path)
-        _sub(info, "priority", str(t.priority))
-        if t.stage is not None:
-            _sub(info, "stage", t.stage)
-        if guard_text(t) is not None:
-            _sub(info, "guard", guard_text(t))
+        info = _tool(element, {"path": t.path, "priority": t.priority, "stage": t.stage,
+                               "guard": guard_text(t)})
+        if t.guard is not None:
             for local, flat_name in t.names.items():
                 _sub(info, "name", local=local, flat=flat_name)
         for p, n in t.inhibit.items():
@@ -210,6 +215,22 @@ def _tool_of(element: ET.Element) -> ET.Element | None:
     return next((n for n in _children(element, "toolspecific") if n.get("tool") == TOOL), None)
 
 
+def _labels(element: ET.Element, table: dict[str, type]) -> dict[str, Any]:
+    """The labels of ``table`` that our toolspecific block of ``element`` gives, typed."""
+    info = _tool_of(element)
+    return {k: kind(v) for k, kind in table.items() if (v := _text_of(info, k)) is not None}
+
+
+def _nodes(element: ET.Element) -> Iterator[ET.Element]:
+    """The places, transitions, arcs and references of ``element``, pages flattened."""
+    for child in element:
+        if _local(child.tag) == "page":
+            yield from _nodes(child)
+        elif _local(child.tag) in ("place", "transition", "arc", "referencePlace",
+                                   "referenceTransition"):
+            yield child
+
+
 def _black(obj: ET.Element | None) -> bool:
     """Whether a SNAKES ``<object>`` is a black token."""
     return obj is not None and "BlackToken" in (obj.get("class") or "") + (obj.get("type") or "")
@@ -262,23 +283,19 @@ class _Reader:
         """An arc's weight: ``<inscription><text>N`` (PNML; absent: 1), or SNAKES' value."""
         label = _child(node, "inscription")
         obj = _child(label, "value", "object")
-        if label is None or (_child(label, "text") is None and _black(obj)):
+        text = _child(label, "text")
+        if label is None or text is None and _black(obj):
             return 1
-        if _child(label, "text") is not None:
-            return self.whole(_text_of(label, "text"), f"arc {aid!r}: inscription", low=1)
-        if obj is not None and obj.get("type") == "int":
-            return self.whole(obj.text, f"arc {aid!r}: inscription", low=1)
-        raise self.error(f"arc {aid!r}: an inscription that is not a number (a colored or "
-                         "symbolic one) cannot be represented in a P/T net")
+        if text is None and (obj is None or obj.get("type") != "int"):
+            raise self.error(f"arc {aid!r}: an inscription that is not a number (a colored or "
+                             "symbolic one) cannot be represented in a P/T net")
+        return self.whole((obj if text is None else text).text, f"arc {aid!r}: inscription",
+                          low=1)
 
     def document(self, text: str | bytes) -> ET.Element:
         """The one ``<net>`` of a P/T net document."""
         if isinstance(text, bytes):
-            try:
-                text = text.decode("utf-8-sig")
-            except UnicodeDecodeError as exc:
-                raise self.error(f"not UTF-8 text (byte {exc.start}): expected a PNML (XML) "
-                                 "file") from None
+            text = decode_utf8(text, self.file, "a PNML (XML) file")
         if "<!ENTITY" in text:
             raise self.error("XML entity declarations are not read (a PNML file needs none)")
         try:
@@ -332,7 +349,7 @@ def from_pnml(text: str | bytes, *, filename: str = "<pnml>", binder: Any = None
     reader = _Reader(filename)
     net = reader.document(text)
     extra = _tool_of(net)
-    ours = extra is not None
+    ours = extra is not None  # our own file: names as written, and what the toolspecific says
     name = (_text_of(net, "name", "text") if ours else None) \
         or reader.name(net.get("id") or _text_of(net, "name", "text") or "net", "net")
     params = {n.get("name", ""): float(n.get("value", "0")) for n in _children(extra, "param")}
@@ -343,26 +360,15 @@ def from_pnml(text: str | bytes, *, filename: str = "<pnml>", binder: Any = None
         low=None if n.get("low") is None else float(n.get("low")),
         high=None if n.get("high") is None else float(n.get("high")))
         for n in _children(extra, "data")}
-
-    nodes: list[ET.Element] = []
-
-    def walk(element: ET.Element) -> None:
-        for child in element:
-            if _local(child.tag) == "page":
-                walk(child)
-            elif _local(child.tag) in ("place", "transition", "arc", "referencePlace",
-                                       "referenceTransition"):
-                nodes.append(child)
-
-    walk(net)
+    functions = {split_keyed_read(d.read)[0] for d in data.values()
+                 if d.read is not None and split_keyed_read(d.read) is not None}
+    nodes = list(_nodes(net))
+    if not all(n.get("id") for n in nodes):
+        raise reader.error("a node without an id: every place, transition and arc needs one")
+    twice = [nid for nid, k in Counter(n.get("id") for n in nodes).items() if k > 1]
+    if twice:
+        raise reader.error(f"id {twice[0]!r} is used twice: expected unique ids")
     refs = {n.get("id"): n.get("ref") for n in nodes if _local(n.tag).startswith("reference")}
-    seen: set[str] = set()
-    for node in nodes:
-        if not node.get("id"):
-            raise reader.error("a node without an id: every place, transition and arc needs one")
-        if node.get("id") in seen:
-            raise reader.error(f"id {node.get('id')!r} is used twice: expected unique ids")
-        seen.add(node.get("id"))
 
     def target(nid: str | None) -> str | None:
         for _ in range(len(refs) + 1):
@@ -376,23 +382,19 @@ def from_pnml(text: str | bytes, *, filename: str = "<pnml>", binder: Any = None
         nid, tag, info = node.get("id", ""), _local(node.tag), _tool_of(node)
         if tag == "place":
             pname = (_text_of(node, "name", "text") if ours else None) or reader.name(nid, "p")
-            capacity = _text_of(info, "capacity")
-            places[pname] = Place(pname, reader.marking(node, nid), _text_of(info, "outcome"),
-                                  capacity=None if capacity is None else int(capacity))
             place_names[nid] = pname
+            places[pname] = Place(pname, reader.marking(node, nid),
+                                  **_labels(node, _PLACE_LABELS))
         elif tag == "transition":
-            guard = _text_of(info, "guard")
-            if guard is None and _text_of(node, "condition", "text") is not None:
+            t = transitions[nid] = {"path": f"{name}/{reader.name(nid, 't')}",
+                                    **_labels(node, _TRANSITION_LABELS), "inputs": {},
+                                    "outputs": {}}
+            if "guard" not in t and _text_of(node, "condition", "text") is not None:
                 raise reader.error(f"transition {nid!r}: a guard (condition) written by another "
                                    "tool cannot be read; only guards in the dsmt-grasp block are")
-            transitions[nid] = {
-                "path": _text_of(info, "path") or f"{name}/{reader.name(nid, 't')}",
-                "priority": int(_text_of(info, "priority") or 0),
-                "stage": _text_of(info, "stage"), "guard": guard,
-                "names": {n.get("local", ""): n.get("flat", "") for n in _children(info, "name")},
-                "inhibit": {n.get("place", ""): int(n.get("below", "1"))
-                            for n in _children(info, "inhibit")},
-                "inputs": {}, "outputs": {}}
+            t["names"] = {n.get("local", ""): n.get("flat", "") for n in _children(info, "name")}
+            t["inhibit"] = {n.get("place", ""): int(n.get("below", "1"))
+                            for n in _children(info, "inhibit")}
     for node in (n for n in nodes if _local(n.tag) == "arc"):
         aid, kind = node.get("id", ""), (node.get("type") or "normal").lower()
         source, dest = target(node.get("source")), target(node.get("target"))
@@ -409,12 +411,10 @@ def from_pnml(text: str | bytes, *, filename: str = "<pnml>", binder: Any = None
                                f"{node.get('target')!r}: expected a place and a transition "
                                "that the file declares")
         arcs[place_names[place]] = arcs.get(place_names[place], 0) + weight
-    functions = {split_keyed_read(d.read)[0] for d in data.values()
-                 if d.read is not None and split_keyed_read(d.read) is not None}
     flat_transitions = []
     for t in transitions.values():
         guard = None
-        if t["guard"] is not None:
+        if "guard" in t:
             allowed = {k for k in t["names"] if split_keyed_read(k) is None}
             try:
                 guard = compile_guard(t["guard"], names=allowed | set(params) | set(data),
@@ -426,9 +426,10 @@ def from_pnml(text: str | bytes, *, filename: str = "<pnml>", binder: Any = None
         if unknown:
             raise reader.error(f"transition {t['path']!r}: inhibitor arc from unknown place "
                                f"{unknown[0]!r}")
+        names = t["names"] or {n: n for n in (guard.names() if guard else ())}
         flat_transitions.append(FlatTransition(
-            t["path"], frozen_map(t["inputs"]), frozen_map(t["outputs"]), guard, t["priority"],
-            t["stage"], names=frozen_map(t["names"] or {n: n for n in (guard.names() if guard else ())}),
+            t["path"], frozen_map(t["inputs"]), frozen_map(t["outputs"]), guard,
+            t.get("priority", 0), t.get("stage"), names=frozen_map(names),
             inhibit=frozen_map(t["inhibit"])))
     # Another tool's P/T net has no conflict rule: nondeterminism is part of the net, so a run
     # picks at random (what pm4py's and SNAKES' simulators do); our own files say theirs.

@@ -20,7 +20,7 @@ from petri.errors import LoadError
 from petri.model import Location
 
 __all__ = ["YMap", "YList", "YStr", "Limits", "DEFAULT_LIMITS", "load_yaml", "read_yaml_file",
-           "loc_of", "locate_in", "has_top_key"]
+           "decode_utf8", "loc_of", "locate_in", "has_top_key"]
 
 
 @dataclass(frozen=True)
@@ -102,11 +102,17 @@ def read_yaml_file(path: str | os.PathLike[str], limits: Limits = DEFAULT_LIMITS
         raw = handle.read(limits.max_bytes + 1)
     if len(raw) > limits.max_bytes:
         raise _too_large(name, limits)
+    return decode_utf8(raw, name, "a UTF-8 YAML file")
+
+
+def decode_utf8(raw: bytes, file: str, expected: str) -> str:
+    """``raw`` as text, its byte-order mark dropped; a :class:`~petri.errors.LoadError` at the
+    first byte that is not UTF-8 (``expected``: what the file should be)."""
     try:
         return raw.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
-        raise LoadError(f"not UTF-8 text (byte {exc.start}): expected a UTF-8 YAML file",
-                        **_at(name, raw, exc.start)) from None
+        raise LoadError(f"not UTF-8 text (byte {exc.start}): expected {expected}",
+                        **_at(file, raw, exc.start)) from None
 
 
 def has_top_key(path: str | os.PathLike[str], key: str) -> bool:
@@ -121,29 +127,21 @@ def has_top_key(path: str | os.PathLike[str], key: str) -> bool:
 
 
 class _BoundedLoader(yaml.SafeLoader):
-    """``yaml.SafeLoader`` that refuses too deep nesting and too many nodes while composing."""
+    """``yaml.SafeLoader`` that stops composing at ``max_nodes`` nodes (the memory a document
+    may cost; nesting is bounded by :class:`_Builder`, which sees aliases expanded)."""
 
     def __init__(self, stream: str, limits: Limits) -> None:
         super().__init__(stream)
         self.limits = limits
-        self.depth = 0
         self.composed = 0
 
     def compose_node(self, parent: Any, index: Any) -> Any:  # type: ignore[override]
-        self.depth += 1
         self.composed += 1
-        try:
-            if self.depth > self.limits.max_depth:
-                raise yaml.composer.ComposerError(
-                    None, None, f"YAML nested too deeply: expected at most "
-                    f"{self.limits.max_depth} levels of lists and mappings", self.peek_event().start_mark)
-            if self.composed > self.limits.max_nodes:
-                raise yaml.composer.ComposerError(
-                    None, None, f"too many YAML nodes: expected at most {self.limits.max_nodes}",
-                    self.peek_event().start_mark)
-            return super().compose_node(parent, index)
-        finally:
-            self.depth -= 1
+        if self.composed > self.limits.max_nodes:
+            raise yaml.composer.ComposerError(
+                None, None, f"too many YAML nodes: expected at most {self.limits.max_nodes}",
+                self.peek_event().start_mark)
+        return super().compose_node(parent, index)
 
 
 def load_yaml(text: str, file: str = "<string>", limits: Limits = DEFAULT_LIMITS) -> Any:
@@ -178,12 +176,9 @@ def load_yaml(text: str, file: str = "<string>", limits: Limits = DEFAULT_LIMITS
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         problem = exc.problem or exc.context or "invalid YAML"
-        prefix = "" if problem.startswith(("YAML nested", "too many YAML")) else "YAML syntax error: "
-        problem = plain_yaml_problem(problem)
-        if mark is None:
-            raise LoadError(f"{prefix}{problem}", file=file) from None
-        raise LoadError(f"{prefix}{problem}", file=file, line=mark.line + 1,
-                        column=mark.column + 1) from None
+        prefix = "" if problem.startswith("too many YAML") else "YAML syntax error: "
+        raise LoadError(prefix + plain_yaml_problem(problem), file=file,
+                        line=mark and mark.line + 1, column=mark and mark.column + 1) from None
     except yaml.YAMLError as exc:
         raise LoadError(f"YAML error: {exc}", file=file, line=1, column=1) from None
     except RecursionError:
@@ -246,7 +241,7 @@ class _Builder:
     def build(self, node: Node, depth: int) -> tuple[Any, int, int]:
         """``(value, size, height)`` of ``node`` found ``depth`` levels below the root."""
         done = self.built.get(id(node))
-        if depth + (0 if done is None else done[2]) > self.limits.max_depth:
+        if depth + (0 if done is None else done[2]) >= self.limits.max_depth:
             raise self.error(f"YAML nested too deeply: expected at most {self.limits.max_depth} "
                              "levels of lists and mappings", node)
         if done is not None:
@@ -328,12 +323,11 @@ def locate_in(s: str, offset: int) -> Location | None:
     if not isinstance(s, YStr):
         return None
     raw = s._text[s._start : s._end]
-    i = 0
+    i = 0  # where the value starts: after an opening quote, or on the line after '|' or '>'
     if s._style in ('"', "'"):
         i = 1
     elif s._style in ("|", ">"):
-        nl = raw.find("\n")
-        i = nl + 1 if nl >= 0 else len(raw)
+        i = raw.find("\n") + 1 or len(raw)
     target = min(max(offset, 0), len(s))
     pos = i
     for k, ch in enumerate(str(s)):
