@@ -10,13 +10,8 @@ from typing import Any
 
 import pytest
 
-__all__ = [
-    "pytest_collect_file",
-    "pytest_terminal_summary",
-    "NetTestYamlFile",
-    "NetTestItem",
-    "NetCaseFailure",
-]
+__all__ = ["pytest_collect_file", "pytest_terminal_summary", "NetTestYamlFile", "NetTestItem",
+           "NetCaseFailure"]
 
 _COVERAGE_KEY = pytest.StashKey["Coverage"]()
 
@@ -74,7 +69,7 @@ class NetTestItem(pytest.Item):
 
         result = run_case(self.loaded, self.index)
         coverage = self.config.stash.setdefault(_COVERAGE_KEY, Coverage())
-        coverage.add(self.loaded.net_id, self.loaded.transitions, result.fired)
+        coverage.add(str(self.loaded.net_path), self.loaded.transitions, result.fired)
         if not result.passed:
             raise NetCaseFailure(result.message)
 

@@ -25,24 +25,17 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from petri import binders
+from petri.engine import compile as compile_machine
 from petri.errors import LoadError, PetriError, describe
+from petri.guards import split_keyed_read
+from petri.loader import finite, input_key, load, schema_problems
 from petri.model import Location
+from petri.yamlio import load_yaml, loc_of, read_yaml_file
 
-__all__ = [
-    "Case",
-    "NetTestFile",
-    "CaseResult",
-    "FileResult",
-    "Summary",
-    "Coverage",
-    "NetResolver",
-    "load_test_file",
-    "run_case",
-    "run_file",
-    "run_paths",
-    "find_test_files",
-    "registered_nets",
-]
+__all__ = ["Case", "NetTestFile", "CaseResult", "FileResult", "Summary", "Coverage", "NetResolver",
+           "load_test_file", "run_case", "run_file", "run_paths", "find_test_files",
+           "registered_nets"]
 
 NetResolver = Callable[[str], "Path | None"]
 """Turns a ``net:`` value that is not a file next to the test into a path (or ``None``)."""
@@ -64,10 +57,8 @@ class Case:
     loc: Location | None = field(default=None, compare=False)
     error: str | None = None
     input_locs: Mapping[str, Location] = field(default_factory=dict, compare=False)
-    end: str | None = None
-    """For a net without outcome places: the expected end (``dead`` or ``steps``)."""
-    steps: int | None = None
-    """Run at most this many firings (``end: steps`` when the net is still live then)."""
+    end: str | None = None   # a net without outcome places: the expected end (dead or steps)
+    steps: int | None = None  # at most this many firings (end: steps when still live then)
 
 
 @dataclass(frozen=True)
@@ -81,11 +72,6 @@ class NetTestFile:
     transitions: tuple[str, ...]
     keys: Mapping[str, str]  # every accepted input name (data place or key) -> input key
     binder: Any = None
-
-    @property
-    def net_id(self) -> str:
-        """Identifies the net for coverage (its resolved file path)."""
-        return str(self.net_path)
 
 
 @dataclass(frozen=True)
@@ -106,7 +92,7 @@ class FileResult:
 
     path: Path
     cases: tuple[CaseResult, ...] = ()
-    net_id: str = ""
+    net_id: str = ""   # the net's resolved path, for coverage
     transitions: tuple[str, ...] = ()
     error: str | None = None
 
@@ -150,7 +136,14 @@ class Summary:
     """The results of a whole run over test files."""
 
     files: list[FileResult] = field(default_factory=list)
-    coverage: Coverage = field(default_factory=Coverage)
+
+    @property
+    def coverage(self) -> Coverage:
+        """Which transitions of the nets tested some case fired."""
+        cov = Coverage()
+        for f in (f for f in self.files if f.net_id):
+            cov.add(f.net_id, f.transitions, (t for c in f.cases for t in c.fired))
+        return cov
 
     @property
     def passed(self) -> int:
@@ -163,7 +156,7 @@ class Summary:
     @property
     def exit_status(self) -> int:
         """0 when every case passed, 1 otherwise."""
-        return 1 if self.failed else 0
+        return int(self.failed > 0)
 
     def lines(self) -> list[str]:
         """A report: one line per case (``PASS``/``FAIL``/``ERROR``), details, summary, coverage."""
@@ -214,86 +207,69 @@ def _resolve_net(ref: str, test_path: Path, resolver: NetResolver | None,
         candidates += [here / f"{ref}.yaml", here.parent / f"{ref}.yaml"]
     cand = next((c for c in candidates if c.exists()), None)
     real = None if cand is None else cand.resolve()
-    problem = None
     if os.path.isabs(ref) and not allow_outside:
         problem = (f"is an absolute path; a net test names its net relative to its own file "
                    f"(inside {root}) or by a registered net's name")
-    elif real is not None and not allow_outside and not real.is_relative_to(root):
-        problem = (f"leads to {'a file' if cand.is_symlink() else 'a path'} outside "
-                   f"{root}; a net test's net stays in the folder of the test or the one above it")
-    elif real is not None and not real.is_file():
-        problem = "is not a regular file; expected a YAML net"
-    elif real is not None and real.suffix not in (".yaml", ".yml"):
-        problem = "is not a .yaml or .yml file; expected a YAML net"
     elif real is None:
         found = (resolver or registered_nets)(ref)
-        real = None if found is None else Path(found).resolve()
-        problem = None if found is not None else (
-            f"not found: expected a YAML file relative to {here} or the name of a net "
-            "registered under the entry-point group petri.nets (the shipped nets: decision, "
-            "sub_p1, ...)")
-    if problem is not None:
-        raise LoadError.at(f"net {describe(ref)} {problem}", loc)
-    return real
+        if found is not None:
+            return Path(found).resolve()
+        problem = (f"not found: expected a YAML file relative to {here} or the name of a net "
+                   "registered under the entry-point group petri.nets (the shipped nets: "
+                   "decision, sub_p1, ...)")
+    elif not allow_outside and not real.is_relative_to(root):
+        problem = (f"leads to {'a file' if cand.is_symlink() else 'a path'} outside "
+                   f"{root}; a net test's net stays in the folder of the test or the one above it")
+    elif not real.is_file():
+        problem = "is not a regular file; expected a YAML net"
+    elif real.suffix not in (".yaml", ".yml"):
+        problem = "is not a .yaml or .yml file; expected a YAML net"
+    else:
+        return real
+    raise LoadError.at(f"net {describe(ref)} {problem}", loc)
 
 
 def _numbers(doc: Mapping, key: str, what: str) -> dict[str, float]:
-    from petri.loader import finite
-    from petri.yamlio import loc_of
-
     value = doc.get(key) or {}
     return {str(k): finite(v, f"{what} {describe(str(k))}", loc_of(value, k))
             for k, v in value.items()}
+
+
+def _text(doc: Mapping, key: str) -> str | None:
+    return None if doc.get(key) is None else str(doc[key])
 
 
 def _case(doc: Any, index: int, loc: Location | None, error: str | None,
           defaults: Mapping[str, float]) -> Case:
     """Case ``index``; a broken one (``error``: the schema's first word on it, or a number
     that is not finite) keeps its name and ``error``, so it alone is an ERROR."""
-    from petri.yamlio import loc_of
-
     loc = getattr(doc, "loc", loc)
     name = doc.get("name") if isinstance(doc, Mapping) else None
-    name = name if isinstance(name, str) and name else f"case {index + 1}"
-    if error is None:
-        what = f"case {describe(name)}:"
-        try:
-            inputs = _numbers(doc, "inputs", f"{what} input")
-            params = {**defaults, **_numbers(doc, "params", f"{what} param")}
-        except LoadError as exc:
-            error = str(exc)
+    name = str(name) if isinstance(name, str) and name else f"case {index + 1}"
+    try:
+        if error is None:
+            inputs = _numbers(doc, "inputs", f"case {describe(name)}: input")
+            params = {**defaults, **_numbers(doc, "params", f"case {describe(name)}: param")}
+    except LoadError as exc:
+        error = str(exc)
     if error is not None:
         return Case(name=name, inputs={}, params={}, outcome="", loc=loc, error=error)
     inputs_doc = doc.get("inputs") or {}
-    return Case(
-        name=name,
-        inputs=inputs,
-        params=params,
-        outcome=None if doc.get("outcome") is None else str(doc["outcome"]),
-        fired=None if doc.get("fired") is None else tuple(map(str, doc["fired"])),
-        loc=loc,
-        input_locs={str(k): loc_of(inputs_doc, k, of_key=True) for k in inputs_doc},
-        end=None if doc.get("end") is None else str(doc["end"]),
-        steps=doc.get("steps"),
-    )
+    return Case(name, inputs, params, _text(doc, "outcome"),
+                None if doc.get("fired") is None else tuple(map(str, doc["fired"])), loc,
+                input_locs={str(k): loc_of(inputs_doc, k, of_key=True) for k in inputs_doc},
+                end=_text(doc, "end"), steps=doc.get("steps"))
 
 
 def load_test_file(path: str | os.PathLike[str], *, resolve_net: NetResolver | None = None,
                    allow_outside: bool = False) -> NetTestFile:
-    """Load a YAML net test file and compile the net it names.
+    """Load a YAML net test file and compile the net it names (see :func:`_resolve_net`;
+    ``resolve_net`` defaults to :func:`registered_nets`).
 
-    ``net:`` is a YAML file beside the test or in the folder above it (absolute paths and
-    paths leaving that folder are refused unless ``allow_outside``), else a name that
-    ``resolve_net`` (default :func:`registered_nets`) knows. Raises
-    :class:`~petri.errors.LoadError` (``file:line:col``) when the file or its net is invalid,
-    :class:`~petri.errors.BinderNotFound` for an unregistered binder; a broken case loads
-    with ``error`` set.
+    Raises :class:`~petri.errors.LoadError` (``file:line:col``) when the file or its net is
+    invalid, :class:`~petri.errors.BinderNotFound` for an unregistered binder; a broken case
+    loads with ``error`` set.
     """
-    from petri import binders
-    from petri.engine import compile as compile_machine
-    from petri.loader import load, schema_problems
-    from petri.yamlio import load_yaml, loc_of, read_yaml_file
-
     path = Path(path)
     try:
         text = read_yaml_file(path, display=str(path))
@@ -309,11 +285,9 @@ def load_test_file(path: str | os.PathLike[str], *, resolve_net: NetResolver | N
             raise error
         broken.setdefault(where[1], str(error))
     net_path = _resolve_net(doc["net"], path, resolve_net, allow_outside, loc_of(doc, "net"))
-    binder = None
-    if doc.get("binder") is not None:
-        binder = binders.get(str(doc["binder"]))
-        if callable(getattr(binder, "for_net", None)):  # a binder may depend on the net's folder
-            binder = binder.for_net(str(net_path))
+    binder = None if doc.get("binder") is None else binders.get(str(doc["binder"]))
+    if callable(getattr(binder, "for_net", None)):  # a binder may depend on the net's folder
+        binder = binder.for_net(str(net_path))
     defaults = _numbers(doc, "params", "param")
     cases = tuple(_case(item, i, loc_of(doc["cases"], i), broken.get(i), defaults)
                   for i, item in enumerate(doc["cases"]))
@@ -331,9 +305,6 @@ def load_test_file(path: str | os.PathLike[str], *, resolve_net: NetResolver | N
 
 def _bind(test: NetTestFile, case: Case) -> dict[str, float]:
     """The run values of a case: every input key, absent ones 0."""
-    from petri.guards import split_keyed_read
-    from petri.loader import input_key
-
     values = {k: 0.0 for k in test.machine.inputs}
     given: dict[str, str] = {}
     what = f"case {describe(case.name)}:"
@@ -358,6 +329,12 @@ def _bind(test: NetTestFile, case: Case) -> dict[str, float]:
     return values
 
 
+def _error(exc: Exception) -> str:
+    """A petri error as it says itself; any other named by its type, its text excerpted."""
+    return str(exc) if isinstance(exc, PetriError) else \
+        f"{type(exc).__name__}: {describe(str(exc))}"
+
+
 def run_case(test: NetTestFile, index: int) -> CaseResult:
     """Run case ``index`` of a loaded test file.
 
@@ -377,18 +354,15 @@ def run_case(test: NetTestFile, index: int) -> CaseResult:
                                next(iter(case.input_locs.values()), None) or case.loc)
         result = test.machine.run(values, params=case.params or None, trace=False,
                                   max_steps=case.steps)
-    except PetriError as exc:
-        return CaseResult(case.name, False, f"error: {exc}", error=True)
     except Exception as exc:  # noqa: BLE001 - one broken case never ends the run
-        return CaseResult(case.name, False, f"error: {type(exc).__name__}: {describe(str(exc))}",
-                          error=True)
+        return CaseResult(case.name, False, f"error: {_error(exc)}", error=True)
     fired = tuple(result.fired)
     problems = []
     if case.end is not None and result.end != case.end:
         problems.append(f"end: expected {case.end!r}, got {result.end!r}")
     if (case.end is None or case.outcome is not None) and result.outcome != case.outcome:
         problems.append(f"outcome: expected {case.outcome!r}, got {result.outcome!r}")
-    if case.fired is not None and tuple(case.fired) != fired:
+    if case.fired is not None and case.fired != fired:
         diff = difflib.ndiff(list(case.fired), list(fired))
         problems.append("fired: expected (-) vs got (+):\n"
                         + "\n".join("  " + line for line in diff if not line.startswith("?")))
@@ -402,12 +376,10 @@ def run_file(path: str | os.PathLike[str], *, resolve_net: NetResolver | None = 
     path = Path(path)
     try:
         test = load_test_file(path, resolve_net=resolve_net)
-    except PetriError as exc:
-        return FileResult(path, error=str(exc))
     except Exception as exc:  # noqa: BLE001 - one broken file never hides the others
-        return FileResult(path, error=f"{type(exc).__name__}: {describe(str(exc))}")
+        return FileResult(path, error=_error(exc))
     results = tuple(run_case(test, i) for i in range(len(test.cases)))
-    return FileResult(path, results, test.net_id, test.transitions)
+    return FileResult(path, results, str(test.net_path), test.transitions)
 
 
 def find_test_files(paths: Iterable[str | os.PathLike[str]]) -> list[Path]:
@@ -431,11 +403,4 @@ def run_paths(paths: Iterable[str | os.PathLike[str]], *,
     >>> summary.lines(), summary.exit_status
     (['0 passed, 0 failed', '0/0 transitions fired'], 0)
     """
-    summary = Summary()
-    for p in find_test_files(paths):
-        result = run_file(p, resolve_net=resolve_net)
-        summary.files.append(result)
-        if result.net_id:
-            summary.coverage.add(result.net_id, result.transitions,
-                                 (f for c in result.cases for f in c.fired))
-    return summary
+    return Summary([run_file(p, resolve_net=resolve_net) for p in find_test_files(paths)])

@@ -223,3 +223,31 @@ def test_a_folder_is_searched_for_test_files(tmp_path):
     summary = run_paths([tmp_path])
     assert [f.path.name for f in summary.files] == ["test_a.yaml"]
     assert summary.passed == 1
+
+
+PLAIN_REPORTS = textwrap.dedent("""\
+    def _plain(value):
+        if isinstance(value, dict):
+            return all(_plain(k) and _plain(v) for k, v in value.items())
+        if isinstance(value, (list, tuple)):
+            return all(_plain(v) for v in value)
+        return type(value) in (str, int, float, bool, type(None))
+
+
+    def pytest_configure(config):
+        global CONFIG
+        CONFIG = config
+
+
+    def pytest_runtest_logreport(report):
+        data = CONFIG.hook.pytest_report_to_serializable(config=CONFIG, report=report)
+        assert _plain(data), data
+    """)
+
+
+def test_the_plugins_reports_hold_only_plain_values_so_xdist_can_send_them(pytester):
+    """execnet (pytest-xdist) sends builtin types only: a YAML string subclass would not go."""
+    _copy_net(pytester)
+    pytester.makefile(".yaml", test_cascade=CASES.replace("outcome: A", "outcome: B"))
+    pytester.makeconftest(PLAIN_REPORTS)
+    pytester.runpytest().assert_outcomes(passed=1, failed=1)
