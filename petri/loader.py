@@ -12,7 +12,7 @@ import keyword
 import math
 import os
 from collections.abc import Iterable, Mapping
-from functools import lru_cache
+from functools import lru_cache, partial
 from importlib.resources import files
 from pathlib import Path
 from typing import Any
@@ -99,17 +99,18 @@ def _schema_error(err: jsonschema.ValidationError, doc: Any, root: str) -> LoadE
     container: Any = doc
     for step in path[:-1]:
         container = container[step]
+    node = container[path[-1]] if path else doc  # err.instance, or for a key its mapping
     loc = loc_of(container, path[-1]) if path else getattr(doc, "loc", None)
     what, validator, got = _where(doc, path, root), err.validator, describe(err.instance)
-    if validator == "additionalProperties" and isinstance(err.instance, Mapping) and \
+    if validator == "additionalProperties" and isinstance(node, Mapping) and \
             "properties" in err.schema:
-        key = next(k for k in err.instance if k not in err.schema["properties"])
+        key = next(k for k in node if k not in err.schema["properties"])
         return LoadError.at(f"unknown key {describe(key)} in {what}; expected one of: "
                             f"{', '.join(sorted(err.schema['properties']))}",
-                            loc_of(err.instance, key, of_key=True))
+                            loc_of(node, key, of_key=True))
     if validator == "pattern":  # a name: a value, or a key ('propertyNames')
         if "propertyNames" in err.relative_schema_path:
-            loc = loc_of(container[path[-1]] if path else doc, err.instance, of_key=True)
+            loc = loc_of(node, err.instance, of_key=True)
         return LoadError.at(f"invalid name {got} in {what}: expected a letter or '_' then "
                             "letters, digits, '_'" + (", '.', '-'" if "." in err.validator_value
                                                        else ""), loc)
@@ -128,9 +129,8 @@ def _schema_error(err: jsonschema.ValidationError, doc: Any, root: str) -> LoadE
         return LoadError.at(f"{what} must " + _MUST[validator].format(shown, got=got), loc)
     if validator is None or err.schema is False:
         # jsonschema reports a false sub-schema of 'properties' at the owning mapping
-        owner = container[path[-1]] if path else doc
-        key = next((k for k, v in owner.items() if v is err.instance), "?")
-        loc = loc_of(owner, key, of_key=True)
+        key = next((k for k, v in node.items() if v is err.instance), "?")
+        loc = loc_of(node, key, of_key=True)
         if key in _SUBSTITUTION_ONLY:
             return LoadError.at(f"key {key!r} is only allowed on a substitution transition "
                                 "(one with 'subnet')", loc)
@@ -227,11 +227,7 @@ def load(
     if limits is not None and not isinstance(limits, Limits):
         raise LoadError(f"limits must be a petri.Limits, got {type(limits).__name__}")
     search = tuple(Path(p) for p in search_paths)
-    lim = DEFAULT_LIMITS if limits is None else limits
-
-    def loader(root: Path) -> _Loader:
-        return _Loader(binder, search, allow_outside, lim, root)
-
+    loader = partial(_Loader, binder, search, allow_outside, limits or DEFAULT_LIMITS)
     try:
         if isinstance(path_or_text, os.PathLike) or _looks_like_path(path_or_text):
             path = Path(path_or_text)
@@ -355,6 +351,14 @@ def _bounds(spec: Mapping[str, Any], what: str) -> tuple[float | None, float | N
     return low, high
 
 
+def _text(spec: Mapping[str, Any], key: str) -> str | None:
+    return None if spec.get(key) is None else str(spec[key])
+
+
+def _listed(names: Iterable[str], none: str) -> str:
+    return ", ".join(names) or none
+
+
 def _check_name(name: str, what: str, loc: Location | None) -> None:
     if name in RESERVED or keyword.iskeyword(name):
         raise LoadError.at(
@@ -377,24 +381,15 @@ class _NetBuilder:
         doc = self.doc
         params, ranges = self.params()
         data, functions = self.reads(params)
-        functions |= set(doc.get("functions", ()))
         places = self.places(data)
-        ports_in, ports_out = self.ports(places)
-        transitions, subs = self.transitions(places, params, data, functions)
-        return Net(
-            name=str(doc["net"]),
-            places=frozen_map(places),
-            transitions=tuple(transitions),
-            params=frozen_map(params),
-            data=frozen_map(data),
-            substitutions=tuple(subs),
-            ports_in=ports_in,
-            ports_out=ports_out,
-            doc=str(doc.get("doc", "")),
-            source=self.file,
-            param_ranges=frozen_map(ranges),
-            choice=str(doc.get("choice", "error")),
-        )
+        ports = self.ports(places)
+        transitions, subs = self.transitions(places, params, data,
+                                             functions | set(doc.get("functions", ())))
+        return Net(name=str(doc["net"]), places=frozen_map(places),
+                   transitions=tuple(transitions), params=frozen_map(params),
+                   data=frozen_map(data), substitutions=tuple(subs), **ports,
+                   doc=str(doc.get("doc", "")), source=self.file,
+                   param_ranges=frozen_map(ranges), choice=str(doc.get("choice", "error")))
 
     def params(self) -> tuple[dict[str, float], dict[str, ParamRange]]:
         """Defaults by name, and the range of each param written ``{default, min, max, doc}``."""
@@ -408,98 +403,86 @@ class _NetBuilder:
                 out[name] = _finite(raw, name, what, "the default")
                 continue
             low, high = _bounds(value, what)
-            rng = ParamRange(-math.inf if low is None else low, math.inf if high is None else high,
-                             str(value.get("doc", "")), kloc)
+            rng = ranges[name] = ParamRange(-math.inf if low is None else low,
+                                            math.inf if high is None else high,
+                                            str(value.get("doc", "")), kloc)
             default = out[name] = _finite(value, "default", what, "the default")
             if default not in rng:
                 raise LoadError.at(
                     f"{what}: default {format_number(default)} is outside its range {rng}; "
                     "expected min <= default <= max", loc_of(value, "default"))
-            ranges[name] = rng
         return out, ranges
 
     def reads(self, params: Mapping[str, float]) -> tuple[dict[str, DataPlace], set[str]]:
+        """The data places by name, and the keyed-read functions they use."""
         raw = self.doc.get("reads") or YMap()
         data: dict[str, DataPlace] = {}
-        functions: set[str] = set()
         for name, read in raw.items():
-            kloc = loc_of(raw, name, of_key=True)
+            kloc, vloc = loc_of(raw, name, of_key=True), loc_of(raw, name)
             _check_name(name, "data place", kloc)
             if name in params:
                 raise LoadError.at(f"duplicate name {name!r}: it is both a param and a data "
                                    "place; expected distinct names", kloc)
-            low = high = None
-            if isinstance(read, Mapping):
-                low, high = _bounds(read, f"data place {name!r}")
-                read = read["read"]
-            if read is None:
-                data[name] = DataPlace(name, None, name, kloc, low, high)
-                continue
-            vloc = loc_of(raw, name)
-            parts = split_keyed_read(read)
-            if parts is None:
+            low, high = _bounds(read, f"data place {name!r}") if isinstance(read, Mapping) \
+                else (None, None)
+            read = read["read"] if isinstance(read, Mapping) else read
+            parts = None if read is None else split_keyed_read(read)
+            if read is not None and parts is None:
                 raise LoadError.at(
                     f"data place {name!r} reads {read!r}: expected a keyed read such as "
                     "m(Sp&Pa), or null to bind the value by the place's name", vloc)
-            functions.add(parts[0])
             try:
-                key = input_key(self.loader.binder, *parts)
+                key = name if parts is None else input_key(self.loader.binder, *parts)
             except ValueError as exc:
                 raise LoadError.at(f"invalid keyed read {parts[0]}({parts[1]}): {exc}", vloc) from None
-            data[name] = DataPlace(name, str(read).strip(), key, kloc, low, high)
-        return data, functions
+            data[name] = DataPlace(name, None if read is None else str(read).strip(), key, kloc,
+                                   low, high)
+        return data, {split_keyed_read(d.read)[0] for d in data.values() if d.read is not None}
 
     def places(self, data: Mapping[str, DataPlace]) -> dict[str, Place]:
         raw = self.doc["places"]
         out: dict[str, Place] = {}
         for name, spec in raw.items():
-            kloc = loc_of(raw, name, of_key=True)
+            kloc, spec = loc_of(raw, name, of_key=True), spec or {}
             if name in data:
                 first = data[name].loc
                 raise LoadError.at(
                     f"duplicate name {name!r}: a place and a data place"
                     + (f" (the data place is at line {first.line})" if first else "")
                     + "; expected distinct names", kloc)
-            spec = spec or {}
-            tokens, capacity = int(spec.get("tokens", 0)), spec.get("capacity")
+            tokens, capacity = spec.get("tokens", 0), spec.get("capacity")
             if capacity is not None and tokens > capacity:
                 raise LoadError.at(f"place {name!r} starts with {tokens} tokens, above its "
                                    f"capacity {capacity}; expected at most {capacity}",
                                    loc_of(spec, "tokens"))
-            outcome = spec.get("outcome")
-            out[name] = Place(name, tokens=tokens, outcome=None if outcome is None else str(outcome),
-                              doc=str(spec.get("doc", "")), loc=kloc,
-                              capacity=None if capacity is None else int(capacity))
+            out[name] = Place(name, tokens, _text(spec, "outcome"), str(spec.get("doc", "")),
+                              kloc, capacity)
         return out
 
-    def ports(self, places: Mapping[str, Place]) -> tuple[tuple[str, ...], tuple[str, ...]]:
+    def ports(self, places: Mapping[str, Place]) -> dict[str, tuple[str, ...]]:
+        """``ports_in`` and ``ports_out``: places of this net, each listed once."""
         raw = self.doc.get("ports") or YMap()
         seen: dict[str, str] = {}
-        result = []
         for side in ("in", "out"):
-            items = raw.get(side) or YList()
-            for i, name in enumerate(items):
-                loc = loc_of(items, i)
+            for i, name in enumerate(raw.get(side, ())):
+                loc = loc_of(raw[side], i)
                 if name not in places:
-                    raise LoadError.at(
-                        f"{side} port {name!r} is not a place of net {self.doc['net']!r}; "
-                        f"expected one of: {', '.join(places) or 'no places declared'}", loc)
+                    raise LoadError.at(f"{side} port {name!r} is not a place of net "
+                                       f"{self.doc['net']!r}; expected one of: "
+                                       f"{_listed(places, 'no places declared')}", loc)
                 if name in seen:
                     raise LoadError.at(f"port {name!r} is listed twice (already an "
                                        f"{seen[name]} port); expected each port once", loc)
                 seen[name] = side
-            result.append(tuple(map(str, items)))
-        return result[0], result[1]
+        return {f"ports_{side}": tuple(str(n) for n, s in seen.items() if s == side)
+                for side in ("in", "out")}
 
     def arcs(self, t: YMap, side: str, places: Mapping[str, Place],
              data: Mapping[str, DataPlace]) -> dict[str, int]:
-        raw, tid = t.get(side), t["id"]
-        if raw is None:
-            return {}
-        if isinstance(raw, list):
-            pairs = [(name, 1, loc_of(raw, i)) for i, name in enumerate(raw)]
-        else:
-            pairs = [(name, int(w), loc_of(raw, name, of_key=True)) for name, w in raw.items()]
+        raw, tid = t.get(side) or [], t["id"]
+        pairs = [(name, 1, loc_of(raw, i)) for i, name in enumerate(raw)] \
+            if isinstance(raw, list) else \
+            [(name, w, loc_of(raw, name, of_key=True)) for name, w in raw.items()]
         out: dict[str, int] = {}
         for name, weight, loc in pairs:
             if name in data:
@@ -507,13 +490,12 @@ class _NetBuilder:
                     f"data place {name!r} is read-only: it cannot be on an arc of transition "
                     f"{tid!r}; read it in the guard instead", loc)
             if name not in places:
-                valid = ", ".join(places) or "no places declared"
-                if side != "out":
-                    kind = "input" if side == "in" else "inhibitor"
-                    msg = f"unknown place {name!r} in the {kind} arcs of transition {tid!r}"
-                else:
-                    msg = f"arc to nowhere: transition {tid!r} outputs to {name!r}, which is not a place"
-                raise LoadError.at(f"{msg}; expected one of: {valid}", loc)
+                kind = {"in": "input", "inhibit": "inhibitor"}.get(side)
+                msg = f"unknown place {name!r} in the {kind} arcs of transition {tid!r}" \
+                    if kind else f"arc to nowhere: transition {tid!r} outputs to {name!r}, " \
+                    "which is not a place"
+                raise LoadError.at(f"{msg}; expected one of: "
+                                   f"{_listed(places, 'no places declared')}", loc)
             if name in out:
                 raise LoadError.at(
                     f"place {name!r} is listed twice in '{side}' of transition {tid!r}; "
@@ -527,7 +509,6 @@ class _NetBuilder:
         seen: dict[str, Location | None] = {}
         transitions: list[Transition] = []
         subs: list[Substitution] = []
-        names = set(params) | set(data)
         for t in self.doc["transitions"]:
             tid, iloc = str(t["id"]), loc_of(t, "id")
             if tid in seen:
@@ -548,40 +529,30 @@ class _NetBuilder:
             outputs = self.arcs(t, "out", places, data)
             inhibit = self.arcs(t, "inhibit", places, data)
             guard = None
-            if t.get("guard") is not None:
+            if "guard" in t:
                 text, gloc = t["guard"], loc_of(t, "guard")
-                if isinstance(text, bool):
-                    text = "true" if text else "false"
-                guard = compile_guard(text, names=names, functions=functions,
+                text = str(text).lower() if isinstance(text, bool) else text
+                guard = compile_guard(text, names=set(params) | set(data), functions=functions,
                                       binder=self.loader.binder, loc=gloc,
                                       locate=lambda off, s=text, g=gloc: locate_in(s, off) or g)
                 for kr in guard.keyed_reads():
                     if not any(d.key == kr.key for d in data.values()):
                         data[kr.key] = DataPlace(kr.key, kr.text, kr.key, gloc)
             transitions.append(Transition(
-                id=tid,
-                inputs=frozen_map(inputs),
-                outputs=frozen_map(outputs),
-                guard=guard,
-                priority=int(t.get("priority", 0)),
-                stage=None if t.get("stage") is None else str(t["stage"]),
-                doc=str(t.get("doc", "")),
-                loc=iloc,
-                inhibit=frozen_map(inhibit),
-            ))
+                tid, frozen_map(inputs), frozen_map(outputs), guard, t.get("priority", 0),
+                _text(t, "stage"), str(t.get("doc", "")), iloc, frozen_map(inhibit)))
         return transitions, subs
 
     def substitution(self, t: YMap, places: Mapping[str, Place]) -> Substitution:
         tid, ref, rloc = str(t["id"]), str(t["subnet"]), loc_of(t, "subnet")
         path = self.loader.resolve_ref(ref, self.folder, rloc, from_text=not self.chain)
         sub = self.loader.load_file(path, rloc, self.chain)
-        ports = (*sub.ports_in, *sub.ports_out)
-        bind = t["bind"]
+        ports, bind = (*sub.ports_in, *sub.ports_out), t["bind"]
         for port, target in bind.items():
             if port not in ports:
                 raise LoadError.at(
                     f"bind of {tid!r}: {port!r} is not a port of sub-net {sub.name!r}; "
-                    f"expected one of: {', '.join(ports) or 'the sub-net declares no ports'}",
+                    f"expected one of: {_listed(ports, 'the sub-net declares no ports')}",
                     loc_of(bind, port, of_key=True))
             if target not in places:
                 raise LoadError.at(
