@@ -69,10 +69,7 @@ class YStr(str):
     """A YAML string that knows where it was written, character by character."""
 
     loc: Location
-    _text: str
-    _start: int
-    _end: int
-    _style: str | None
+    _source: tuple[str, int, int, str | None]  # the document's text, start, end, style
 
 
 def _loc(file: str, mark: Any) -> Location:
@@ -291,10 +288,7 @@ class _Builder:
             return value
         s = YStr(value)
         s.loc = _loc(self.file, node.start_mark)
-        s._text = self.text
-        s._start = node.start_mark.index
-        s._end = node.end_mark.index
-        s._style = node.style
+        s._source = (self.text, node.start_mark.index, node.end_mark.index, node.style)
         return s
 
 
@@ -322,11 +316,12 @@ def locate_in(s: str, offset: int) -> Location | None:
     """
     if not isinstance(s, YStr):
         return None
-    raw = s._text[s._start : s._end]
+    text, start, end, style = s._source
+    raw = text[start:end]
     i = 0  # where the value starts: after an opening quote, or on the line after '|' or '>'
-    if s._style in ('"', "'"):
+    if style in ('"', "'"):
         i = 1
-    elif s._style in ("|", ">"):
+    elif style in ("|", ">"):
         i = raw.find("\n") + 1 or len(raw)
     target = min(max(offset, 0), len(s))
     pos = i
@@ -342,4 +337,4 @@ def locate_in(s: str, offset: int) -> Location | None:
             break
     else:
         pos = i if target >= len(s) else pos
-    return Location(**_at(s.loc.file, s._text, s._start + pos))
+    return Location(**_at(s.loc.file, text, start + pos))
