@@ -355,8 +355,11 @@ def _text(spec: Mapping[str, Any], key: str) -> str | None:
     return None if spec.get(key) is None else str(spec[key])
 
 
-def _listed(names: Iterable[str], none: str) -> str:
-    return ", ".join(names) or none
+def _known(name: str, names: Iterable[str], problem: str, loc: Location | None,
+           none: str = "no places declared") -> None:
+    """Refuse ``name`` (saying ``problem`` and the valid names) unless it is one of ``names``."""
+    if name not in names:
+        raise LoadError.at(f"{problem}; expected one of: {', '.join(names) or none}", loc)
 
 
 def _check_name(name: str, what: str, loc: Location | None) -> None:
@@ -466,10 +469,8 @@ class _NetBuilder:
         for side in ("in", "out"):
             for i, name in enumerate(raw.get(side, ())):
                 loc = loc_of(raw[side], i)
-                if name not in places:
-                    raise LoadError.at(f"{side} port {name!r} is not a place of net "
-                                       f"{self.doc['net']!r}; expected one of: "
-                                       f"{_listed(places, 'no places declared')}", loc)
+                _known(name, places, f"{side} port {name!r} is not a place of net "
+                       f"{self.doc['net']!r}", loc)
                 if name in seen:
                     raise LoadError.at(f"port {name!r} is listed twice (already an "
                                        f"{seen[name]} port); expected each port once", loc)
@@ -489,13 +490,10 @@ class _NetBuilder:
                 raise LoadError.at(
                     f"data place {name!r} is read-only: it cannot be on an arc of transition "
                     f"{tid!r}; read it in the guard instead", loc)
-            if name not in places:
-                kind = {"in": "input", "inhibit": "inhibitor"}.get(side)
-                msg = f"unknown place {name!r} in the {kind} arcs of transition {tid!r}" \
-                    if kind else f"arc to nowhere: transition {tid!r} outputs to {name!r}, " \
-                    "which is not a place"
-                raise LoadError.at(f"{msg}; expected one of: "
-                                   f"{_listed(places, 'no places declared')}", loc)
+            kind = {"in": "input", "inhibit": "inhibitor"}.get(side)
+            _known(name, places, f"unknown place {name!r} in the {kind} arcs of transition "
+                   f"{tid!r}" if kind else f"arc to nowhere: transition {tid!r} outputs to "
+                   f"{name!r}, which is not a place", loc)
             if name in out:
                 raise LoadError.at(
                     f"place {name!r} is listed twice in '{side}' of transition {tid!r}; "
@@ -549,15 +547,11 @@ class _NetBuilder:
         sub = self.loader.load_file(path, rloc, self.chain)
         ports, bind = (*sub.ports_in, *sub.ports_out), t["bind"]
         for port, target in bind.items():
-            if port not in ports:
-                raise LoadError.at(
-                    f"bind of {tid!r}: {port!r} is not a port of sub-net {sub.name!r}; "
-                    f"expected one of: {_listed(ports, 'the sub-net declares no ports')}",
-                    loc_of(bind, port, of_key=True))
-            if target not in places:
-                raise LoadError.at(
-                    f"bind of {tid!r}: port {port!r} is bound to {target!r}, which is not a place; "
-                    f"expected one of: {', '.join(places)}", loc_of(bind, port))
+            _known(port, ports, f"bind of {tid!r}: {port!r} is not a port of sub-net "
+                   f"{sub.name!r}", loc_of(bind, port, of_key=True),
+                   "the sub-net declares no ports")
+            _known(target, places, f"bind of {tid!r}: port {port!r} is bound to {target!r}, "
+                   "which is not a place", loc_of(bind, port))
         missing = [p for p in ports if p not in bind]
         if missing:
             raise LoadError.at(
