@@ -426,9 +426,9 @@ class _NetBuilder:
             if name in params:
                 raise LoadError.at(f"duplicate name {name!r}: it is both a param and a data "
                                    "place; expected distinct names", kloc)
-            low, high = _bounds(read, f"data place {name!r}") if isinstance(read, Mapping) \
-                else (None, None)
-            read = read["read"] if isinstance(read, Mapping) else read
+            spec = read if isinstance(read, Mapping) else {"read": read}  # the short form
+            low, high = _bounds(spec, f"data place {name!r}")
+            read = spec["read"]
             parts = None if read is None else split_keyed_read(read)
             if read is not None and parts is None:
                 raise LoadError.at(

@@ -167,8 +167,7 @@ class Summary:
             for c in f.cases:
                 verdict = "PASS" if c.passed else "ERROR" if c.error else "FAIL"
                 out.append(f"{verdict} {f.path.name}: {c.name}")
-                if not c.passed:
-                    out += ["    " + line for line in c.message.splitlines()]
+                out += ["    " + line for line in c.message.splitlines()]  # "" when passed
         out.append(f"{self.passed} passed, {self.failed} failed")
         return out + self.coverage.lines()
 
