@@ -102,8 +102,7 @@ def _schema_error(err: jsonschema.ValidationError, doc: Any, root: str) -> LoadE
     node = container[path[-1]] if path else doc  # err.instance, or for a key its mapping
     loc = loc_of(container, path[-1]) if path else getattr(doc, "loc", None)
     what, validator, got = _where(doc, path, root), err.validator, describe(err.instance)
-    if validator == "additionalProperties" and isinstance(node, Mapping) and \
-            "properties" in err.schema:
+    if validator == "additionalProperties":  # false in this schema: the keys are 'properties'
         key = next(k for k in node if k not in err.schema["properties"])
         return LoadError.at(f"unknown key {describe(key)} in {what}; expected one of: "
                             f"{', '.join(sorted(err.schema['properties']))}",
@@ -118,7 +117,8 @@ def _schema_error(err: jsonschema.ValidationError, doc: Any, root: str) -> LoadE
         missing = next(k for k in err.validator_value if k not in err.instance)
         return LoadError.at(f"missing key {missing!r} in {what}", loc)
     if validator == "type":
-        wants = [err.validator_value] if isinstance(err.validator_value, str) else err.validator_value
+        wants = [err.validator_value] if isinstance(err.validator_value, str) \
+            else err.validator_value
         hint = " (write it in quotes to keep it text)" if "string" in wants and \
             isinstance(err.instance, (bool, int, float)) else ""
         return LoadError.at(f"{what} must be {' or '.join(_TYPE_NAMES[w] for w in wants)}, "

@@ -19,7 +19,7 @@ from pathlib import Path
 from typing import Any
 
 from petri._common import as_flat, guard_text, tool_version
-from petri.errors import LoadError
+from petri.errors import LoadError, describe
 from petri.guards import compile_guard, split_keyed_read
 from petri.model import DataPlace, FlatNet, FlatTransition, Net, ParamRange, Place, frozen_map
 from petri.yamlio import decode_utf8
@@ -250,9 +250,8 @@ class _Reader:
         """A token count or weight: a whole number >= ``low``."""
         value = (text or "").strip()
         if not re.fullmatch(r"\+?[0-9]{1,18}", value) or int(value) < low:
-            shown = value if len(value) <= 40 else value[:40] + "..."
-            raise self.error(f"{what}: {shown!r} is not a whole number >= {low}; a P/T net "
-                             "weighs arcs and counts tokens with plain numbers (a colored or "
+            raise self.error(f"{what}: {describe(value)} is not a whole number >= {low}; a P/T "
+                             "net weighs arcs and counts tokens with plain numbers (a colored or "
                              "symbolic inscription cannot be represented)")
         return int(value)
 
