@@ -71,11 +71,7 @@ def _where(doc: Any, path: list[Any], root: str) -> str:
     """A human name for the thing at ``path``: "transition 2 ('t')", "place 'p'", ..."""
     node, label = doc, root
     for i, step in enumerate(path):
-        parent = node
-        try:
-            node = node[step]
-        except (KeyError, IndexError, TypeError):
-            break
+        parent, node = node, node[step]  # the path exists: _schema_error walked it
         outer = path[i - 1] if i else None
         if step in _SINGULAR and i + 1 < len(path):
             continue  # named by the item below: "place 'p'", "case 1: input 'x'"
