@@ -24,7 +24,7 @@ from petri.errors import LoadError, describe
 from petri.guards import RESERVED, compile_guard, default_key, split_keyed_read
 from petri.model import (DataPlace, Location, Net, ParamRange, Place, Substitution, Transition,
                           format_number, frozen_map)
-from petri.yamlio import (DEFAULT_LIMITS, Limits, YList, YMap, has_top_key, load_yaml, loc_of,
+from petri.yamlio import (DEFAULT_LIMITS, Limits, YMap, has_top_key, load_yaml, loc_of,
                           locate_in, read_yaml_file)
 
 __all__ = ["load", "load_schema", "schema_path", "validate_schema", "schema_problems",

@@ -196,9 +196,7 @@ def registered_nets(ref: str) -> Path | None:
 
 def _resolve_net(ref: str, test_path: Path, resolver: NetResolver | None,
                  allow_outside: bool, loc: Location | None) -> Path:
-    """The net file a test's ``net:`` names: a YAML file beside the test or in the folder
-    above (where its links lead too), else a name the resolver knows. An absolute path and a
-    path leaving that folder are refused unless ``allow_outside``."""
+    """The net file a test's ``net:`` names (see :func:`load_test_file`; links are followed)."""
     here = test_path.parent
     root = here.resolve().parent
     candidates = [here / ref]
@@ -262,12 +260,13 @@ def _case(doc: Any, index: int, loc: Location | None, error: str | None,
 
 def load_test_file(path: str | os.PathLike[str], *, resolve_net: NetResolver | None = None,
                    allow_outside: bool = False) -> NetTestFile:
-    """Load a YAML net test file and compile the net it names (see :func:`_resolve_net`;
-    ``resolve_net`` defaults to :func:`registered_nets`).
+    """Load a YAML net test file and compile the net it names.
 
-    Raises :class:`~petri.errors.LoadError` (``file:line:col``) when the file or its net is
-    invalid, :class:`~petri.errors.BinderNotFound` for an unregistered binder; a broken case
-    loads with ``error`` set.
+    ``net:`` is a YAML file beside the test or in the folder above it (an absolute path or one
+    leaving that folder is refused unless ``allow_outside``), else a name that ``resolve_net``
+    (default :func:`registered_nets`) knows. Raises :class:`~petri.errors.LoadError`
+    (``file:line:col``) for an invalid file or net, :class:`~petri.errors.BinderNotFound` for
+    an unregistered binder; a broken case loads with ``error`` set.
     """
     path = Path(path)
     try:
