@@ -187,7 +187,7 @@ def registered_nets(ref: str) -> Path | None:
     for point in entry_points(group="petri.nets"):
         try:
             found = point.load()(ref)
-        except (KeyError, LookupError, ValueError, ImportError):
+        except (LookupError, ValueError, ImportError):
             continue
         if found is not None:
             return Path(found)
@@ -290,10 +290,7 @@ def load_test_file(path: str | os.PathLike[str], *, resolve_net: NetResolver | N
     cases = tuple(_case(item, i, loc_of(doc["cases"], i), broken.get(i), defaults)
                   for i, item in enumerate(doc["cases"]))
     machine = compile_machine(load(net_path, binder=binder), binder=binder)
-    keys: dict[str, str] = {k: k for k in machine.inputs}
-    for name, data in machine.net.data.items():
-        keys.setdefault(name, data.key)
-        keys.setdefault(data.key, data.key)
+    keys = {name: d.key for name, d in machine.net.data.items()} | {k: k for k in machine.inputs}
     return NetTestFile(path, net_path, cases, machine,
                        tuple(t.path for t in machine.net.transitions), keys, binder)
 
