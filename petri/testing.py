@@ -358,9 +358,8 @@ def run_case(test: NetTestFile, index: int) -> CaseResult:
     if (case.end is None or case.outcome is not None) and result.outcome != case.outcome:
         problems.append(f"outcome: expected {case.outcome!r}, got {result.outcome!r}")
     if case.fired is not None and case.fired != fired:
-        diff = difflib.ndiff(list(case.fired), list(fired))
-        problems.append("fired: expected (-) vs got (+):\n"
-                        + "\n".join("  " + line for line in diff if not line.startswith("?")))
+        problems.append("fired: expected (-) vs got (+):\n" + "\n".join(
+            "  " + line for line in difflib.ndiff(case.fired, fired) if not line.startswith("?")))
     if problems and case.fired is None:
         problems.append("fired: " + (", ".join(fired) or "(nothing)"))
     return CaseResult(case.name, not problems, "\n".join(problems), result.outcome, fired)
