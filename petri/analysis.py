@@ -347,18 +347,16 @@ def check(
                 "never-enabled",
                 f"{len(never)} transition(s) enabled by none of {sampled.count} samples: "
                 + ", ".join(never), never[0]))
-    reported: set[frozenset[str]] = set()
-    if sampled is not None:
-        order = {t.path: k for k, t in enumerate(flat.transitions)}
-        for pair, values in sampled.conflicts.items():
-            a, b = sorted(pair, key=order.__getitem__)
-            reported.add(pair)
-            where = f"a sample (inputs {short_inputs(values)})" if values else "a reachable marking"
-            report.findings.append(Finding(
-                "conflict",
-                f"transitions {a!r} and {b!r} are both enabled at the lowest priority in "
-                f"{where}; expected one (give them different priorities or exclusive guards, "
-                "or set choice: first or random)", a))
+    reported: set[frozenset[str]] = set(sampled.conflicts) if sampled is not None else set()
+    order = {t.path: k for k, t in enumerate(flat.transitions)}
+    for pair, values in sampled.conflicts.items() if sampled is not None else ():
+        a, b = sorted(pair, key=order.__getitem__)
+        where = f"a sample (inputs {short_inputs(values)})" if values else "a reachable marking"
+        report.findings.append(Finding(
+            "conflict",
+            f"transitions {a!r} and {b!r} are both enabled at the lowest priority in "
+            f"{where}; expected one (give them different priorities or exclusive guards, "
+            "or set choice: first or random)", a))
     unseen: dict[tuple[str, int], list[str]] = {}
     for a, b, place in conflicts:
         pair = frozenset((a.path, b.path))
