@@ -1,7 +1,6 @@
 """The interpreter: compile a net once, then run it on input values, or step through it.
 
-The firing rule is :mod:`petri.semantics` (token conditions, priorities, choice, end of a
-run); this module executes it with guards evaluated by the operator table
+The firing rule is :mod:`petri.semantics`, guards are evaluated by the operator table
 (:mod:`petri.guards`). Data places are read-only, so a guard's value is fixed for a run:
 each guard is evaluated at most once per run and cached.
 """
@@ -20,7 +19,7 @@ from petri.errors import ConflictError, InputError, LoadError, RunError, StepBou
 from petri.flatten import flatten
 from petri.guards import split_keyed_read
 from petri.model import FlatNet, FlatTransition, Marking, Net, ParamRange, format_number, frozen_map
-from petri.semantics import CHOICES, TOKEN_TESTS, capacities, choose, conditions, end_of_run
+from petri.semantics import CHOICES, TOKEN_TESTS, capacities, choose, conditions
 from petri.trace import Step, Trace
 
 __all__ = ["compile", "Machine", "BoundMachine", "RunResult", "Simulator", "DEFAULT_MAX_STEPS"]
@@ -143,9 +142,10 @@ class Machine:
         self.net = net
         self.max_steps = DEFAULT_MAX_STEPS if max_steps is None else max_steps
         self.seed = seed
-        self._places = tuple(net.places)
-        index = {name: i for i, name in enumerate(self._places)}
-        self._initial = tuple(net.places[n].tokens for n in self._places)
+        #: The flat place names, in marking order.
+        self.places: tuple[str, ...] = tuple(net.places)
+        index = {name: i for i, name in enumerate(self.places)}
+        self._initial = tuple(net.places[n].tokens for n in self.places)
         self.inputs: tuple[str, ...] = tuple(dict.fromkeys(d.key for d in net.data.values()))
         self.params: Mapping[str, float] = frozen_map(net.params)
         self._defaults = tuple(self.params.values())
@@ -184,11 +184,6 @@ class Machine:
             t.path, t.stage, None if g is None else g.compile(lookup),
             None if g is None else g.text, operands, f" ({t.loc})" if t.loc else "")
 
-    @property
-    def places(self) -> tuple[str, ...]:
-        """The flat place names, in marking order."""
-        return self._places
-
     def codegen_tables(self) -> NetTables:
         """The net as :mod:`petri.codegen`, :mod:`petri.batch` and :mod:`petri.jit` read it."""
         return NetTables(self._initial, self._transitions, len(self.inputs), len(self.params),
@@ -198,9 +193,9 @@ class Machine:
                   end: str | None = None) -> RunResult:
         """The :class:`RunResult` of a run that ended in ``marking`` after firing the
         transitions with indices ``fired``; ``end`` defaults to the end of a dead marking
-        (a :class:`RunError` when the outcome is not one)."""
-        final = Marking(dict(zip(self._places, marking)))
-        end = end or end_of_run(True, bool(self._outcomes))
+        (``outcome``: a :class:`RunError` unless one outcome place is marked, or ``dead``)."""
+        final = Marking(dict(zip(self.places, marking)))
+        end = end or ("outcome" if self._outcomes else "dead")
         place, label = self._outcome(list(marking), final) if end == "outcome" else (None, None)
         ts = [self._transitions[k] for k in fired]
         stage = next((t.stage for t in reversed(ts) if t.stage is not None), None)
@@ -216,7 +211,7 @@ class Machine:
         return self.result_of(m, [t.k for t in ts])
 
     def __repr__(self) -> str:
-        return f"<Machine {self.net.name}: {len(self._places)} places, {len(self._transitions)} transitions>"
+        return f"<Machine {self.net.name}: {len(self.places)} places, {len(self._transitions)} transitions>"
 
     # -- running -----------------------------------------------------------
 
@@ -233,13 +228,6 @@ class Machine:
         ``random``. Without those, the run is the code of :mod:`petri.codegen` (same results,
         same errors).
         """
-        try:
-            return self._run({} if values is None else values, params, trace, max_steps,
-                             choice, seed)
-        except (MemoryError, RecursionError) as exc:
-            raise _limit_error(self, exc) from None
-
-    def _run(self, values, params, trace, max_steps, choice, seed) -> RunResult:
         if trace or max_steps not in (None, self.max_steps) or \
                 choice not in (None, self.choice) or seed not in (None, self.seed):
             return self.interpret(values, params, trace=trace, max_steps=max_steps,
@@ -249,13 +237,14 @@ class Machine:
             x = [values[k] for k in self.inputs]
         except (KeyError, TypeError):
             return self.interpret(values, params)  # raises the interpreter's error
-        for v in x:
-            if type(v) is not float:
-                x = [number(v, f"input {k!r}") for k, v in zip(self.inputs, x)]
-                break
-        if self._fast is None:
-            self._fast = build_run(self, None, lambda r: r)
-        return self._fast(x, p)
+        if any(type(v) is not float for v in x):
+            x = [number(v, f"input {k!r}") for k, v in zip(self.inputs, x)]
+        try:
+            if self._fast is None:
+                self._fast = build_run(self, None, lambda r: r)
+            return self._fast(x, p)
+        except (MemoryError, RecursionError) as exc:
+            raise _limit_error(self, exc) from None
 
     def bind(self, params: Mapping[str, Any] | None = None) -> BoundMachine:
         """A :class:`~petri.codegen.BoundMachine` with ``params`` fixed (cached per values).
@@ -364,30 +353,6 @@ class Machine:
                                  f"expected values for: {', '.join(self.inputs)}") from None
         return env
 
-    def _candidates(self, m: list[int], env: Mapping[str, float], cache: list[bool | None],
-                    limit: int | None) -> list[TransitionTable]:
-        """The transitions that may fire at ``m``: token conditions and guard, lowest
-        enabled priority only, in file order; at most ``limit`` of them."""
-        found: list[TransitionTable] = []
-        order: Sequence[TransitionTable] = self._order
-        if self._watch is not None:  # a large net: only those whose watched place is marked
-            free, watched = self._watch
-            at = set(free).union(*(watched[i] for i in compress(range(len(m)), m)))
-            order = [order[j] for j in sorted(at)]
-        for t in order:
-            if found and t.priority > found[0].priority:
-                break
-            if not all(TOKEN_TESTS[op](m[i], b) for i, op, b in t.tests):
-                continue
-            g = cache[t.k]
-            if g is None:
-                g = cache[t.k] = self._guard(t, env)
-            if g:
-                found.append(t)
-                if limit is not None and len(found) >= limit:
-                    break
-        return found
-
     def _guard(self, t: TransitionTable, env: Mapping[str, float]) -> bool:
         if t.evaluate is None:
             return True
@@ -399,14 +364,6 @@ class Machine:
             raise RunError(f"{what} in the guard of transition {t.path!r}{t.where}: "
                            f"{t.text}") from None
 
-    def _step(self, index: int, t: TransitionTable, env: Mapping[str, float], m: list[int]
-              ) -> Step:
-        return Step(index=index, transition=t.path, stage=t.stage, guard=t.text,
-                    operands={text: env[key] for text, key in t.operands},
-                    consumed={self._places[i]: w for i, w in t.inputs},
-                    produced={self._places[i]: w for i, w in t.outputs},
-                    marking=Marking(dict(zip(self._places, m))))
-
     def _outcome(self, m: list[int], marking: Marking) -> tuple[str, str]:
         marked = [(n, label) for i, n, label in self._outcomes if m[i] > 0]
         if len(marked) == 1:
@@ -417,25 +374,6 @@ class Machine:
                            f"marking {marking.to_dict()}; expected a token on one of: {places}")
         raise RunError(f"run of net {self.net.name!r} ended in several outcome places: "
                        f"{', '.join(n for n, _ in marked)}; expected exactly one")
-
-    def _bound_error(self, fired: Sequence[str], bound: int) -> StepBoundError:
-        paths = list(fired)
-        cycle: list[str] = []
-        for period in range(1, min(len(paths) // 2, 1000) + 1):
-            if paths[-period:] == paths[-2 * period : -period]:
-                cycle = paths[-period:]
-                break
-        if not cycle:  # no repetition: a long run, not a cycle
-            return StepBoundError(
-                f"net {self.net.name!r} did not stop within {bound} steps and repeats no cycle "
-                f"(last fired: {paths[-1] if paths else 'none'}); expected a run that ends "
-                "(raise the step bound with max_steps=N or --steps N)", steps=bound)
-        return StepBoundError(
-            f"net {self.net.name!r} did not stop within {bound} steps; it cycles through: "
-            f"{' -> '.join(cycle)}; expected a run that ends (check the cycle's guards and arcs)",
-            steps=bound, cycle=tuple(cycle))
-
-    # -- for petri.statespace (added by its owner; a public accessor, not engine logic) ------
 
     def guard_values(self, values: Mapping[str, Any] | None = None,
                      params: Mapping[str, Any] | None = None) -> tuple[bool, ...]:
@@ -463,15 +401,13 @@ def _move(m: list[int], t: TransitionTable) -> None:
 
 
 _WATCH_MIN = 32
-"""From this many transitions on, :meth:`Machine._candidates` looks only at the transitions
-whose watched input place is marked (a 6,000-transition chain: a scan of all per step)."""
+"""From this many transitions on, a step looks only at those whose watched place is marked."""
 
 
 def _watch_lists(order: Sequence[TransitionTable], places: int
                  ) -> tuple[tuple[int, ...], list[tuple[int, ...]]] | None:
-    """For nets of :data:`_WATCH_MIN` transitions or more: the positions in ``order`` of the
-    transitions without an input arc (always looked at), and per place those that watch it
-    (their first input place: a transition whose input place is empty cannot fire)."""
+    """The positions in ``order`` of the transitions without an input arc (always looked at),
+    and per place those whose first input place it is (they cannot fire while it is empty)."""
     if len(order) < _WATCH_MIN:
         return None
     free: list[int] = []
@@ -513,7 +449,7 @@ class Simulator:
         self.env = machine._env(values, params)
         self._rng = random.Random(seed)
         self._m = list(machine._initial) if marking is None else self._marking_list(marking)
-        self._start = Marking(dict(zip(machine.places, self._m)))
+        self._start = self.marking
         self._cache: list[bool | None] = [None] * len(machine._transitions)
         self._fired: list[TransitionTable] = []
         self._record = record
@@ -547,7 +483,27 @@ class Simulator:
         return tuple(t.path for t in self._candidates(None))
 
     def _candidates(self, limit: int | None) -> list[TransitionTable]:
-        return self.machine._candidates(self._m, self.env, self._cache, limit)
+        """The transitions that may fire now: token conditions and guard, lowest enabled
+        priority only, in file order; at most ``limit`` of them."""
+        machine, m, cache = self.machine, self._m, self._cache
+        order: Sequence[TransitionTable] = machine._order
+        if machine._watch is not None:
+            free, watched = machine._watch
+            at = set(free).union(*(watched[i] for i in compress(range(len(m)), m)))
+            order = [order[j] for j in sorted(at)]
+        found: list[TransitionTable] = []
+        for t in order:
+            if found and t.priority > found[0].priority:
+                break
+            if not all(TOKEN_TESTS[op](m[i], b) for i, op, b in t.tests):
+                continue
+            if cache[t.k] is None:
+                cache[t.k] = machine._guard(t, self.env)
+            if cache[t.k]:
+                found.append(t)
+                if len(found) == limit:
+                    break
+        return found
 
     def fire(self, transition: str) -> Step:
         """Fire ``transition`` (a path); a :class:`~petri.errors.RunError` unless it may
@@ -561,10 +517,15 @@ class Simulator:
     def _fire(self, t: TransitionTable) -> Step:
         _move(self._m, t)
         self._fired.append(t)
-        step = self.machine._step(len(self._fired), t, self.env, self._m) if self._record else None
-        if step is not None:
-            self.history.append(step)
-        return step  # type: ignore[return-value]
+        if not self._record:
+            return None  # type: ignore[return-value]
+        places = self.machine.places
+        step = Step(index=len(self._fired), transition=t.path, stage=t.stage, guard=t.text,
+                    operands={text: self.env[key] for text, key in t.operands},
+                    consumed={places[i]: w for i, w in t.inputs},
+                    produced={places[i]: w for i, w in t.outputs}, marking=self.marking)
+        self.history.append(step)
+        return step
 
     def step(self) -> Step | None:
         """Fire what the net's rule picks (``choice``); ``None`` at a dead marking. A
@@ -573,7 +534,7 @@ class Simulator:
         return None if t is None else self._fire(t)
 
     def _pick(self) -> TransitionTable | None:
-        cands = self._candidates(1 if self.choice == "first" else 2 if self.choice == "error" else None)
+        cands = self._candidates({"first": 1, "error": 2}.get(self.choice))
         if not cands:
             return None
         t = choose(cands, self.choice, self._rng)
@@ -587,6 +548,24 @@ class Simulator:
                 marking=self.marking)
         return t
 
+    def _bound_error(self, bound: int) -> StepBoundError:
+        """The step bound met by a net with outcome places, naming the cycle it repeats."""
+        paths, name = list(self.fired), self.machine.net.name
+        cycle: list[str] = []
+        for period in range(1, min(len(paths) // 2, 1000) + 1):
+            if paths[-period:] == paths[-2 * period : -period]:
+                cycle = paths[-period:]
+                break
+        if not cycle:  # no repetition: a long run, not a cycle
+            return StepBoundError(
+                f"net {name!r} did not stop within {bound} steps and repeats no cycle "
+                f"(last fired: {paths[-1] if paths else 'none'}); expected a run that ends "
+                "(raise the step bound with max_steps=N or --steps N)", steps=bound)
+        return StepBoundError(
+            f"net {name!r} did not stop within {bound} steps; it cycles through: "
+            f"{' -> '.join(cycle)}; expected a run that ends (check the cycle's guards and arcs)",
+            steps=bound, cycle=tuple(cycle))
+
     def run(self, until: Callable[["Simulator"], bool] | str | None = None, *,
             max_steps: int | None = None) -> RunResult:
         """Fire until the marking is dead, ``until`` holds (a callable of the simulator, or
@@ -599,19 +578,18 @@ class Simulator:
                 raise InputError(f"until: unknown place {until!r}")
             place = machine.places.index(until)
             until = lambda sim: sim._m[place] > 0  # noqa: E731
-        end = None
+        end = None  # a dead marking: result_of says which end
         for n in range(bound + 1):
             if until is not None and until(self):
                 end = "until"
                 break
             t = self._pick()
             if t is None:
-                end = end_of_run(True, bool(machine._outcomes))
                 break
             if n == bound:
-                end = end_of_run(False, bool(machine._outcomes))
                 if machine._outcomes:
-                    raise machine._bound_error(self.fired, bound)
+                    raise self._bound_error(bound)
+                end = "steps"
                 break
             self._fire(t)
         result = machine.result_of(self._m, [t.k for t in self._fired], end)

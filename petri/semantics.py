@@ -2,10 +2,11 @@
 
 A transition may fire when every token condition of :func:`conditions` holds and its guard
 is true; of those, only the lowest priority number fires, the net's ``choice`` deciding
-among several (:func:`choose`); firing moves the tokens of :func:`effect`; a run ends as
-:func:`end_of_run` says. The interpreter (:mod:`petri.engine`) executes these; the generated
-code prints the same conditions (:data:`TOKEN_TESTS` is spelled alike in every backend) and
-hands what it does not decide (a choice among several, the step bound) to the interpreter.
+among several (:func:`choose`); firing moves the tokens of :func:`effect`; a run ends at a
+dead marking or the step bound (the ends of :class:`petri.engine.RunResult`). The interpreter
+(:mod:`petri.engine`) executes these; the generated code prints the same conditions
+(:data:`TOKEN_TESTS` is spelled alike in every backend) and hands what it does not decide
+(a choice among several, the step bound) to the interpreter.
 
 >>> from petri.model import FlatTransition, Marking
 >>> t = FlatTransition("n/t", {"a": 1}, {"b": 2}, None, inhibit={"c": 1})
@@ -26,7 +27,7 @@ from typing import TypeVar
 from petri.model import FlatNet, FlatTransition, Marking
 
 __all__ = ["CHOICES", "TOKEN_TESTS", "conditions", "effect", "capacities", "is_enabled", "fire",
-           "choose", "end_of_run"]
+           "choose"]
 
 CHOICES = ("error", "first", "random")
 """A net's ``choice:`` among several enabled at the lowest priority: a
@@ -96,11 +97,3 @@ def choose(candidates: Sequence[T], choice: str, rng: random.Random | None) -> T
         return candidates[(rng or random.Random(0)).randrange(len(candidates))]
     return None
 
-
-def end_of_run(dead: bool, has_outcomes: bool) -> str:
-    """How a stopped run ends: ``outcome`` (nothing enabled, a net with outcome places: one
-    must be marked), ``dead`` (nothing enabled, none) or ``steps`` (the step bound reached:
-    an error with outcome places, a normal end without)."""
-    if dead:
-        return "outcome" if has_outcomes else "dead"
-    return "steps"

@@ -100,7 +100,7 @@ def test_a_memory_error_in_a_run_becomes_a_run_error(monkeypatch):
     def boom(*a, **k):
         raise MemoryError
 
-    monkeypatch.setattr(m, "_run", boom)
+    monkeypatch.setattr(m, "_fast", boom)  # the generated run
     with pytest.raises(petri.RunError, match="out of memory"):
         m.run()
 
