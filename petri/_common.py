@@ -1,8 +1,6 @@
 """Small helpers shared by the tools built on the flat net (analysis, render, pnml, testing)."""
 from __future__ import annotations
 
-from typing import Any
-
 from petri.model import FlatNet, FlatTransition, Net
 
 __all__ = ["as_flat", "guard_text", "tool_version", "local_name"]
@@ -20,12 +18,9 @@ def as_flat(net_or_flat: Net | FlatNet) -> FlatNet:
 
 
 def guard_text(transition: FlatTransition) -> str | None:
-    """The guard of ``transition`` as written in the YAML, or ``None`` when it has none."""
-    guard: Any = transition.guard
-    if guard is None:
-        return None
-    text = getattr(guard, "text", None)
-    return " ".join((text if isinstance(text, str) else str(guard)).split())
+    """The guard of ``transition`` as written in the YAML (on one line), or ``None``."""
+    guard = transition.guard
+    return None if guard is None else " ".join(guard.text.split())
 
 
 def local_name(flat: FlatNet, path: str) -> str:

@@ -7,6 +7,7 @@ runner and the pytest plugin can find it by name.
 from __future__ import annotations
 
 from collections.abc import Callable, Collection
+from functools import partial
 from importlib.metadata import EntryPoint, entry_points
 from typing import Protocol, runtime_checkable
 
@@ -31,17 +32,9 @@ class Binder(Protocol):
         ...
 
 
-class _Factory:
-    """Loads an entry point only when called, then calls what it names."""
-
-    def __init__(self, ep: EntryPoint) -> None:
-        self.ep = ep
-
-    def __call__(self) -> Binder:
-        return self.ep.load()()
-
-    def __repr__(self) -> str:
-        return f"<binder factory {self.ep.name} = {self.ep.value}>"
+def _build(ep: EntryPoint) -> Binder:
+    """The binder an entry point names, imported only now."""
+    return ep.load()()
 
 
 def registered() -> dict[str, Callable[[], Binder]]:
@@ -52,7 +45,7 @@ def registered() -> dict[str, Callable[[], Binder]]:
     >>> isinstance(registered(), dict)
     True
     """
-    return {ep.name: _Factory(ep) for ep in entry_points(group=GROUP)}
+    return {ep.name: partial(_build, ep) for ep in entry_points(group=GROUP)}
 
 
 def get(name: str) -> Binder:

@@ -10,18 +10,8 @@ from typing import Any
 
 from petri.model import Location
 
-__all__ = [
-    "PetriError",
-    "LoadError",
-    "GuardError",
-    "RunError",
-    "InputError",
-    "BinderNotFound",
-    "BackendError",
-    "ConflictError",
-    "StepBoundError",
-    "describe",
-]
+__all__ = ["PetriError", "LoadError", "GuardError", "RunError", "InputError", "BinderNotFound",
+           "BackendError", "ConflictError", "StepBoundError", "describe"]
 
 
 def describe(value: Any) -> str:
@@ -46,15 +36,18 @@ def describe(value: Any) -> str:
 
 
 class PetriError(Exception):
-    """Base class of every error raised by :mod:`petri`.
+    """Base class of every error raised by :mod:`petri`: ``message`` says what is wrong and
+    what was expected; keyword fields given to ``__init__`` become attributes and survive
+    pickling."""
 
-    Keyword fields given to ``__init__`` survive pickling (``_fields``).
-    """
-
-    _fields: dict[str, Any] = {}
+    def __init__(self, message: str = "", **fields: Any) -> None:
+        super().__init__(message)
+        self.message = message
+        self._fields = fields
+        vars(self).update(fields)
 
     def __reduce__(self):
-        return (_rebuild, (type(self), self.args[0] if self.args else "", self._fields))
+        return (_rebuild, (type(self), self.message, self._fields))
 
 
 def _rebuild(cls, message, fields):
@@ -75,20 +68,19 @@ class LoadError(PetriError, ValueError):
     Location(file='a.yaml', line=3, column=7)
     """
 
+    file: str | None
+    line: int | None
+    column: int | None
+
     def __init__(self, message: str, *, file: str | None = None, line: int | None = None,
                  column: int | None = None) -> None:
-        self.message = message
-        self.file = file
-        self.line = line
-        self.column = column
-        self._fields = {"file": file, "line": line, "column": column}
-        where = file or ""
-        if line is not None:
-            where += f":{line}" + ("" if column is None else f":{column}")
-        super().__init__(f"{where}: {message}" if where else message)
+        super().__init__(message, file=file, line=line, column=column)
 
-    def __reduce__(self):
-        return (_rebuild, (type(self), self.message, self._fields))
+    def __str__(self) -> str:
+        where = self.file or ""
+        if self.line is not None:
+            where += f":{self.line}" + ("" if self.column is None else f":{self.column}")
+        return f"{where}: {self.message}" if where else self.message
 
     @classmethod
     def at(cls, message: str, loc: Location | None) -> "LoadError":
@@ -132,10 +124,7 @@ class ConflictError(RunError):
     ``transitions`` their paths (at least two), ``marking`` the :class:`~petri.model.Marking`."""
 
     def __init__(self, message: str, *, transitions: tuple[str, ...] = (), marking=None) -> None:
-        super().__init__(message)
-        self.transitions = tuple(transitions)
-        self.marking = marking
-        self._fields = {"transitions": self.transitions, "marking": marking}
+        super().__init__(message, transitions=tuple(transitions), marking=marking)
 
 
 class StepBoundError(RunError):
@@ -143,7 +132,4 @@ class StepBoundError(RunError):
     holds the transition paths it repeats."""
 
     def __init__(self, message: str, *, steps: int = 0, cycle: tuple[str, ...] = ()) -> None:
-        super().__init__(message)
-        self.steps = steps
-        self.cycle = tuple(cycle)
-        self._fields = {"steps": steps, "cycle": self.cycle}
+        super().__init__(message, steps=steps, cycle=tuple(cycle))

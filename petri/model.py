@@ -15,19 +15,8 @@ from typing import TYPE_CHECKING, Any
 if TYPE_CHECKING:  # pragma: no cover
     from petri.guards import Guard
 
-__all__ = [
-    "Location",
-    "ParamRange",
-    "Place",
-    "DataPlace",
-    "Transition",
-    "Substitution",
-    "Net",
-    "FlatTransition",
-    "FlatNet",
-    "Marking",
-    "frozen_map",
-]
+__all__ = ["Location", "ParamRange", "Place", "DataPlace", "Transition", "Substitution", "Net",
+           "FlatTransition", "FlatNet", "Marking", "frozen_map"]
 
 
 def frozen_map(items: Mapping[str, Any] | None = None) -> Mapping[str, Any]:
@@ -190,6 +179,7 @@ class FlatNet:
 
     @property
     def initial_marking(self) -> "Marking":
+        """The marking of the places' ``tokens``."""
         return Marking({n: p.tokens for n, p in self.places.items()})
 
 
@@ -206,11 +196,10 @@ class Marking(Mapping[str, int]):
     __slots__ = ("_items", "_hash")
 
     def __init__(self, counts: Mapping[str, int] | None = None) -> None:
-        items = {k: int(v) for k, v in (counts or {}).items() if v}
-        for k, v in items.items():
-            if v < 0:
-                raise ValueError(f"negative token count {v} on place {k!r}")
-        self._items = dict(sorted(items.items()))
+        self._items = {k: int(v) for k, v in sorted((counts or {}).items()) if v}
+        bad = next((k for k, v in self._items.items() if v < 0), None)
+        if bad is not None:
+            raise ValueError(f"negative token count {self._items[bad]} on place {bad!r}")
         self._hash = hash(tuple(self._items.items()))
 
     def __getitem__(self, key: str) -> int:

@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 import json
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, fields
 from typing import Any
 
@@ -13,8 +13,6 @@ __all__ = ["Step", "Trace"]
 
 def _plain(value: Any) -> Any:
     """``value`` as JSON-ready data (markings and read-only maps as dicts, steps as objects)."""
-    if isinstance(value, Marking):
-        return value.to_dict()
     if isinstance(value, Mapping):
         return dict(value)
     if isinstance(value, tuple):
@@ -22,8 +20,24 @@ def _plain(value: Any) -> Any:
     return value.to_dict() if isinstance(value, Step) else value
 
 
+def _as(convert: Callable[[Any], Any], **kw: Any) -> Any:
+    """A field that ``convert`` normalises on construction (data read from JSON, say)."""
+    return field(metadata={"as": convert}, **kw)
+
+
+def _numbers(kind: type) -> Any:
+    """A field of name -> ``kind``, read-only (so left out of the hash)."""
+    return _as(lambda m: frozen_map({str(k): kind(v) for k, v in m.items()}),
+               default_factory=frozen_map, hash=False)
+
+
 class _Record:
-    """Equality, JSON data and construction from it, by the dataclass fields."""
+    """Normalised fields, JSON data and construction from it, by the dataclass fields."""
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            if "as" in f.metadata:
+                object.__setattr__(self, f.name, f.metadata["as"](getattr(self, f.name)))
 
     def to_dict(self) -> dict[str, Any]:
         """Plain JSON-ready data."""
@@ -33,17 +47,6 @@ class _Record:
     def from_dict(cls, d: Mapping[str, Any]):
         """The record of :meth:`to_dict`'s data (absent keys take their defaults)."""
         return cls(**{f.name: d[f.name] for f in fields(cls) if f.name in d})
-
-    def _set(self, name: str, value: Any) -> None:
-        object.__setattr__(self, name, value)
-
-
-def _numbers(m: Mapping[str, Any], kind: type) -> Mapping[str, Any]:
-    return frozen_map({str(k): kind(v) for k, v in m.items()})
-
-
-def _marking(m: Mapping[str, int]) -> Marking:
-    return m if isinstance(m, Marking) else Marking(m)
 
 
 @dataclass(frozen=True)
@@ -55,25 +58,18 @@ class Step(_Record):
     tokens moved per place; ``marking`` is the marking after the firing.
     """
 
-    index: int
-    transition: str
+    index: int = _as(int)
+    transition: str = _as(str)
     stage: str | None = None
     guard: str | None = None
-    operands: Mapping[str, float] = field(default_factory=frozen_map)
-    consumed: Mapping[str, int] = field(default_factory=frozen_map)
-    produced: Mapping[str, int] = field(default_factory=frozen_map)
-    marking: Marking = field(default_factory=Marking)
+    operands: Mapping[str, float] = _numbers(float)
+    consumed: Mapping[str, int] = _numbers(int)
+    produced: Mapping[str, int] = _numbers(int)
+    marking: Marking = _as(Marking, default_factory=Marking)
 
-    def __post_init__(self) -> None:
-        self._set("index", int(self.index))
-        self._set("transition", str(self.transition))
-        self._set("operands", _numbers(self.operands, float))
-        self._set("consumed", _numbers(self.consumed, int))
-        self._set("produced", _numbers(self.produced, int))
-        self._set("marking", _marking(self.marking))
 
-    def __hash__(self) -> int:
-        return hash((self.index, self.transition, self.marking))
+def _steps(steps: Any) -> tuple[Step, ...]:
+    return tuple(s if isinstance(s, Step) else Step.from_dict(s) for s in steps)
 
 
 @dataclass(frozen=True)
@@ -90,24 +86,13 @@ class Trace(_Record):
     ('n/go',)
     """
 
-    net: str
-    steps: tuple[Step, ...] = ()
+    net: str = _as(str)
+    steps: tuple[Step, ...] = _as(_steps, default=())
     outcome: str | None = None
     outcome_place: str | None = None
-    inputs: Mapping[str, float] = field(default_factory=frozen_map)
-    params: Mapping[str, float] = field(default_factory=frozen_map)
-    initial: Marking = field(default_factory=Marking)
-
-    def __post_init__(self) -> None:
-        self._set("net", str(self.net))
-        self._set("steps", tuple(s if isinstance(s, Step) else Step.from_dict(s)
-                                 for s in self.steps))
-        self._set("inputs", _numbers(self.inputs, float))
-        self._set("params", _numbers(self.params, float))
-        self._set("initial", _marking(self.initial))
-
-    def __hash__(self) -> int:
-        return hash((self.net, self.steps, self.outcome))
+    inputs: Mapping[str, float] = _numbers(float)
+    params: Mapping[str, float] = _numbers(float)
+    initial: Marking = _as(Marking, default_factory=Marking)
 
     @property
     def fired(self) -> tuple[str, ...]:
