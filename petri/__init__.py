@@ -27,35 +27,27 @@ from petri.flatten import flatten
 from petri.statespace import statespace  # the same: module and function share the name
 
 #: Public name -> the module that defines it.
-_EXPORTS: dict[str, str] = {
-    # loading and the model
-    "load": "loader", "load_schema": "loader", "schema_path": "loader",
-    "Limits": "yamlio", "DEFAULT_LIMITS": "yamlio",
-    "Net": "model", "Place": "model", "DataPlace": "model", "Transition": "model",
-    "Substitution": "model", "FlatNet": "model", "FlatTransition": "model",
-    "Marking": "model", "Location": "model", "ParamRange": "model",
-    # guards and binders
-    "Guard": "guards", "compile_guard": "guards", "parse_guard": "guards",
-    "Binder": "binders",
-    # running
-    "compile": "engine", "Machine": "engine", "RunResult": "engine", "Simulator": "engine",
-    "DEFAULT_MAX_STEPS": "engine", "BoundMachine": "codegen",
-    "BatchMachine": "batch", "BatchResult": "batch", "Runs": "batch", "run_many": "batch",
-    "Trace": "trace", "Step": "trace",
-    "is_enabled": "semantics", "fire": "semantics", "CHOICES": "semantics",
-    # tools
-    "check": "analysis", "check_path": "analysis", "Report": "analysis", "Finding": "analysis",
-    "p_invariants": "invariants", "t_invariants": "invariants",
-    "StateSpace": "statespace",
-    "render_net": "render", "render_trace": "render", "write": "render",
-    "to_pnml": "pnml", "write_pnml": "pnml", "from_pnml": "pnml", "read_pnml": "pnml",
-    "run_file": "testing", "run_paths": "testing", "Summary": "testing",
-    # errors
-    "PetriError": "errors", "LoadError": "errors", "GuardError": "errors",
-    "RunError": "errors", "InputError": "errors", "BinderNotFound": "errors",
-    "BackendError": "errors", "ConflictError": "errors", "StepBoundError": "errors",
-    "RenderError": "render",
-}
+_EXPORTS: dict[str, str] = {name: module for module, names in {
+    "loader": "load load_schema schema_path",  # loading and the model
+    "yamlio": "Limits DEFAULT_LIMITS",
+    "model": "Net Place DataPlace Transition Substitution FlatNet FlatTransition Marking "
+             "Location ParamRange",
+    "guards": "Guard compile_guard parse_guard",  # guards and binders
+    "binders": "Binder",
+    "engine": "compile Machine RunResult Simulator DEFAULT_MAX_STEPS",  # running
+    "codegen": "BoundMachine",
+    "batch": "BatchMachine BatchResult Runs run_many",
+    "trace": "Trace Step",
+    "semantics": "is_enabled fire CHOICES",
+    "analysis": "check check_path Report Finding",  # tools
+    "invariants": "p_invariants t_invariants",
+    "statespace": "StateSpace",
+    "render": "render_net render_trace write RenderError",
+    "pnml": "to_pnml write_pnml from_pnml read_pnml",
+    "testing": "run_file run_paths Summary",
+    "errors": "PetriError LoadError GuardError RunError InputError BinderNotFound BackendError "
+              "ConflictError StepBoundError",
+}.items() for name in names.split()}
 
 __all__ = ["flatten", "statespace", *_EXPORTS]
 

@@ -70,16 +70,9 @@ def flatten(net: Net) -> FlatNet:
     if clash is not None:  # input keys and param names share the run's namespace
         raise LoadError.at(f"data place {clash.name!r} is bound by the key {clash.key!r}, which "
                            "is also a param name; expected distinct names", clash.loc)
-    return FlatNet(
-        name=net.name,
-        places=frozen_map(builder.places),
-        transitions=tuple(builder.transitions),
-        params=frozen_map(builder.params),
-        data=frozen_map(builder.data),
-        source=net.source,
-        param_ranges=frozen_map(builder.ranges),
-        choice=net.choice,
-    )
+    return FlatNet(net.name, frozen_map(builder.places), tuple(builder.transitions),
+                   frozen_map(builder.params), frozen_map(builder.data), net.source,
+                   frozen_map(builder.ranges), net.choice)
 
 
 class _Flattener:
@@ -133,28 +126,18 @@ class _Flattener:
                 for kr in t.guard.keyed_reads():
                     owner = next(d for d in net.data.values() if d.key == kr.key)
                     names[kr.text] = qual + owner.name
-            self.transitions.append(
-                FlatTransition(
-                    path=f"{path}/{t.id}",
-                    inputs=frozen_map(_merge(t.inputs, q)),
-                    outputs=frozen_map(_merge(t.outputs, q)),
-                    guard=t.guard,
-                    priority=t.priority,
-                    stage=t.stage,
-                    names=frozen_map(names),
-                    loc=t.loc,
-                    inhibit=frozen_map(_merge(t.inhibit, q, min)),
-                )
-            )
+            self.transitions.append(FlatTransition(
+                f"{path}/{t.id}", _merge(t.inputs, q), _merge(t.outputs, q), t.guard, t.priority,
+                t.stage, frozen_map(names), t.loc, _merge(t.inhibit, q, min)))
         for sub in net.substitutions:
             inner = {port: q(target) for port, target in sub.bind.items()}
             self.expand(sub.net, f"{qual}{sub.id}/", inner, f"{path}/{sub.id}", root=False)
 
 
-def _merge(arcs: Mapping[str, int], q, join=lambda a, b: a + b) -> dict[str, int]:
+def _merge(arcs: Mapping[str, int], q, join=lambda a, b: a + b) -> Mapping[str, int]:
     """Arcs to flat places: two places fused into one add their weights (inhibitor
     thresholds: the smaller one applies)."""
     out: dict[str, int] = {}
     for place, w in arcs.items():
         out[q(place)] = join(out[q(place)], w) if q(place) in out else w
-    return out
+    return frozen_map(out)
