@@ -91,9 +91,8 @@ def compile(
 ) -> "Machine":  # noqa: A001 - petri.compile is the public name
     """Compile a net (flattened first when hierarchical) into a :class:`Machine`.
 
-    ``binder`` recomputes the input keys of keyed reads (a net loaded without one);
-    ``max_steps`` bounds each run's firings, ``choice`` overrides the net's ``choice:``,
-    ``seed`` is the default seed of runs (``choice: random``).
+    ``binder`` recomputes the input keys of keyed reads; ``max_steps`` bounds each run's
+    firings, ``choice`` overrides the net's, ``seed`` is the runs' default seed.
 
     Examples
     --------
@@ -127,12 +126,12 @@ def compile(
 
 def number(value: Any, what: str) -> float:
     """``value`` as a float, or an :class:`InputError` naming ``what``."""
-    if isinstance(value, (str, bytes, bool)) or value is None:
-        raise InputError(f"{what} must be a number, got {value!r}")
     try:
-        return float(value)
+        if not isinstance(value, (str, bytes, bool)) and value is not None:
+            return float(value)
     except (TypeError, ValueError):
-        raise InputError(f"{what} must be a number, got {value!r}") from None
+        pass
+    raise InputError(f"{what} must be a number, got {value!r}")
 
 
 class Machine:
@@ -149,8 +148,7 @@ class Machine:
         self.inputs: tuple[str, ...] = tuple(dict.fromkeys(d.key for d in net.data.values()))
         self.params: Mapping[str, float] = frozen_map(net.params)
         self._defaults = tuple(self.params.values())
-        #: The declared range of each param written ``{default, min, max, doc}``; an override
-        #: outside it is an :class:`~petri.errors.InputError`.
+        #: The declared range of each param (an override outside it is an InputError).
         self.param_ranges: Mapping[str, ParamRange] = frozen_map(net.param_ranges)
         self._outcomes = tuple((index[n], n, p.outcome) for n, p in net.places.items()
                                if p.outcome is not None)
@@ -202,8 +200,7 @@ class Machine:
         return RunResult(label, place, final, tuple(t.path for t in ts), stage, None, end)
 
     def replay(self, fired: Sequence[str]) -> RunResult:
-        """The :class:`RunResult` of firing the paths ``fired`` from the initial marking
-        (what a batch backend's fired path means)."""
+        """The :class:`RunResult` of firing the paths ``fired`` from the initial marking."""
         m = list(self._initial)
         ts = [self._path_index[path] for path in fired]
         for t in ts:
@@ -211,9 +208,8 @@ class Machine:
         return self.result_of(m, [t.k for t in ts])
 
     def __repr__(self) -> str:
-        return f"<Machine {self.net.name}: {len(self.places)} places, {len(self._transitions)} transitions>"
-
-    # -- running -----------------------------------------------------------
+        return (f"<Machine {self.net.name}: {len(self.places)} places, "
+                f"{len(self._transitions)} transitions>")
 
     def run(self, values: Mapping[str, Any] | None = None,
             params: Mapping[str, Any] | None = None, *, trace: bool = False,
@@ -221,12 +217,9 @@ class Machine:
             seed: int | None = None) -> RunResult:
         """Run the net on ``values`` (input key -> number; extra keys are ignored).
 
-        ``params`` overrides param defaults by name (an unknown name, or a value outside its
-        declared range, is an :class:`~petri.errors.InputError`); ``trace=True`` adds a
-        :class:`~petri.trace.Trace`; ``max_steps`` bounds the firings (``end: steps`` for a
-        net without outcome places); ``choice`` overrides the net's, ``seed`` seeds
-        ``random``. Without those, the run is the code of :mod:`petri.codegen` (same results,
-        same errors).
+        ``params`` overrides param defaults by name (within their ranges); ``trace=True``
+        adds a :class:`~petri.trace.Trace`. Without ``trace``, ``max_steps``, ``choice`` and
+        ``seed`` the run is the code of :mod:`petri.codegen` (same results, same errors).
         """
         if trace or max_steps not in (None, self.max_steps) or \
                 choice not in (None, self.choice) or seed not in (None, self.seed):
@@ -293,8 +286,7 @@ class Machine:
     def enabled(self, marking: Mapping[str, int] | None = None,
                 values: Mapping[str, Any] | None = None,
                 params: Mapping[str, Any] | None = None) -> tuple[str, ...]:
-        """The paths that may fire at ``marking``: token conditions and guard true, lowest
-        enabled priority only (:mod:`petri.semantics`)."""
+        """The paths that may fire at ``marking`` (:meth:`Simulator.enabled`)."""
         return self.simulate(values, params, marking=marking).enabled()
 
     def fire(self, marking: Mapping[str, int] | None, transition: str,
@@ -319,8 +311,7 @@ class Machine:
             raise _limit_error(self, exc) from None
 
     def _param_values(self, params: Mapping[str, Any] | None) -> tuple[float, ...]:
-        """All param values in :attr:`params` order, ``params`` overriding the defaults: an
-        InputError for an unknown name, a value not a number, or one outside its range."""
+        """All param values in :attr:`params` order, ``params`` overriding the defaults."""
         if params is None or (type(params) is dict and not params):
             return self._defaults
         if not isinstance(params, Mapping):
@@ -377,9 +368,8 @@ class Machine:
 
     def guard_values(self, values: Mapping[str, Any] | None = None,
                      params: Mapping[str, Any] | None = None) -> tuple[bool, ...]:
-        """Each transition's guard at ``values`` and ``params``, in file order (a guard reads
-        only data places and params, so for given inputs it is a constant; a guard that
-        fails is a :class:`~petri.errors.RunError`, as in a run)."""
+        """Each transition's guard at ``values`` and ``params``, in file order (a constant for
+        given inputs: guards read only data places and params)."""
         env = self._env(values, params)
         return tuple(self._guard(t, env) for t in self._transitions)
 
@@ -419,8 +409,7 @@ def _watch_lists(order: Sequence[TransitionTable], places: int
 
 
 class Simulator:
-    """One run, step by step (the style of SNAKES and pm4py), on the rule of
-    :mod:`petri.semantics`.
+    """One run, step by step (the style of SNAKES and pm4py).
 
     Examples
     --------
@@ -506,8 +495,7 @@ class Simulator:
         return found
 
     def fire(self, transition: str) -> Step:
-        """Fire ``transition`` (a path); a :class:`~petri.errors.RunError` unless it may
-        fire now."""
+        """Fire ``transition`` (a path); a RunError unless it may fire now."""
         t = next((t for t in self._candidates(None) if t.path == transition), None)
         if t is None:
             raise RunError(f"transition {transition!r} may not fire at {self.marking.to_dict()}; "
@@ -568,9 +556,8 @@ class Simulator:
 
     def run(self, until: Callable[["Simulator"], bool] | str | None = None, *,
             max_steps: int | None = None) -> RunResult:
-        """Fire until the marking is dead, ``until`` holds (a callable of the simulator, or
-        a place name: until that place is marked), or ``max_steps`` more firings (default:
-        the machine's bound); the :class:`RunResult` of the whole run so far."""
+        """Fire until the marking is dead, ``until`` holds (a callable of the simulator, or a
+        place name: that place is marked) or after ``max_steps``; the whole run's result."""
         machine = self.machine
         bound = machine.max_steps if max_steps is None else max_steps
         if isinstance(until, str):
