@@ -37,21 +37,12 @@ def describe(value: Any) -> str:
 
 class PetriError(Exception):
     """Base class of every error raised by :mod:`petri`: ``message`` says what is wrong and
-    what was expected; keyword fields given to ``__init__`` become attributes and survive
-    pickling."""
+    what was expected; keyword fields given to ``__init__`` become attributes (pickled too)."""
 
     def __init__(self, message: str = "", **fields: Any) -> None:
         super().__init__(message)
         self.message = message
-        self._fields = fields
         vars(self).update(fields)
-
-    def __reduce__(self):
-        return (_rebuild, (type(self), self.message, self._fields))
-
-
-def _rebuild(cls, message, fields):
-    return cls(message, **fields)
 
 
 class LoadError(PetriError, ValueError):
@@ -68,13 +59,9 @@ class LoadError(PetriError, ValueError):
     Location(file='a.yaml', line=3, column=7)
     """
 
-    file: str | None
-    line: int | None
-    column: int | None
-
-    def __init__(self, message: str, *, file: str | None = None, line: int | None = None,
-                 column: int | None = None) -> None:
-        super().__init__(message, file=file, line=line, column=column)
+    file: str | None = None
+    line: int | None = None
+    column: int | None = None
 
     def __str__(self) -> str:
         where = self.file or ""
@@ -123,13 +110,13 @@ class ConflictError(RunError):
     """Several transitions enabled at the lowest priority of a net with ``choice: error``:
     ``transitions`` their paths (at least two), ``marking`` the :class:`~petri.model.Marking`."""
 
-    def __init__(self, message: str, *, transitions: tuple[str, ...] = (), marking=None) -> None:
-        super().__init__(message, transitions=tuple(transitions), marking=marking)
+    transitions: tuple[str, ...] = ()
+    marking: Any = None
 
 
 class StepBoundError(RunError):
     """A run of a net with outcome places still going after ``steps`` firings; ``cycle``
     holds the transition paths it repeats."""
 
-    def __init__(self, message: str, *, steps: int = 0, cycle: tuple[str, ...] = ()) -> None:
-        super().__init__(message, steps=steps, cycle=tuple(cycle))
+    steps: int = 0
+    cycle: tuple[str, ...] = ()
