@@ -24,7 +24,7 @@ class Binder(Protocol):
     """Resolves the keyed reads of its ``functions`` (``{"m"}``): ``key(func, arg)`` is the
     canonical input key (``"m(Sp&Pa)"``) or a ``ValueError`` saying why ``arg`` is not valid.
     Optional ``check_inputs(values) -> str | None`` judges a net test case's inputs as a whole
-    (``petri.testing`` reports the message as that case's error)."""
+    (the message is that case's error)."""
 
     functions: Collection[str]
 
@@ -56,7 +56,7 @@ def get(name: str) -> Binder:
     >>> get("no-such-binder")  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    petri.errors.BinderNotFound: no binder named 'no-such-binder' in entry-point group 'petri.binders'; registered: ...
+    petri.errors.BinderNotFound: no binder named 'no-such-binder' in entry-point group ...
     """
     found = registered()
     if name not in found:

@@ -527,10 +527,9 @@ class Simulator:
             return None
         t = choose(cands, self.choice, self._rng)
         if t is None:
-            a, b = cands[0], cands[1]
             raise ConflictError(
-                f"conflict in net {self.machine.net.name!r}: transitions {a.path!r} and "
-                f"{b.path!r} are both enabled at priority {b.priority}; expected one "
+                f"conflict in net {self.machine.net.name!r}: transitions {cands[0].path!r} and "
+                f"{cands[1].path!r} are both enabled at priority {cands[1].priority}; expected one "
                 "(give them different priorities or exclusive guards, or set choice: first "
                 "or random)", transitions=tuple(c.path for c in self._candidates(None)),
                 marking=self.marking)
@@ -539,20 +538,17 @@ class Simulator:
     def _bound_error(self, bound: int) -> StepBoundError:
         """The step bound met by a net with outcome places, naming the cycle it repeats."""
         paths, name = list(self.fired), self.machine.net.name
-        cycle: list[str] = []
-        for period in range(1, min(len(paths) // 2, 1000) + 1):
-            if paths[-period:] == paths[-2 * period : -period]:
-                cycle = paths[-period:]
-                break
-        if not cycle:  # no repetition: a long run, not a cycle
+        period = next((n for n in range(1, min(len(paths) // 2, 1000) + 1)
+                       if paths[-n:] == paths[-2 * n:-n]), 0)
+        if not period:  # no repetition: a long run, not a cycle
             return StepBoundError(
                 f"net {name!r} did not stop within {bound} steps and repeats no cycle "
                 f"(last fired: {paths[-1] if paths else 'none'}); expected a run that ends "
                 "(raise the step bound with max_steps=N or --steps N)", steps=bound)
         return StepBoundError(
             f"net {name!r} did not stop within {bound} steps; it cycles through: "
-            f"{' -> '.join(cycle)}; expected a run that ends (check the cycle's guards and arcs)",
-            steps=bound, cycle=tuple(cycle))
+            f"{' -> '.join(paths[-period:])}; expected a run that ends (check the cycle's guards "
+            "and arcs)", steps=bound, cycle=tuple(paths[-period:]))
 
     def run(self, until: Callable[["Simulator"], bool] | str | None = None, *,
             max_steps: int | None = None) -> RunResult:

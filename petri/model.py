@@ -150,7 +150,7 @@ class FlatTransition:
     guard: "Guard | None"
     priority: int = 0
     stage: str | None = None
-    names: Mapping[str, str] = field(default_factory=frozen_map)  # guard name -> flat data/param name
+    names: Mapping[str, str] = field(default_factory=frozen_map)  # -> flat data place/param
     loc: Location | None = field(default=None, compare=False, repr=False)
     inhibit: Mapping[str, int] = field(default_factory=frozen_map)
     """Flat place -> n: enabled only while the place holds fewer than n tokens."""

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import operator
 import random
+from collections import Counter
 from collections.abc import Callable, Mapping, Sequence
 from typing import TypeVar
 
@@ -58,9 +59,8 @@ def conditions(t: FlatTransition, capacity: Mapping[str, int | None] | None = No
 
 def effect(t: FlatTransition) -> dict[str, int]:
     """The change of each place's tokens when ``t`` fires (zero changes left out)."""
-    delta = {p: -int(w) for p, w in t.inputs.items()}
-    for p, w in t.outputs.items():
-        delta[p] = delta.get(p, 0) + int(w)
+    delta = Counter({p: -int(w) for p, w in t.inputs.items()})
+    delta.update({p: int(w) for p, w in t.outputs.items()})
     return {p: d for p, d in delta.items() if d}
 
 
@@ -81,9 +81,8 @@ def fire(t: FlatTransition, marking: Mapping[str, int],
     """The marking after ``t`` fires at ``marking`` (which must enable it)."""
     if not is_enabled(t, marking, capacity):
         raise ValueError(f"{t.path!r} is not enabled at {dict(marking)!r}")
-    counts = dict(marking)
-    for p, d in effect(t).items():
-        counts[p] = counts.get(p, 0) + d
+    counts = Counter(marking)
+    counts.update(effect(t))
     return Marking(counts)
 
 
