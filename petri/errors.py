@@ -36,8 +36,10 @@ def describe(value: Any) -> str:
 
 
 class PetriError(Exception):
-    """Base class of every error raised by :mod:`petri`: ``message`` says what is wrong and
-    what was expected; keyword fields given to ``__init__`` become attributes (pickled too)."""
+    """Base class of every error raised by :mod:`petri`.
+
+    ``message`` says what is wrong and what was expected; keyword fields given to
+    ``__init__`` become attributes (kept when pickled)."""
 
     def __init__(self, message: str = "", **fields: Any) -> None:
         super().__init__(message)
