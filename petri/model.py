@@ -196,7 +196,8 @@ class Marking(Mapping[str, int]):
     __slots__ = ("_items", "_hash")
 
     def __init__(self, counts: Mapping[str, int] | None = None) -> None:
-        self._items = {k: int(v) for k, v in sorted((counts or {}).items()) if v}
+        items = {k: int(v) for k, v in (counts or {}).items() if v}
+        self._items = dict(sorted(items.items()))
         bad = next((k for k, v in self._items.items() if v < 0), None)
         if bad is not None:
             raise ValueError(f"negative token count {self._items[bad]} on place {bad!r}")

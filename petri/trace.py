@@ -31,12 +31,16 @@ def _numbers(kind: type) -> Any:
                default_factory=frozen_map, hash=False)
 
 
+def _marking(m: Mapping[str, int]) -> Marking:
+    return m if isinstance(m, Marking) else Marking(m)
+
+
 class _Record:
     """Normalised fields, JSON data and construction from it, by the dataclass fields."""
 
     def __post_init__(self) -> None:
-        for f in fields(self):
-            if "as" in f.metadata:
+        for f in self.__dataclass_fields__.values():  # type: ignore[attr-defined]
+            if f.metadata:
                 object.__setattr__(self, f.name, f.metadata["as"](getattr(self, f.name)))
 
     def to_dict(self) -> dict[str, Any]:
@@ -65,7 +69,7 @@ class Step(_Record):
     operands: Mapping[str, float] = _numbers(float)
     consumed: Mapping[str, int] = _numbers(int)
     produced: Mapping[str, int] = _numbers(int)
-    marking: Marking = _as(Marking, default_factory=Marking)
+    marking: Marking = _as(_marking, default_factory=Marking)
 
 
 def _steps(steps: Any) -> tuple[Step, ...]:
@@ -92,7 +96,7 @@ class Trace(_Record):
     outcome_place: str | None = None
     inputs: Mapping[str, float] = _numbers(float)
     params: Mapping[str, float] = _numbers(float)
-    initial: Marking = _as(Marking, default_factory=Marking)
+    initial: Marking = _as(_marking, default_factory=Marking)
 
     @property
     def fired(self) -> tuple[str, ...]:
