@@ -25,18 +25,8 @@ from petri.model import FlatNet, FlatTransition, Marking, Net
 from petri.sampling import Sampler, SamplingResult, conflict_pair, sample_net, short_inputs
 from petri.statespace import MAYBE, StateSpace, statespace
 
-__all__ = [
-    "Finding",
-    "Report",
-    "Skeleton",
-    "MAX_MARKINGS",
-    "check",
-    "check_path",
-    "net_graph",
-    "structure",
-    "skeleton",
-    "structural_conflicts",
-]
+__all__ = ["Finding", "Report", "Skeleton", "MAX_MARKINGS", "check", "check_path", "net_graph",
+           "structure", "skeleton", "structural_conflicts"]
 
 MAX_MARKINGS = 1_000_000
 """Default bound on the markings the skeleton exploration visits."""
@@ -81,33 +71,26 @@ class Report:
 
     def to_json(self) -> dict[str, Any]:
         """The report as JSON-ready data."""
-        return {
-            "net": self.net,
-            "ok": self.ok,
-            "exit_status": self.exit_status,
-            "load_error": self.load_error,
-            "findings": [f.to_json() for f in self.findings],
-            "warnings": [w.to_json() for w in self.warnings],
-            "invariants": self.invariants,
-            "stats": self.stats,
-        }
+        return {"net": self.net, "ok": self.ok, "exit_status": self.exit_status,
+                "load_error": self.load_error,
+                "findings": [f.to_json() for f in self.findings],
+                "warnings": [w.to_json() for w in self.warnings],
+                "invariants": self.invariants, "stats": self.stats}
 
     def lines(self) -> list[str]:
         """A human-readable report, one line per finding or warning, then a summary line."""
         if self.load_error is not None:
             return [f"{self.net}: does not load: {self.load_error}"]
         out = [f"finding {f}" for f in self.findings] + [f"warning {w}" for w in self.warnings]
-        for inv in self.invariants:
-            out.append("invariant " + invariant_text(inv, self.stats.get("initial")))
+        out += ["invariant " + invariant_text(inv, self.stats.get("initial"))
+                for inv in self.invariants]
         s = self.stats
         if s.get("sampling_stopped"):
             out.append(f"note {s['sampling_stopped']}")
-        out.append(
+        return out + [
             f"{self.net}: {len(self.findings)} finding(s), {len(self.warnings)} warning(s); "
             f"{s.get('places', 0)} places, {s.get('transitions', 0)} transitions, "
-            f"{s.get('markings', 0)} markings, {s.get('samples', 0)} samples"
-        )
-        return out
+            f"{s.get('markings', 0)} markings, {s.get('samples', 0)} samples"]
 
     def format(self) -> str:
         return "\n".join(self.lines())
@@ -120,10 +103,8 @@ class Report:
 
 
 def net_graph(flat: FlatNet) -> nx.DiGraph:
-    """The net as a bipartite DiGraph: nodes ``("p", place)``, ``("t", path)``, ``("d", data)``.
-
-    Arcs carry ``weight``; read arcs (data place -> transition whose guard reads it) carry
-    ``read=True``.
+    """The net as a bipartite DiGraph: nodes ``("p", place)``, ``("t", path)``, ``("d", data)``,
+    arcs with their ``weight``, read arcs (data place -> a guard reading it) ``read=True``.
 
     Examples
     --------
@@ -186,13 +167,9 @@ def structural_conflicts(flat: FlatNet) -> list[tuple[FlatTransition, FlatTransi
     for k, t in enumerate(ts):
         for p in t.inputs:
             consumers.setdefault((p, t.priority), []).append(k)
-    out = []
-    for k, a in enumerate(ts):  # only transitions that share a place are compared
-        partners = sorted({j for p in a.inputs for j in consumers[(p, a.priority)] if j > k})
-        for j in partners:
-            b = ts[j]
-            out.append((a, b, next(p for p in a.inputs if p in b.inputs)))
-    return out
+    return [(a, ts[j], next(p for p in a.inputs if p in ts[j].inputs))
+            for k, a in enumerate(ts)  # only transitions that share a place are compared
+            for j in sorted({j for p in a.inputs for j in consumers[(p, a.priority)] if j > k})]
 
 
 # --------------------------------------------------------------------------- skeleton
@@ -200,14 +177,8 @@ def structural_conflicts(flat: FlatNet) -> list[tuple[FlatTransition, FlatTransi
 
 @dataclass
 class Skeleton:
-    """The reachability graph of the control skeleton: guards abstracted, every transition
-    with enough tokens may fire, except that a guard-free one certainly fires before any of
-    a higher priority number (:data:`petri.statespace.MAYBE` guards).
-
-    ``space`` is the explored :class:`~petri.statespace.StateSpace` (flat place names in
-    :attr:`places`); ``unbounded`` names the places that grow without bound (ω), else
-    ``None``.
-    """
+    """The reachability graph of the control skeleton (:func:`skeleton`): ``space`` the explored
+    :class:`~petri.statespace.StateSpace`, ``unbounded`` the places with ω, else ``None``."""
 
     space: StateSpace
     flat: FlatNet
@@ -220,35 +191,29 @@ class Skeleton:
 
     @property
     def graph(self) -> nx.MultiDiGraph:
-        """The graph with :class:`~petri.model.Marking` nodes and ``path`` on each edge."""
-        marks = self._markings(dead_only=False)
-        g = nx.MultiDiGraph()
-        g.add_nodes_from(marks)
-        src, dst, via = self.space.edge_list()
-        g.add_edges_from((marks[a], marks[b], {"path": self.space.transitions[t]})
-                         for a, b, t in zip(src, dst, via))
-        return g
+        """:meth:`StateSpace.graph` with :class:`~petri.model.Marking` nodes."""
+        return nx.relabel_nodes(self.space.graph(), dict(enumerate(self._markings())))
 
     def fired(self) -> set[str]:
         return set(self.space.transitions) - set(self.space.dead_transitions)
 
     def terminal(self) -> list[Marking]:
         """The dead markings (nothing may fire)."""
-        return self._markings(dead_only=True)
+        return self._markings(self.space.dead_states())
 
-    def _markings(self, dead_only: bool) -> list[Marking]:
+    def _markings(self, states: Any = None) -> list[Marking]:
         rows = self.space.markings()
         return [Marking({p: int(v) for p, v in zip(self.flat.places, rows[s]) if v > 0})
-                for s in (self.space.dead_states() if dead_only else range(len(rows)))]
+                for s in (range(len(rows)) if states is None else states)]
 
     def bounds(self) -> dict[str, int]:
         return {p: b for p, b in zip(self.flat.places, self.space.bounds.values()) if b}
 
 
 def skeleton(flat: FlatNet, *, max_markings: int = MAX_MARKINGS) -> Skeleton:
-    """Explore the control skeleton, up to ``max_markings`` markings (with the compiled
-    explorer of :mod:`petri.statespace`: linear in the markings, so a place with thousands
-    of tokens is no problem); growth without bound ends the search with the growing places.
+    """Explore the control skeleton (guards abstracted: any transition with enough tokens may
+    fire, but a guard-free one pre-empts higher priority numbers; :data:`MAYBE` guards), up
+    to ``max_markings`` markings.
 
     Examples
     --------
@@ -267,19 +232,16 @@ def skeleton(flat: FlatNet, *, max_markings: int = MAX_MARKINGS) -> Skeleton:
 
 
 def _skeleton_findings(flat: FlatNet, sk: Skeleton, max_markings: int) -> tuple[list[Finding], list[Finding]]:
-    """Findings and warnings of the skeleton. For a net without outcome places a dead
-    marking is a normal end and growth without bound is worth a warning, not a failure."""
+    """Findings and warnings of the skeleton (for a net without outcome places a dead marking
+    is a normal end, and growth without bound a warning)."""
     out: list[Finding] = []
     outcomes = set(flat.outcome_places)
-    if sk.unbounded is not None:
-        item = Finding("unbounded", f"the skeleton is unbounded: place(s) {', '.join(sk.unbounded)} "
-                                    "grow without bound (a Karp-Miller ω marking)", sk.unbounded[0])
-    elif not sk.complete:
-        item = Finding("state-space", f"the skeleton has more than {max_markings} reachable "
-                       "markings: exploration stopped, boundedness and dead ends not decided")
-    else:
-        item = None
-    if item is not None:
+    if sk.unbounded is not None or not sk.complete:
+        item = (Finding("unbounded", f"the skeleton is unbounded: place(s) "
+                        f"{', '.join(sk.unbounded)} grow without bound (a Karp-Miller ω marking)",
+                        sk.unbounded[0]) if sk.unbounded is not None else
+                Finding("state-space", f"the skeleton has more than {max_markings} reachable "
+                        "markings: exploration stopped, boundedness and dead ends not decided"))
         return ([item], []) if outcomes else ([], [item])
     if outcomes:
         for m in sk.terminal():
@@ -356,16 +318,12 @@ def check(
     except InvariantLimit as exc:
         report.warnings.append(Finding("invariants", str(exc)))
     report.stats.update(
-        places=len(flat.places),
-        transitions=len(flat.transitions),
-        data_places=len(flat.data),
+        places=len(flat.places), transitions=len(flat.transitions), data_places=len(flat.data),
         markings=sk.space.states if sk.space.states is not None else len(sk.space.markings()),
         skeleton_complete=sk.complete,
         bounds=sk.bounds() if sk.complete and sk.unbounded is None else None,
-        samples=0,
-        sampling_stopped=None,
-        initial={p: pl.tokens for p, pl in flat.places.items() if pl.tokens},
-    )
+        samples=0, sampling_stopped=None,
+        initial={p: pl.tokens for p, pl in flat.places.items() if pl.tokens})
 
     choice = flat.choice
     conflicts = structural_conflicts(flat) if choice == "error" else []
@@ -389,18 +347,16 @@ def check(
                 "never-enabled",
                 f"{len(never)} transition(s) enabled by none of {sampled.count} samples: "
                 + ", ".join(never), never[0]))
-    reported: set[frozenset[str]] = set()
-    if sampled is not None:
-        order = {t.path: k for k, t in enumerate(flat.transitions)}
-        for pair, values in sampled.conflicts.items():
-            a, b = sorted(pair, key=order.__getitem__)
-            reported.add(pair)
-            where = f"a sample (inputs {short_inputs(values)})" if values else "a reachable marking"
-            report.findings.append(Finding(
-                "conflict",
-                f"transitions {a!r} and {b!r} are both enabled at the lowest priority in "
-                f"{where}; expected one (give them different priorities or exclusive guards, "
-                "or set choice: first or random)", a))
+    reported: set[frozenset[str]] = set(sampled.conflicts) if sampled is not None else set()
+    order = {t.path: k for k, t in enumerate(flat.transitions)}
+    for pair, values in sampled.conflicts.items() if sampled is not None else ():
+        a, b = sorted(pair, key=order.__getitem__)
+        where = f"a sample (inputs {short_inputs(values)})" if values else "a reachable marking"
+        report.findings.append(Finding(
+            "conflict",
+            f"transitions {a!r} and {b!r} are both enabled at the lowest priority in "
+            f"{where}; expected one (give them different priorities or exclusive guards, "
+            "or set choice: first or random)", a))
     unseen: dict[tuple[str, int], list[str]] = {}
     for a, b, place in conflicts:
         pair = frozenset((a.path, b.path))
