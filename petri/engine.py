@@ -44,10 +44,9 @@ class RunResult:
     """What one run ended with (many runs: :class:`petri.batch.Runs`).
 
     ``end`` is ``outcome`` (the label ``outcome`` of the one marked outcome place
-    ``outcome_place``), ``dead`` (no transition enabled, a net without outcome places),
-    ``steps`` (the step bound, a net without outcome places) or ``until`` (a simulator's
-    ``run(until=...)``). ``fired``: the fired paths in order; ``stage``: the stage of the
-    last fired transition that has one; ``trace``: a :class:`~petri.trace.Trace` if asked.
+    ``outcome_place``), ``dead`` or ``steps`` (nothing enabled, or the step bound, in a net
+    without outcome places) or ``until`` (``Simulator.run(until=...)``). ``fired``: the paths
+    in order; ``stage``: that of the last fired transition with one; ``trace`` if asked.
     """
 
     outcome: str | None
