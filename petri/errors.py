@@ -39,11 +39,14 @@ class PetriError(Exception):
     """Base class of every error raised by :mod:`petri`.
 
     ``message`` says what is wrong and what was expected; keyword fields given to
-    ``__init__`` become attributes (kept when pickled)."""
+    ``__init__`` (those the class declares) become attributes, kept when pickled."""
 
     def __init__(self, message: str = "", **fields: Any) -> None:
         super().__init__(message)
         self.message = message
+        unknown = [k for k in fields if not hasattr(type(self), k)]
+        if unknown:
+            raise TypeError(f"{type(self).__name__} has no field {unknown[0]!r}")
         vars(self).update(fields)
 
 
