@@ -10,18 +10,8 @@ from typing import Any
 
 from petri.model import Location
 
-__all__ = [
-    "PetriError",
-    "LoadError",
-    "GuardError",
-    "RunError",
-    "InputError",
-    "BinderNotFound",
-    "BackendError",
-    "ConflictError",
-    "StepBoundError",
-    "describe",
-]
+__all__ = ["PetriError", "LoadError", "GuardError", "RunError", "InputError", "BinderNotFound",
+           "BackendError", "ConflictError", "StepBoundError", "describe"]
 
 
 def describe(value: Any) -> str:
@@ -48,17 +38,16 @@ def describe(value: Any) -> str:
 class PetriError(Exception):
     """Base class of every error raised by :mod:`petri`.
 
-    Keyword fields given to ``__init__`` survive pickling (``_fields``).
-    """
+    ``message`` says what is wrong and what was expected; keyword fields given to
+    ``__init__`` (those the class declares) become attributes, kept when pickled."""
 
-    _fields: dict[str, Any] = {}
-
-    def __reduce__(self):
-        return (_rebuild, (type(self), self.args[0] if self.args else "", self._fields))
-
-
-def _rebuild(cls, message, fields):
-    return cls(message, **fields)
+    def __init__(self, message: str = "", **fields: Any) -> None:
+        super().__init__(message)
+        self.message = message
+        unknown = [k for k in fields if not hasattr(type(self), k)]
+        if unknown:
+            raise TypeError(f"{type(self).__name__} has no field {unknown[0]!r}")
+        vars(self).update(fields)
 
 
 class LoadError(PetriError, ValueError):
@@ -75,20 +64,15 @@ class LoadError(PetriError, ValueError):
     Location(file='a.yaml', line=3, column=7)
     """
 
-    def __init__(self, message: str, *, file: str | None = None, line: int | None = None,
-                 column: int | None = None) -> None:
-        self.message = message
-        self.file = file
-        self.line = line
-        self.column = column
-        self._fields = {"file": file, "line": line, "column": column}
-        where = file or ""
-        if line is not None:
-            where += f":{line}" + ("" if column is None else f":{column}")
-        super().__init__(f"{where}: {message}" if where else message)
+    file: str | None = None
+    line: int | None = None
+    column: int | None = None
 
-    def __reduce__(self):
-        return (_rebuild, (type(self), self.message, self._fields))
+    def __str__(self) -> str:
+        where = self.file or ""
+        if self.line is not None:
+            where += f":{self.line}" + ("" if self.column is None else f":{self.column}")
+        return f"{where}: {self.message}" if where else self.message
 
     @classmethod
     def at(cls, message: str, loc: Location | None) -> "LoadError":
@@ -131,19 +115,13 @@ class ConflictError(RunError):
     """Several transitions enabled at the lowest priority of a net with ``choice: error``:
     ``transitions`` their paths (at least two), ``marking`` the :class:`~petri.model.Marking`."""
 
-    def __init__(self, message: str, *, transitions: tuple[str, ...] = (), marking=None) -> None:
-        super().__init__(message)
-        self.transitions = tuple(transitions)
-        self.marking = marking
-        self._fields = {"transitions": self.transitions, "marking": marking}
+    transitions: tuple[str, ...] = ()
+    marking: Any = None
 
 
 class StepBoundError(RunError):
     """A run of a net with outcome places still going after ``steps`` firings; ``cycle``
     holds the transition paths it repeats."""
 
-    def __init__(self, message: str, *, steps: int = 0, cycle: tuple[str, ...] = ()) -> None:
-        super().__init__(message)
-        self.steps = steps
-        self.cycle = tuple(cycle)
-        self._fields = {"steps": steps, "cycle": self.cycle}
+    steps: int = 0
+    cycle: tuple[str, ...] = ()

@@ -15,19 +15,8 @@ from typing import TYPE_CHECKING, Any
 if TYPE_CHECKING:  # pragma: no cover
     from petri.guards import Guard
 
-__all__ = [
-    "Location",
-    "ParamRange",
-    "Place",
-    "DataPlace",
-    "Transition",
-    "Substitution",
-    "Net",
-    "FlatTransition",
-    "FlatNet",
-    "Marking",
-    "frozen_map",
-]
+__all__ = ["Location", "ParamRange", "Place", "DataPlace", "Transition", "Substitution", "Net",
+           "FlatTransition", "FlatNet", "Marking", "frozen_map"]
 
 
 def frozen_map(items: Mapping[str, Any] | None = None) -> Mapping[str, Any]:
@@ -161,7 +150,7 @@ class FlatTransition:
     guard: "Guard | None"
     priority: int = 0
     stage: str | None = None
-    names: Mapping[str, str] = field(default_factory=frozen_map)  # guard name -> flat data/param name
+    names: Mapping[str, str] = field(default_factory=frozen_map)  # -> flat data place/param
     loc: Location | None = field(default=None, compare=False, repr=False)
     inhibit: Mapping[str, int] = field(default_factory=frozen_map)
     """Flat place -> n: enabled only while the place holds fewer than n tokens."""
@@ -190,6 +179,7 @@ class FlatNet:
 
     @property
     def initial_marking(self) -> "Marking":
+        """The marking of the places' ``tokens``."""
         return Marking({n: p.tokens for n, p in self.places.items()})
 
 
@@ -207,10 +197,10 @@ class Marking(Mapping[str, int]):
 
     def __init__(self, counts: Mapping[str, int] | None = None) -> None:
         items = {k: int(v) for k, v in (counts or {}).items() if v}
-        for k, v in items.items():
-            if v < 0:
-                raise ValueError(f"negative token count {v} on place {k!r}")
         self._items = dict(sorted(items.items()))
+        bad = next((k for k, v in self._items.items() if v < 0), None)
+        if bad is not None:
+            raise ValueError(f"negative token count {self._items[bad]} on place {bad!r}")
         self._hash = hash(tuple(self._items.items()))
 
     def __getitem__(self, key: str) -> int:

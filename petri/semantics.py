@@ -2,10 +2,11 @@
 
 A transition may fire when every token condition of :func:`conditions` holds and its guard
 is true; of those, only the lowest priority number fires, the net's ``choice`` deciding
-among several (:func:`choose`); firing moves the tokens of :func:`effect`; a run ends as
-:func:`end_of_run` says. The interpreter (:mod:`petri.engine`) executes these; the generated
-code prints the same conditions (:data:`TOKEN_TESTS` is spelled alike in every backend) and
-hands what it does not decide (a choice among several, the step bound) to the interpreter.
+among several (:func:`choose`); firing moves the tokens of :func:`effect`; a run ends at a
+dead marking or the step bound (the ends of :class:`petri.engine.RunResult`). The interpreter
+(:mod:`petri.engine`) executes these; the generated code prints the same conditions
+(:data:`TOKEN_TESTS` is spelled alike in every backend) and hands what it does not decide
+(a choice among several, the step bound) to the interpreter.
 
 >>> from petri.model import FlatTransition, Marking
 >>> t = FlatTransition("n/t", {"a": 1}, {"b": 2}, None, inhibit={"c": 1})
@@ -20,13 +21,14 @@ from __future__ import annotations
 
 import operator
 import random
+from collections import Counter
 from collections.abc import Callable, Mapping, Sequence
 from typing import TypeVar
 
 from petri.model import FlatNet, FlatTransition, Marking
 
 __all__ = ["CHOICES", "TOKEN_TESTS", "conditions", "effect", "capacities", "is_enabled", "fire",
-           "choose", "end_of_run"]
+           "choose"]
 
 CHOICES = ("error", "first", "random")
 """A net's ``choice:`` among several enabled at the lowest priority: a
@@ -57,9 +59,8 @@ def conditions(t: FlatTransition, capacity: Mapping[str, int | None] | None = No
 
 def effect(t: FlatTransition) -> dict[str, int]:
     """The change of each place's tokens when ``t`` fires (zero changes left out)."""
-    delta = {p: -int(w) for p, w in t.inputs.items()}
-    for p, w in t.outputs.items():
-        delta[p] = delta.get(p, 0) + int(w)
+    delta = Counter({p: -int(w) for p, w in t.inputs.items()})
+    delta.update({p: int(w) for p, w in t.outputs.items()})
     return {p: d for p, d in delta.items() if d}
 
 
@@ -80,9 +81,8 @@ def fire(t: FlatTransition, marking: Mapping[str, int],
     """The marking after ``t`` fires at ``marking`` (which must enable it)."""
     if not is_enabled(t, marking, capacity):
         raise ValueError(f"{t.path!r} is not enabled at {dict(marking)!r}")
-    counts = dict(marking)
-    for p, d in effect(t).items():
-        counts[p] = counts.get(p, 0) + d
+    counts = Counter(marking)
+    counts.update(effect(t))
     return Marking(counts)
 
 
@@ -96,11 +96,3 @@ def choose(candidates: Sequence[T], choice: str, rng: random.Random | None) -> T
         return candidates[(rng or random.Random(0)).randrange(len(candidates))]
     return None
 
-
-def end_of_run(dead: bool, has_outcomes: bool) -> str:
-    """How a stopped run ends: ``outcome`` (nothing enabled, a net with outcome places: one
-    must be marked), ``dead`` (nothing enabled, none) or ``steps`` (the step bound reached:
-    an error with outcome places, a normal end without)."""
-    if dead:
-        return "outcome" if has_outcomes else "dead"
-    return "steps"
