@@ -189,16 +189,32 @@ def _silence_stdout() -> None:
         pass
 
 
-#: A message quotes at most this many characters of one word (a path, a value, a line).
+#: A message quotes at most this many characters of one word (a value, a line).
 _WORD_CHARS = 80
+#: A word with a ``/`` up to this long is a path (``file:line:col:`` too): it is the "where"
+#: of the message, so it is kept whole, however deep the folder.
+_PATH_CHARS = 4096
 _LONG_WORD = re.compile(r"\S{%d,}" % (_WORD_CHARS + 1))
+
+
+def _cut(word: str) -> str:
+    if "/" in word and len(word) <= _PATH_CHARS:
+        return word
+    return f"{word[:40]}... ({len(word)} characters)"
 
 
 def _one_line(exc: BaseException) -> str:
     """The message of ``exc`` on one line; a word longer than :data:`_WORD_CHARS` (an input
-    echoed whole) is cut to its start and length, so no message repeats a file or a value."""
+    echoed whole) is cut to its start and length, so no message repeats a file or a value;
+    a path is kept whole.
+
+    >>> _one_line(ValueError("x" * 100 + " in /" + "d" * 90 + "/net.yaml")).endswith("d/net.yaml")
+    True
+    >>> _one_line(ValueError("x" * 100))
+    'xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx... (100 characters)'
+    """
     text = " ".join((str(exc) or type(exc).__name__).split())
-    return _LONG_WORD.sub(lambda m: f"{m.group()[:40]}... ({len(m.group())} characters)", text)
+    return _LONG_WORD.sub(lambda m: _cut(m.group()), text)
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -90,6 +90,17 @@ def test_a_net_that_does_not_load_is_status_2(tmp_path, capsys):
     assert "bad.yaml" in capsys.readouterr().err
 
 
+def test_a_deep_path_in_a_message_is_kept_whole_with_its_line_and_column(tmp_path, capsys):
+    folder = tmp_path / ("deep_folder_" * 8) / "nets"
+    folder.mkdir(parents=True)
+    bad = folder / "bad.yaml"
+    bad.write_text("net: bad\nplaces: {a: {}}\ntransitions:\n  - {id: t, in: [nowhere], out: [a]}\n")
+    assert len(str(bad)) > 100
+    assert main(["check", str(bad)]) == 2
+    err = capsys.readouterr().err
+    assert f"{bad}:4:" in err and "characters)" not in err
+
+
 class TestSampler:
     """The application sampler: realistic fused masses, Dirichlet masses and edge cases."""
 
