@@ -10,10 +10,28 @@ from typing import Any
 
 import pytest
 
-__all__ = ["pytest_collect_file", "pytest_terminal_summary", "NetTestYamlFile", "NetTestItem",
-           "NetCaseFailure"]
+__all__ = ["pytest_collect_file", "pytest_configure", "pytest_terminal_summary",
+           "NetTestYamlFile", "NetTestItem", "NetCaseFailure"]
 
 _COVERAGE_KEY = pytest.StashKey["Coverage"]()
+_COVERAGE_PROPERTY = "petri_net_coverage"
+
+
+def pytest_configure(config: pytest.Config) -> None:
+    """Gather coverage from the reports (those of pytest-xdist's workers too)."""
+    config.pluginmanager.register(_CoverageRecorder(config), "petri_net_coverage")
+
+
+class _CoverageRecorder:
+    def __init__(self, config: pytest.Config) -> None:
+        self.config = config
+
+    def pytest_runtest_logreport(self, report: pytest.TestReport) -> None:
+        for key, value in report.user_properties if report.when == "call" else ():
+            if key == _COVERAGE_PROPERTY:
+                from petri.testing import Coverage
+
+                self.config.stash.setdefault(_COVERAGE_KEY, Coverage()).add(*value)
 
 
 def pytest_collect_file(file_path: Path, parent: pytest.Collector) -> pytest.Collector | None:
@@ -65,11 +83,13 @@ class NetTestItem(pytest.Item):
         self.index = index
 
     def runtest(self) -> None:
-        from petri.testing import Coverage, run_case
+        from petri.testing import run_case
 
         result = run_case(self.loaded, self.index)
-        coverage = self.config.stash.setdefault(_COVERAGE_KEY, Coverage())
-        coverage.add(str(self.loaded.net_path), self.loaded.transitions, result.fired)
+        # plain values in the report, so pytest-xdist's workers can send them to the controller
+        self.user_properties.append((_COVERAGE_PROPERTY, (
+            str(self.loaded.net_path), list(map(str, self.loaded.transitions)),
+            list(map(str, result.fired)))))
         if not result.passed:
             raise NetCaseFailure(result.message)
 

@@ -187,6 +187,16 @@ def test_the_plugin_collects_one_item_per_case(pytester):
                                  "not fired: ext_cascade/pick/to_B"])
 
 
+def test_coverage_is_gathered_from_parallel_workers_too(pytester):
+    pytest.importorskip("xdist")
+    _copy_net(pytester)
+    pytester.makefile(".yaml", test_cascade=CASES)
+    result = pytester.runpytest_subprocess("-n", "2", "-p", "xdist")
+    result.assert_outcomes(passed=2)
+    result.stdout.fnmatch_lines(["*petri net coverage*", "3/4 transitions fired",
+                                 "not fired: ext_cascade/pick/to_B"])
+
+
 def test_a_failing_case_is_reported_readably(pytester):
     _copy_net(pytester)
     pytester.makefile(".yaml", test_cascade=CASES.replace("outcome: A", "outcome: B"))
