@@ -110,6 +110,20 @@ class Kernels:
     fold: Callable[[Sequence[Any], Sequence[Any]], tuple[Any, ...]]
     lift: Callable[[Sequence[Any]], tuple[Any, ...]]
     source: str
+    #: ``supports[k - 1]``: the indices of :attr:`out_elements` that the fusion of ``k``
+    #: observers can make non-zero (:func:`supports`); the last serves every larger ``k``.
+    supports: tuple[tuple[int, ...], ...] = ()
+
+    def support(self, count: int) -> tuple[int, ...]:
+        """The output indices ``count`` fused observers can make non-zero: every other
+        output of :attr:`fuse`, :attr:`fold` and :attr:`lift` is exactly ``+0.0`` for
+        non-negative finite masses (a valid truth's, SPEC section 3).
+
+        >>> k = kernels("classic", ("A", "B", "C", "D"))
+        >>> [len(k.support(c)) for c in (1, 2, 3, 9)], len(k.out_elements)
+        ([11, 44, 86, 113], 166)
+        """
+        return self.supports[min(max(count, 1), len(self.supports)) - 1]
 
 
 def _slot_groups(table: Sequence[Sequence[int]], n_left: int, n_right: int, n_out: int
@@ -133,22 +147,38 @@ def _slot_groups(table: Sequence[Sequence[int]], n_left: int, n_right: int, n_ou
     return list(sums), terms
 
 
+def supports(first: Sequence[Sequence[int]], later: Sequence[Sequence[int]],
+             alone: Sequence[int]) -> tuple[tuple[int, ...], ...]:
+    """The output indices that 1, 2, 3, ... fused observers can make non-zero, from the
+    product tables of ``lift`` (``alone``), ``fuse`` (``first``) and ``fold`` (``later``):
+    where a product of possibly non-zero masses lands, up to the fixed point (listed last).
+    Every other output of the generated kernels has no term, or only terms ``a_i · x`` with
+    ``a_i`` an exact zero: it is ``+0.0``. With Θ among the observer elements each support
+    holds the one before (a mass times m(Θ) stays where it is).
+
+    >>> from dsmt.frame import Frame
+    >>> [len(s) for s in kernels("classic").supports]   # n = 3: 7, 16, then all 18
+    [7, 16, 18]
+    """
+    levels = [tuple(sorted({int(e) for e in alone}))]
+    levels.append(tuple(sorted({int(e) for row in first for e in row})))
+    while True:
+        nxt = tuple(sorted({int(e) for i in levels[-1] for e in later[i]}))
+        if nxt == levels[-1]:
+            return tuple(levels)
+        levels.append(nxt)
+
+
 def _sum_of_products(name: str, table: Sequence[Sequence[int]], n_left: int, n_right: int,
-                     n_out: int, array: bool = False) -> str:
+                     n_out: int) -> str:
     """Straight-line source of ``name(a, b)``: out[e] = Σ_i a_i · Σ_{j: table[i][j] = e} b_j.
 
     Each output is accumulated in statements (``oE = a0 * s0``, ``oE += a2 * b1``), left to
     right in ``i``: the same additions in the same order as one long sum, without the deep
-    expression trees that a large frame's long sums would make (numba recurses on them).
-    ``array``: read ``a`` and ``b`` by index and return a new numpy array (numba, for frames
-    whose masses travel as arrays, :func:`numba_source`) instead of a tuple."""
-    lines = [f"def {name}(a, b):"]
-    if array:
-        lines += [f"    a{i} = a[{i}]" for i in range(n_left)]
-        lines += [f"    b{j} = b[{j}]" for j in range(n_right)]
-    else:
-        lines += [f"    {', '.join(f'a{i}' for i in range(n_left))}, = a",
-                  f"    {', '.join(f'b{j}' for j in range(n_right))}, = b"]
+    expression trees that a large frame's long sums would make (numba recurses on them)."""
+    lines = [f"def {name}(a, b):",
+             f"    {', '.join(f'a{i}' for i in range(n_left))}, = a",
+             f"    {', '.join(f'b{j}' for j in range(n_right))}, = b"]
     sums, terms = _slot_groups(table, n_left, n_right, n_out)
     lines += [f"    s{g} = {' + '.join(f'b{j}' for j in js)}" for g, js in enumerate(sums)]
     for e, t in enumerate(terms):
@@ -158,12 +188,7 @@ def _sum_of_products(name: str, table: Sequence[Sequence[int]], n_left: int, n_r
         x = [f"a{i} * {'bs'[kind]}{k}" for i, kind, k in t]
         lines.append(f"    o{e} = {x[0]}")
         lines += [f"    o{e} += {y}" for y in x[1:]]
-    if array:
-        lines.append(f"    out = np.empty({n_out})")
-        lines += [f"    out[{e}] = o{e}" for e in range(n_out)]
-        lines.append("    return out")
-    else:
-        lines.append("    return (" + ", ".join(f"o{e}" for e in range(n_out)) + ",)")
+    lines.append("    return (" + ", ".join(f"o{e}" for e in range(n_out)) + ",)")
     return "\n".join(lines) + "\n"
 
 
@@ -180,7 +205,8 @@ def _table_source(name: str, table: Sequence[Sequence[int]], n_left: int, n_righ
     followed by the shared inner sums. Each ``out[e]`` gets the same terms in the same order
     as the straight-line form; a skipped ``a_i = 0`` term is ``+0.0``, so for finite
     non-negative masses (every valid truth's) the results are the same to the last bit.
-    Returns a new array of ``n_out``."""
+    Takes and returns tuples, as the straight-line form (the fast paths keep each frame's
+    masses in registers; only this loop reads ``a`` by a computed index)."""
     sums, terms = _slot_groups(table, n_left, n_right, n_out)
     rows: list[list[tuple[int, int]]] = [[] for _ in range(n_left)]
     for e, t in enumerate(terms):
@@ -214,18 +240,7 @@ def _table_source(name: str, table: Sequence[Sequence[int]], n_left: int, n_righ
             f"        if ai != 0.0:\n"
             f"            for q in range({p}ROW_PTR[i], {p}ROW_PTR[i + 1]):\n"
             f"                out[{p}OUT[q]] += ai * v[{p}SLOT[q]]\n"
-            f"    return out\n")
-
-
-def _lift_table_source(index: Sequence[int], n_left: int, n_out: int) -> str:
-    """Table-driven numba source of :func:`_lift_source` (a new array; the same sums, in the
-    same order, from +0.0)."""
-    return (f"_LIFT_OUT = {_int_array(index)}\n"
-            f"def lift(a):\n"
-            f"    out = np.zeros({n_out})\n"
-            f"    for i in range({n_left}):\n"
-            f"        out[_LIFT_OUT[i]] += a[i]\n"
-            f"    return out\n")
+            f"    return ({''.join(f'out[{e}], ' for e in range(n_out))})\n")
 
 
 def _lift_source(index: Sequence[int], n_left: int, n_out: int) -> str:
@@ -288,7 +303,7 @@ def _kernels(rule: str, names: tuple[str, ...]) -> Kernels:
     exec(compile(source, f"<dsmt generated {rule} kernels n={len(names)}>", "exec"),  # noqa: S102
          namespace)
     return Kernels(rule, len(names), obs, out, namespace["fuse"], namespace["fold"],
-                   namespace["lift"], source)
+                   namespace["lift"], source, supports(first, later, alone))
 
 
 #: The decorator :func:`numba_source` puts on each function.
@@ -364,20 +379,24 @@ def neutro_for(n: int) -> Callable[..., tuple[float, ...]]:
 neutro3 = neutro_for(3)
 
 
-#: The largest n whose numba fusion is straight-line code (:func:`_sum_of_products`, the
-#: fastest form); larger frames get the table-driven loops (:func:`_table_source`), which
-#: numba compiles in seconds where the straight-line n = 4 form takes minutes.
+#: The largest n whose numba ``fold`` is straight-line code (:func:`_sum_of_products`, the
+#: fastest form); larger frames get the table-driven loop (:func:`_table_source`), which
+#: numba compiles in seconds where the straight-line n = 4 form takes minutes (``fuse`` and
+#: ``lift``, one product table of observer masses, stay straight-line for every n).
 NUMBA_STRAIGHT_MAX_N = 3
 
 
 def numba_source(rule: str = "paper", frame: Frame | Sequence[str] | None = None,
-                 decorator: str = NUMBA_DECORATOR) -> str:
+                 decorator: str = NUMBA_DECORATOR, inline: Sequence[str] = ()) -> str:
     """numba-compilable source of ``neutro(t0, ..., c_total, c_pair)``, ``neutror(t0, ...,
     1 / c_total, 1 / c_pair)`` (only for powers of two, see :func:`exact_reciprocal`) and the
     ``fuse(a, b)``, ``fold(s, b)``, ``lift(a)`` of :func:`kernels` for the frame (default the
     paper's), each under ``decorator``. The caller provides ``njit`` and ``np``. Up to
-    :data:`NUMBA_STRAIGHT_MAX_N` the fusion returns tuples (the straight-line source of
-    :attr:`Kernels.source`), above it new arrays (:func:`_table_source`), with equal values.
+    :data:`NUMBA_STRAIGHT_MAX_N` the fusion is the straight-line source of
+    :attr:`Kernels.source`; above it ``fold`` is table-driven (:func:`_table_source`), with
+    equal values. All three take and return tuples (a frame's masses stay in registers).
+    The functions named in ``inline`` also get ``inline='always'`` (numba then compiles them
+    into each caller: the caller's stores of a few of ``fuse``'s outputs cost no tuple of all).
 
     >>> "np.array" in numba_source("classic", ("A", "B", "C", "D"))
     True
@@ -386,11 +405,13 @@ def numba_source(rule: str = "paper", frame: Frame | Sequence[str] | None = None
     fusion = k.source
     if k.n > NUMBA_STRAIGHT_MAX_N:
         obs, out, first, later, alone = _tables(rule, _frame_of(frame).names)
-        fusion = (_sum_of_products("fuse", first, len(obs), len(obs), len(out), array=True)
+        fusion = (_sum_of_products("fuse", first, len(obs), len(obs), len(out))
                   + _table_source("fold", later, len(out), len(obs), len(out))
-                  + _lift_table_source(alone, len(obs), len(out)))
+                  + _lift_source(alone, len(obs), len(out)))
     text = (neutro_source(k.n, "neutro", "/") + neutro_source(k.n, "neutror", "*") + fusion)
-    return "".join(f"{decorator}\n{line}" if line.startswith("def ") else line
+    inlined = decorator[:-1] + ", inline='always')" if "inline=" not in decorator else decorator
+    return "".join(f"{inlined if line[4:line.index('(')] in inline else decorator}\n{line}"
+                   if line.startswith("def ") else line
                    for line in text.splitlines(keepends=True))
 
 

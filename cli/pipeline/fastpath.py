@@ -23,6 +23,7 @@ path fuses every observer slot and the single path only the present ones.
 from __future__ import annotations
 
 import math
+import mmap
 import operator
 import os
 import struct
@@ -268,25 +269,30 @@ def observe(truths, i, o, rel, c_total, c_pair, observers):
 
 @njit(cache=True, error_model='numpy', nogil=True, inline='always')
 def decide(truths, i, rel, c_total, c_pair, p, observers, fused, outcome, path):
-    # frame i: masses, fusion, the net; -1, or the flat index i * count + o of a bad truth
+    # frame i: masses, fusion, the net; -1, or the flat index i * count + o of a bad truth;
+    # fused is (E, F), one row per element (the caller's column-major (F, E) array)
     count = truths.shape[1]
     st, m = observe(truths, i, 0, rel, c_total, c_pair, observers)
     if st:
         return i * count
     if count == 1:
         f = lift(m)
-    else:
-        st, m1 = observe(truths, i, 1, rel, c_total, c_pair, observers)
+@FINISH1@
+        return -1
+    st, m1 = observe(truths, i, 1, rel, c_total, c_pair, observers)
+    if st:
+        return i * count + 1
+    f = fuse(m, m1)
+    if count == 2:
+@FINISH2@
+        return -1
+    for o in range(2, count):
+        st, m1 = observe(truths, i, o, rel, c_total, c_pair, observers)
         if st:
-            return i * count + 1
-        f = fuse(m, m1)
-        for o in range(2, count):
-            st, m1 = observe(truths, i, o, rel, c_total, c_pair, observers)
-            if st:
-                return i * count + o
-            f = fold(f, m1)
-@STORE@
-@NET@    return -1
+            return i * count + o
+        f = fold(f, m1)
+@FINISH@
+    return -1
 
 
 @njit(cache=True, error_model='numpy', nogil=True, parallel=True)
@@ -314,20 +320,11 @@ def decide_one(work, count, n_params):
     c = b + count * @K@
     truths = work[a:b].reshape((1, count, @N@))
     observers = work[b:c].reshape((1, count, @K@))
-    fused = work[c:c + @E@].reshape((1, @E@))
+    fused = work[c:c + @E@].reshape((@E@, 1))
     codes = np.empty(2, dtype=np.int32)
     err = decide(truths, 0, rel, work[0], work[1], p, observers, fused, codes[:1], codes[1:])
     return err, codes[0], codes[1]
 """
-
-#: The net step of the per-frame function (left out where the numpy net serves, see
-#: :class:`NumbaProgram`).
-_NET = """\
-    oc, pc = net((@READS@), p)
-    outcome[i] = oc
-    path[i] = pc
-"""
-
 
 #: The stores of the observer masses (a present observer, then a missing one), left out of
 #: the decision-only variant (``masses=False``), whose masses stay in registers.
@@ -339,17 +336,50 @@ _OBS_NAN = """\
             observers[i, o, j] = math.nan"""
 
 
+def written(supports: Sequence[Sequence[int]], count: int) -> tuple[int, ...]:
+    """The fused outputs the batch loop stores for ``count`` observers: those it can make
+    non-zero (:meth:`dsmt.kernels.Kernels.support`) for one and two observers, the closure
+    of all counts for more (the loop has one branch each). The others are exactly ``+0.0``
+    and are left to the array, which comes zeroed there (:meth:`Recycled.columns`): with
+    two observers on four hypotheses 44 stores of 166.
+
+    >>> written([(0,), (0, 2), (0, 1, 2)], 2), written([(0,), (0, 2), (0, 1, 2)], 5)
+    ((0, 2), (0, 1, 2))
+    """
+    return tuple(supports[min(count, 2, len(supports)) - 1 if count <= 2 else -1])
+
+
+def _finish_source(stores: Sequence[int], indent: int, masses: bool, with_net: bool) -> str:
+    """A branch's end of the per-frame function: the stores of ``stores`` (``fused`` is
+    ``(E, F)``), then the net step (``@READS@`` filled in later).
+
+    >>> print(_finish_source((0, 2), 4, True, False))
+        fused[0, i] = f[0]
+        fused[2, i] = f[2]
+    """
+    lines = [f"fused[{e}, i] = f[{e}]" for e in stores] if masses else []
+    if with_net:
+        lines += ["oc, pc = net((@READS@), p)", "outcome[i] = oc", "path[i] = pc"]
+    return "\n".join(" " * indent + line for line in lines or ["pass"])
+
+
 def _loop_source(n: int, k: int, n_out: int, read_index: Sequence[int | None],
-                 with_net: bool = True, masses: bool = True) -> str:
+                 with_net: bool = True, masses: bool = True,
+                 supports: Sequence[Sequence[int]] | None = None) -> str:
     """The batch loop for frames of ``n`` hypotheses, ``k`` observer and ``n_out`` fused
     elements; ``masses`` False (only with the net) stores no mass: the outcome and path only,
     each frame's masses kept in local values (LLVM drops the fused sums the net never reads).
+    ``supports``: the fused outputs each observer count can make non-zero (the loop stores
+    :func:`written`; default all of them for every count).
     """
     if not (masses or with_net):
         raise ValueError("a decision-only loop needs the net")
+    supports = supports or [tuple(range(n_out))]
     ts = [f"t{h}" for h in range(n)]
     values = {
-        "@NET@": _NET if with_net else "",
+        "@FINISH1@": _finish_source(written(supports, 1), 8, masses, with_net),
+        "@FINISH2@": _finish_source(written(supports, 2), 8, masses, with_net),
+        "@FINISH@": _finish_source(written(supports, 3), 4, masses, with_net),
         "@OBS_STORE@": _OBS_STORE if masses else "",
         "@OBS_NAN@": _OBS_NAN if masses else "",
         "@LOADS@": "\n".join(f"    t{h} = truths[i, o, {h}]" for h in range(n)),
@@ -362,7 +392,6 @@ def _loop_source(n: int, k: int, n_out: int, read_index: Sequence[int | None],
         "@E@": str(n_out),
         "@VACUOUS@": "(" + "0.0, " * (k - 1) + "1.0)",
         "@ZEROS@": "(" + "0.0, " * k + ")",
-        "@STORE@": "\n".join(f"    fused[i, {e}] = f[{e}]" for e in range(n_out)) if masses else "",
         "@READS@": ", ".join(f"f[{int(i)}]" if i is not None else "0.0" for i in read_index)
                    + ("," if len(read_index) == 1 else ""),
     }
@@ -399,11 +428,14 @@ class NumbaProgram:
         n_obs = len(k.obs_elements)
         def source(masses: bool) -> str:
             # decisions only: the kernels inlined into the loop, so LLVM sees which of the
-            # fused sums the net reads (a 166-tuple returned by a call is computed whole)
+            # fused sums the net reads (a 166-tuple returned by a call is computed whole);
+            # with the masses, fuse only (the sums stored and read; the rest costs minutes
+            # of compiling for little)
             decorator = NUMBA_DECORATOR if masses else NUMBA_DECORATOR[:-1] + ", inline='always')"
-            return (jit.HEADER + numba_source(k.rule, decider.frame, decorator)
+            return (jit.HEADER + numba_source(k.rule, decider.frame, decorator, ("fuse",))
                     + decorator + "\n" + discount_source(n_obs) + "\n" + net
-                    + _loop_source(k.n, n_obs, n_out, decider.read_index, self.with_net, masses))
+                    + _loop_source(k.n, n_obs, n_out, decider.read_index, self.with_net, masses,
+                                   k.supports))
 
         self._source_of = source
         self.source = source(True)
@@ -502,7 +534,8 @@ class NumbaProgram:
         rows = frames if masses else 0  # the decision-only loop never touches its mass arrays
         empty = self.outputs.empty
         observers = empty((rows, count, self.n_obs), np.float64)
-        fused = empty((rows, self.n_out), np.float64)
+        # column-major, only the columns this observer count can make non-zero written
+        fused = self.outputs.columns(rows, self.n_out, written(decider.kernels.supports, count))
         outcome = empty((frames,), np.int32)
         path = empty((frames,), np.int32)
         bad = np.full((frames + chunk - 1) // chunk, -1, dtype=np.int64)
@@ -510,15 +543,16 @@ class NumbaProgram:
         module = self.module if masses else self.decisions_module()
         if frames:
             module.run(t, rel, c_total, c_pair, self.params,
-                       observers, fused, outcome, path, bad, chunk)
+                       observers, fused.T, outcome, path, bad, chunk)  # (E, F): C order
         return outcome, path, observers, fused, bad
 
 
 class Recycled:
     """Output arrays handed out again once nobody holds them (their only references are
     this pool's): a batch of a million frames writes 230 MB of masses, and fresh pages from
-    the system cost about as much as the kernel itself. The kernel writes every element,
-    so nothing of an earlier run shows; at most :attr:`LIMIT` bytes are kept.
+    the system cost about as much as the kernel itself. :meth:`empty`'s arrays are written
+    whole by the kernel, so nothing of an earlier run shows; :meth:`columns`' arrays come
+    back with their unwritten columns zeroed again. At most :attr:`LIMIT` bytes are kept.
 
     >>> pool = Recycled()
     >>> first = id(pool.empty((8,), np.float64))
@@ -533,6 +567,9 @@ class Recycled:
     LIMIT = 512 << 20
     #: Arrays kept per shape (``decide --input`` has a few blocks in flight between threads).
     DEPTH = 4
+    #: Whether :meth:`columns` can give zero pages back to the system (Linux: an anonymous
+    #: private mapping reads as zeros after ``MADV_DONTNEED``); elsewhere it allocates anew.
+    ZERO_PAGES = sys.platform.startswith("linux") and hasattr(mmap, "MADV_DONTNEED")
 
     def __init__(self) -> None:
         self._kept: dict[tuple[Any, ...], list[np.ndarray]] = {}
@@ -540,16 +577,63 @@ class Recycled:
 
     def empty(self, shape: tuple[int, ...], dtype: Any) -> np.ndarray:
         """An array like ``np.empty(shape, dtype)``: a kept one nobody else holds, or new."""
-        key = (shape, dtype)
+        return self._take((shape, dtype), lambda: np.empty(shape, dtype), None)
+
+    def columns(self, frames: int, width: int, written: Sequence[int]) -> np.ndarray:
+        """A ``(frames, width)`` float64 array in column-major order whose columns not in
+        ``written`` are ``0.0`` (the caller writes the others): the zero columns cost no
+        store and, never touched, no memory (their pages are the system's zero page).
+
+        >>> pool = Recycled()
+        >>> a = pool.columns(4, 3, (1,))
+        >>> a[:, 1] = 7.0; a[0, 2] = 5.0     # a caller writes where it should not
+        >>> del a
+        >>> b = pool.columns(4, 3, (1,))
+        >>> b.flags.f_contiguous, b[:, 0].tolist(), b[:, 2].tolist()
+        (True, [0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0])
+        """
+        written = tuple(sorted(set(written)))
+        if not (self.ZERO_PAGES and frames and width):
+            return np.zeros((frames, width), order="F")
+
+        def make() -> np.ndarray:
+            buffer = mmap.mmap(-1, frames * width * 8,
+                               flags=mmap.MAP_PRIVATE | mmap.MAP_ANONYMOUS)
+            return np.ndarray((frames, width), np.float64, buffer=buffer, order="F")
+
+        def again(array: np.ndarray) -> None:
+            # every run of unwritten columns back to zeros: whole pages to the system
+            # (nothing to do where nobody touched them), the edges by hand
+            page, raw = mmap.PAGESIZE, array.base
+            flat = np.frombuffer(raw, np.uint8)
+            skip = sorted(set(range(width)) - set(written))
+            for first, last in _runs(skip):
+                lo, hi = first * frames * 8, (last + 1) * frames * 8
+                a, b = -(-lo // page) * page, hi // page * page
+                if a < b:
+                    raw.madvise(mmap.MADV_DONTNEED, a, b - a)
+                    flat[lo:a] = 0
+                    flat[b:hi] = 0
+                else:
+                    flat[lo:hi] = 0
+
+        return self._take(("columns", frames, width, written), make, again)
+
+    def _take(self, key: tuple[Any, ...], make: Any, again: Any) -> np.ndarray:
+        """A kept array of ``key`` nobody else holds (``again(array)`` readies it), or
+        ``make()``'s, kept."""
         with self._lock:
             kept = self._kept.pop(key, [])
             self._kept[key] = kept  # the most recently used shape last
             for array in kept:
                 # references: the list's, ``array``, getrefcount's argument; a weak one
-                # could revive it
-                if sys.getrefcount(array) == 3 and not weakref.getweakrefcount(array):
+                # could revive it; a buffer's: the array's and getrefcount's
+                if (sys.getrefcount(array) == 3 and not weakref.getweakrefcount(array)
+                        and (array.base is None or sys.getrefcount(array.base) == 2)):
+                    if again is not None:
+                        again(array)
                     return array
-            fresh = np.empty(shape, dtype)
+            fresh = make()
             kept.append(fresh)
             if len(kept) > self.DEPTH:
                 del kept[0]
@@ -561,6 +645,24 @@ class Recycled:
             while total > self.LIMIT and len(kept) > 1:
                 total -= kept.pop(0).nbytes
             return fresh
+
+
+def _runs(indices: Sequence[int]) -> Iterator[tuple[int, int]]:
+    """The first and last of each run of consecutive ``indices`` (sorted).
+
+    >>> list(_runs([0, 1, 2, 5, 7, 8]))
+    [(0, 2), (5, 5), (7, 8)]
+    """
+    start = prev = None
+    for i in indices:
+        if prev is not None and i == prev + 1:
+            prev = i
+            continue
+        if start is not None:
+            yield start, prev
+        start = prev = i
+    if start is not None:
+        yield start, prev
 
 
 class FrameKernel:
