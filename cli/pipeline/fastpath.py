@@ -542,8 +542,13 @@ class NumbaProgram:
         c_total, c_pair = self.constants(decider)
         module = self.module if masses else self.decisions_module()
         if frames:
-            module.run(t, rel, c_total, c_pair, self.params,
-                       observers, fused.T, outcome, path, bad, chunk)  # (E, F): C order
+            from numba import parallel_chunksize
+
+            # the chunks go to whichever thread is free (a thread that loses its core to
+            # another process does not hold up the run: the 2 cores here are shared)
+            with parallel_chunksize(1):
+                module.run(t, rel, c_total, c_pair, self.params,
+                           observers, fused.T, outcome, path, bad, chunk)  # (E, F): C order
         return outcome, path, observers, fused, bad
 
 
