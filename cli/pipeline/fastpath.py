@@ -604,6 +604,8 @@ class Recycled:
         def make() -> np.ndarray:
             buffer = mmap.mmap(-1, frames * width * 8,
                                flags=mmap.MAP_PRIVATE | mmap.MAP_ANONYMOUS)
+            if hasattr(mmap, "MADV_HUGEPAGE"):  # as numpy asks for its large arrays: fewer
+                buffer.madvise(mmap.MADV_HUGEPAGE)  # page-table walks for the column stores
             return np.ndarray((frames, width), np.float64, buffer=buffer, order="F")
 
         def again(array: np.ndarray) -> None:
