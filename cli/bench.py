@@ -139,10 +139,13 @@ def four_shape_pipeline(backend: str = "auto") -> Pipeline:
     return Pipeline(frame=folder / "frame.yaml", backend=backend)
 
 
-def n4_figures(frames: int = 200_000, calls: int = 5_000, repeats: int = 3) -> dict[str, Any]:
+def n4_figures(frames: int = 200_000, calls: int = 5_000, repeats: int = 10) -> dict[str, Any]:
     """SPEC section 10's speed for n = 4 beside n = 3, both ``classic``: batch frames per
     second (scenario of SPEC section 10) and the single-frame median (µs); n = 3 also on the
-    ``compiled`` backend, the one ``auto`` takes for n = 4."""
+    ``compiled`` backend, the one ``auto`` takes for n = 4. Each batch figure is the best of
+    ``repeats`` runs, as :func:`batch_throughput`'s: on shared cores the short n = 3 run
+    (about 7 ms) finds an undisturbed window more often than the n = 4 one, so a best of
+    three measured the load as much as the ratio."""
     out: dict[str, Any] = {}
     t = (np.arange(frames, dtype=np.float64) % 1001) * 0.01
     runs = ((3, "n3_classic", Pipeline(rule="classic")), (4, "n4", four_shape_pipeline()),
