@@ -346,7 +346,7 @@ def written(supports: Sequence[Sequence[int]], count: int) -> tuple[int, ...]:
     >>> written([(0,), (0, 2), (0, 1, 2)], 2), written([(0,), (0, 2), (0, 1, 2)], 5)
     ((0, 2), (0, 1, 2))
     """
-    return tuple(supports[min(count, 2, len(supports)) - 1 if count <= 2 else -1])
+    return tuple(supports[min(count, len(supports)) - 1] if count <= 2 else supports[-1])
 
 
 def _finish_source(stores: Sequence[int], indent: int, masses: bool, with_net: bool) -> str:
