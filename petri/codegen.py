@@ -6,12 +6,15 @@ temporaries); user text (names, paths, labels) never enters it. The function fir
 priority like the interpreter, each guard evaluated at most once per run; anything unusual
 (a conflict, the step bound, an exception, a bad input) hands the run to
 ``Machine.interpret``, so results and errors are the interpreter's. :func:`cascade` is the
-plan of an acyclic state machine that :mod:`petri.batch` and :mod:`petri.jit` both walk.
+plan of an acyclic state machine: :mod:`petri.jit` walks it, and its fired sequences are the
+first path codes of :mod:`petri.jit` and :mod:`petri.batch` alike.
 """
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
+from graphlib import CycleError, TopologicalSorter
+from itertools import groupby
 from typing import TYPE_CHECKING, Any
 
 from petri.guards import Node, Op, Printer
@@ -20,7 +23,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from petri.engine import Machine
 
 __all__ = ["NetTables", "TransitionTable", "Cascade", "BoundMachine", "generate_source",
-           "build_function", "build_run", "acyclic_state_machine", "cascade", "outcome_table",
+           "build_run", "acyclic_state_machine", "cascade", "outcome_table",
            "MAX_SOURCE"]
 
 MAX_SOURCE = 2_000_000
@@ -67,10 +70,8 @@ class NetTables:
     def levels(self, ts: Sequence[TransitionTable] | None = None
                ) -> list[list[TransitionTable]]:
         """``ts`` (default: all) grouped by priority, lowest number first, file order within."""
-        out: dict[int, list[TransitionTable]] = {}
-        for t in sorted(self.transitions if ts is None else ts, key=lambda t: (t.priority, t.k)):
-            out.setdefault(t.priority, []).append(t)
-        return list(out.values())
+        ordered = sorted(self.transitions if ts is None else ts, key=lambda t: (t.priority, t.k))
+        return [list(level) for _, level in groupby(ordered, key=lambda t: t.priority)]
 
 
 # --------------------------------------------------------------------------- cascades
@@ -80,61 +81,41 @@ def acyclic_state_machine(tables: NetTables) -> bool:
     """One token that visits each place at most once: then a guard is never re-examined."""
     if sum(tables.initial) != 1:
         return False
-    succ: dict[int, set[int]] = {}
     for t in tables.transitions:
-        if len(t.inputs) != 1 or t.inputs[0][1] != 1 or len(t.outputs) > 1:
+        if (len(t.inputs) != 1 or len(t.outputs) > 1 or any(w != 1 for _, w in t.inputs + t.outputs)
+                or t.tests not in ((), ((t.inputs[0][0], ">=", 1),))):  # inhibitors, capacities
             return False
-        if t.tests and t.tests != ((t.inputs[0][0], ">=", 1),):  # inhibitors, capacities
-            return False
-        if t.outputs and t.outputs[0][1] != 1:
-            return False
-        if t.outputs:
-            succ.setdefault(t.inputs[0][0], set()).add(t.outputs[0][0])
-    return not _depth_first(list(succ), succ)[1]
+    try:
+        _topological(tables.transitions)
+    except CycleError:
+        return False
+    return True
 
 
-def _depth_first(starts: Sequence[int], succ: Mapping[int, Any]) -> tuple[list[int], bool]:
-    """The nodes reachable from ``starts`` in post-order, and whether a cycle was met
-    (an explicit stack: a chain of any length fits)."""
-    state: dict[int, int] = {}
-    order: list[int] = []
-    cycle = False
-    for s in starts:
-        if s in state:
-            continue
-        state[s] = 1
-        stack = [(s, iter(succ.get(s, ())))]
-        while stack:
-            p, it = stack[-1]
-            q = next(it, None)
-            if q is None:
-                stack.pop()
-                state[p] = 2
-                order.append(p)
-            elif state.get(q) == 1:
-                cycle = True
-            elif q not in state:
-                state[q] = 1
-                stack.append((q, iter(succ.get(q, ()))))
-    return order, cycle
+def _topological(ts: Sequence[TransitionTable]) -> list[int]:
+    """The places of ``ts`` (one input, at most one output each) in topological order."""
+    before: dict[int, set[int]] = {}
+    for t in ts:
+        before.setdefault(t.inputs[0][0], set())
+        for q, _ in t.outputs:
+            before.setdefault(q, set()).add(t.inputs[0][0])
+    return list(TopologicalSorter(before).static_order())
 
 
 @dataclass(frozen=True)
 class Cascade:
     """An :func:`acyclic_state_machine` as the numpy and numba backends walk it.
 
-    ``order``: the places with transitions, topologically from ``start``; ``levels[p]``: their
-    priority levels. The trie of fired sequences numbers the path codes: node ``i`` has fired
-    ``paths[i]`` and left the token on ``place_of[i]`` (``len(initial)`` once consumed);
-    ``next[i * n_transitions + k]`` is the node after ``k`` fires; ``nodes_at[p]`` the nodes
-    on place ``p``.
+    ``order``: the places with transitions reachable from ``start``, topologically;
+    ``levels[p]``: their priority levels. The trie of fired sequences numbers the path codes:
+    node ``i`` has fired ``paths[i]``; ``next[i * n_transitions + k]`` is the node after ``k``
+    fires; ``nodes_at[p]`` the nodes that leave the token on place ``p``.
     """
 
     start: int
     order: tuple[int, ...]
     levels: Mapping[int, list[list[TransitionTable]]]
     paths: tuple[tuple[int, ...], ...]
-    place_of: tuple[int, ...]
     next: tuple[int, ...]
     nodes_at: Mapping[int, tuple[int, ...]]
     n_transitions: int
@@ -150,8 +131,6 @@ def cascade(tables: NetTables, limit: int) -> Cascade | None:
         for t in level:
             by_place.setdefault(t.inputs[0][0], []).append(t)
     start, k1, gone = tables.initial.index(1), len(tables.transitions), len(tables.initial)
-    succ = {p: [t.outputs[0][0] for t in ts if t.outputs] for p, ts in by_place.items()}
-    order = [p for p in reversed(_depth_first([start], succ)[0]) if p in by_place]
     nodes: list[tuple[int, tuple[int, ...]]] = [(start, ())]
     nxt = [0] * k1
     for i, (place, fired) in enumerate(nodes):  # breadth first: grows while it runs
@@ -164,9 +143,10 @@ def cascade(tables: NetTables, limit: int) -> Cascade | None:
     at: dict[int, list[int]] = {}
     for i, (p, _) in enumerate(nodes):
         at.setdefault(p, []).append(i)
+    order = [p for p in _topological(tables.transitions) if p in by_place and p in at]
     return Cascade(start, tuple(order), {p: tables.levels(by_place[p]) for p in order},
-                   tuple(f for _, f in nodes), tuple(p for p, _ in nodes), tuple(nxt),
-                   {p: tuple(v) for p, v in at.items()}, k1)
+                   tuple(f for _, f in nodes), tuple(nxt), {p: tuple(v) for p, v in at.items()},
+                   k1)
 
 
 def outcome_table(labels: Sequence[str | None]) -> tuple[tuple[str, ...], tuple[int, ...]]:
@@ -189,20 +169,14 @@ class PythonPrinter(Printer):
         super().__init__(params=params)
         self.calls: list[Callable[..., Any]] = []
 
-    def compare(self, texts: list[str], ops: Sequence[str]) -> str:
-        if len(ops) == 1:
-            return super().compare(texts, ops)
-        return "(" + " ".join(x for pair in zip(texts, ops) for x in pair) + f" {texts[-1]})"
-
     def unknown(self, op: Op, texts: list[str]) -> str:
         self.calls.append(op.python)
         return f"_f{len(self.calls) - 1}({', '.join(texts)})"
 
 
 def _unpack(names: str, count: int, value: str) -> list[str]:
-    if not count:
-        return []
-    return [f"    {', '.join(f'{names}{i}' for i in range(count))}{',' if count == 1 else ''} = {value}"]
+    targets = ", ".join(f"{names}{i}" for i in range(count)) + ("," if count == 1 else "")
+    return [f"    {targets} = {value}"] if count else []
 
 
 def generate_source(tables: NetTables, params: Sequence[float] | None
@@ -271,54 +245,32 @@ def _dispatch(ts: list[TransitionTable], ind: str, body: list[str]) -> None:
 
 def _groups(level: list[TransitionTable]) -> list[tuple[str, list[TransitionTable]]]:
     """Consecutive transitions of one level with the same token tests, under one ``if``."""
-    out: list[tuple[str, list[TransitionTable]]] = []
-    for t in level:
-        mark = " and ".join(f"m{int(i)} {op} {int(b)}" for i, op, b in t.tests) or "True"
-        if out and out[-1][0] == mark:
-            out[-1][1].append(t)
-        else:
-            out.append((mark, [t]))
-    return out
+    def mark(t: TransitionTable) -> str:
+        return " and ".join(f"m{int(i)} {op} {int(b)}" for i, op, b in t.tests) or "True"
+
+    return [(m, list(ts)) for m, ts in groupby(level, key=mark)]
 
 
 class _Unusual(Exception):
     """Raised inside generated code to hand the run to the interpreter."""
 
 
-def build_function(tables: NetTables, params: Sequence[float] | None,
-                   slow: Callable[..., Any], make: Callable[..., Any],
-                   memo: dict) -> Callable[..., Any] | None:
-    """Generate, compile and return ``run``; ``None`` when the source would be too large.
-
-    ``slow(x[, p])`` runs the interpreter; ``make(key, x[, p])`` builds (and memoises in
-    ``memo``) the result for ``key``, the final marking followed by the fired indices.
-    """
-    source, consts, calls = generate_source(tables, params)
-    if len(source) > MAX_SOURCE:
-        return None
-    try:
-        code = compile(source, "<petri generated run>", "exec")
-    except (SyntaxError, RecursionError, MemoryError):  # nested past the parser's limits
-        return None
-    namespace: dict[str, Any] = {"__builtins__": {"max": max, "min": min, "abs": abs,
-                                                  "bool": bool, "Exception": Exception}}
-    namespace.update(_slow=slow, _make=make, _memo=memo, _U=_Unusual, _k=tuple(consts),
-                     _fs=tuple(calls))
-    exec(code, namespace)  # noqa: S102 - source generated from the checked guard tree only
-    return namespace["run"]
-
-
 def build_run(machine: "Machine", params: tuple[float, ...] | None,
               shape: Callable[[Any], Any]) -> Callable[..., Any]:
     """``machine``'s generated run (``params`` baked in, or taken as ``p``), whose results
-    are ``shape(RunResult)``; the interpreter when no function could be generated."""
+    are ``shape(RunResult)``; the interpreter when the source is too large to compile.
+
+    ``_slow(x[, p])`` runs the interpreter; ``_make(key, x[, p])`` builds (and memoises) the
+    result for ``key``, the final marking followed by the fired indices.
+    """
     memo: dict = {}
     places = len(machine.places)
 
     def slow(x: Sequence[Any], p: Sequence[float] = params) -> Any:  # type: ignore[assignment]
         return shape(machine.interpret(machine.values_of(x), dict(zip(machine.params, p))))
 
-    def make(key: tuple[int, ...], x: Sequence[Any], p: Sequence[float] = params) -> Any:  # type: ignore[assignment]
+    def make(key: tuple[int, ...], x: Sequence[Any],
+             p: Sequence[float] = params) -> Any:  # type: ignore[assignment]
         try:
             r = shape(machine.result_of(key[:places], key[places:]))
         except Exception:
@@ -327,7 +279,19 @@ def build_run(machine: "Machine", params: tuple[float, ...] | None,
             memo[key] = r
         return r
 
-    return build_function(machine.codegen_tables(), params, slow, make, memo) or slow
+    source, consts, calls = generate_source(machine.codegen_tables(), params)
+    if len(source) > MAX_SOURCE:
+        return slow
+    try:
+        code = compile(source, "<petri generated run>", "exec")
+    except (SyntaxError, RecursionError, MemoryError):  # nested past the parser's limits
+        return slow
+    namespace: dict[str, Any] = {"__builtins__": {"max": max, "min": min, "abs": abs,
+                                                  "bool": bool, "Exception": Exception}}
+    namespace.update(_slow=slow, _make=make, _memo=memo, _U=_Unusual, _k=tuple(consts),
+                     _fs=tuple(calls))
+    exec(code, namespace)  # noqa: S102 - source generated from the checked guard tree only
+    return namespace["run"]
 
 
 class BoundMachine:
