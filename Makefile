@@ -43,8 +43,12 @@ demo: $(STAMP) bytecode graphviz chromium
 	@echo "Report: simulation/report.md"
 
 # pytest exits 5 when it collected no test: that is not a failure of the suite.
+# TEST_WORKERS: pytest-xdist workers (auto: one per core; 0: one process, no workers);
+# --dist loadfile keeps a file's tests, and the kernels they compile, in one worker.
+TEST_WORKERS ?= auto
 test: $(STAMP) graphviz chromium
-	$(PY) -m pytest -q -p no:cacheprovider; rc=$$?; [ $$rc -eq 5 ] && rc=0; exit $$rc
+	$(PY) -m pytest -q -p no:cacheprovider -n $(TEST_WORKERS) --dist loadfile; \
+	  rc=$$?; [ $$rc -eq 5 ] && rc=0; exit $$rc
 
 bench: $(STAMP) bytecode
 	$(VENV)/bin/dsmt-grasp bench
