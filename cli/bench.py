@@ -102,12 +102,19 @@ def baseline_latency(calls: int = 20_000) -> tuple[float, float]:
 def _best(run: Callable[[Any], Any], item: Any, repeats: int) -> float:
     """The least wall time (s) of ``repeats`` calls ``run(item)``, the least disturbed by
     other load (as ``timeit`` advises)."""
-    best = float("inf")
+    return _best_times(run, item, repeats)[0]
+
+
+def _best_times(run: Callable[[Any], Any], item: Any, repeats: int) -> tuple[float, float]:
+    """The least wall time and the least CPU time of this process (both threads' work,
+    whatever the other load) of ``repeats`` calls ``run(item)``, in seconds."""
+    wall = cpu = float("inf")
     for _ in range(repeats):
-        start = time.perf_counter()
+        start, start_cpu = time.perf_counter(), time.process_time()
         run(item)
-        best = min(best, time.perf_counter() - start)
-    return best
+        wall = min(wall, time.perf_counter() - start)
+        cpu = min(cpu, time.process_time() - start_cpu)
+    return wall, cpu
 
 
 def batch_throughput(frames: int = 1_000_000, repeats: int = 10,
@@ -145,7 +152,10 @@ def n4_figures(frames: int = 200_000, calls: int = 5_000, repeats: int = 10) -> 
     ``compiled`` backend, the one ``auto`` takes for n = 4. Each batch figure is the best of
     ``repeats`` runs, as :func:`batch_throughput`'s: on shared cores the short n = 3 run
     (about 7 ms) finds an undisturbed window more often than the n = 4 one, so a best of
-    three measured the load as much as the ratio."""
+    three measured the load as much as the ratio. ``batch_cpu_ns_per_frame_*`` is the
+    least CPU time of the process per frame (both threads), and
+    ``batch_n4_over_n3_cpu_per_frame`` its ratio: the work a frame costs, whatever share of
+    the two cores the run got."""
     out: dict[str, Any] = {}
     t = (np.arange(frames, dtype=np.float64) % 1001) * 0.01
     runs = ((3, "n3_classic", Pipeline(rule="classic")), (4, "n4", four_shape_pipeline()),
@@ -154,7 +164,9 @@ def n4_figures(frames: int = 200_000, calls: int = 5_000, repeats: int = 10) -> 
     for n, key, pipe in runs:
         truths = scenario_observers(t, n)
         pipe.run_frames(truths[:1000])
-        out[f"batch_frames_per_s_{key}"] = frames / _best(pipe.run_frames, truths, repeats)
+        wall, cpu = _best_times(pipe.run_frames, truths, repeats)
+        out[f"batch_frames_per_s_{key}"] = frames / wall
+        out[f"batch_cpu_ns_per_frame_{key}"] = cpu / frames * 1e9
         out[f"batch_backend_{key}"] = pipe.last_backend
         if key in decisions:
             pipe.run_frames(truths[:1000], masses=False)  # compile the decision-only variant
@@ -165,6 +177,8 @@ def n4_figures(frames: int = 200_000, calls: int = 5_000, repeats: int = 10) -> 
         out[f"single_us_median_{key}"] = _stats(_timed(pipe.decide, items))[0]
     out["batch_n4_over_n3_time_per_frame"] = (out["batch_frames_per_s_n3_classic"]
                                               / out["batch_frames_per_s_n4"])
+    out["batch_n4_over_n3_cpu_per_frame"] = (out["batch_cpu_ns_per_frame_n4"]
+                                             / out["batch_cpu_ns_per_frame_n3_classic"])
     out["batch_n4_over_n3_time_per_decision"] = (out["batch_decisions_per_s_n3"]
                                                  / out["batch_decisions_per_s_n4"])
     out["batch_n4_over_n3_compiled_time_per_frame"] = (

@@ -134,3 +134,6 @@ def test_bench_reports_the_decision_only_figures_beside_the_ones_with_masses():
         out["batch_decisions_per_s_n3"] / out["batch_decisions_per_s_n4"])
     assert out["batch_n4_over_n3_time_per_frame"] == pytest.approx(
         out["batch_frames_per_s_n3_classic"] / out["batch_frames_per_s_n4"])
+    assert out["batch_cpu_ns_per_frame_n4"] > 0 and out["batch_cpu_ns_per_frame_n3_classic"] > 0
+    assert out["batch_n4_over_n3_cpu_per_frame"] == pytest.approx(
+        out["batch_cpu_ns_per_frame_n4"] / out["batch_cpu_ns_per_frame_n3_classic"])
