@@ -262,6 +262,15 @@ class _Reader:
             base = f"{prefix}_{base}"
         return _unique(base, self.taken.setdefault(prefix, set()), "_")
 
+    def number(self, node: ET.Element, key: str, default: str | None = None) -> Any:
+        """The number attribute ``key`` of one of our toolspecific labels (None if absent)."""
+        text = node.get(key, default)
+        try:
+            return None if text is None else float(text)
+        except ValueError:
+            raise self.error(f"<{_local(node.tag)} name={node.get('name')!r}>: {key}="
+                             f"{describe(text)} is not a number") from None
+
     def marking(self, node: ET.Element, pid: str) -> int:
         """A place's initial marking: ``<initialMarking><text>N`` (PNML), or a SNAKES-style
         ``<multiset>`` of black tokens."""
@@ -351,14 +360,13 @@ def from_pnml(text: str | bytes, *, filename: str = "<pnml>", binder: Any = None
     ours = extra is not None  # our own file: names as written, and what the toolspecific says
     name = (_text_of(net, "name", "text") if ours else None) \
         or reader.name(net.get("id") or _text_of(net, "name", "text") or "net", "net")
-    params = {n.get("name", ""): float(n.get("value", "0")) for n in _children(extra, "param")}
-    ranges = {n.get("name", ""): ParamRange(float(n.get("min")), float(n.get("max")))
+    num = reader.number
+    params = {n.get("name", ""): num(n, "value", "0") for n in _children(extra, "param")}
+    ranges = {n.get("name", ""): ParamRange(num(n, "min"), num(n, "max"))
               for n in _children(extra, "param") if n.get("min") is not None}
     data = {n.get("name", ""): DataPlace(
         n.get("name", ""), n.get("read"), n.get("key", n.get("name", "")),
-        low=None if n.get("low") is None else float(n.get("low")),
-        high=None if n.get("high") is None else float(n.get("high")))
-        for n in _children(extra, "data")}
+        low=num(n, "low"), high=num(n, "high")) for n in _children(extra, "data")}
     functions = {split_keyed_read(d.read)[0] for d in data.values()
                  if d.read is not None and split_keyed_read(d.read) is not None}
     nodes = list(_nodes(net))
@@ -392,7 +400,8 @@ def from_pnml(text: str | bytes, *, filename: str = "<pnml>", binder: Any = None
                 raise reader.error(f"transition {nid!r}: a guard (condition) written by another "
                                    "tool cannot be read; only guards in the dsmt-grasp block are")
             t["names"] = {n.get("local", ""): n.get("flat", "") for n in _children(info, "name")}
-            t["inhibit"] = {n.get("place", ""): int(n.get("below", "1"))
+            t["inhibit"] = {n.get("place", ""): reader.whole(n.get("below", "1"), f"transition "
+                                                             f"{nid!r}: inhibitor", low=1)
                             for n in _children(info, "inhibit")}
     for node in (n for n in nodes if _local(n.tag) == "arc"):
         aid, kind = node.get("id", ""), (node.get("type") or "normal").lower()

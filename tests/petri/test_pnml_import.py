@@ -70,6 +70,21 @@ def test_what_a_p_t_net_cannot_say_is_a_one_line_error(name, words):
     assert "\n" not in str(info.value) and str(info.value).startswith(str(PNML / name))
 
 
+@pytest.mark.parametrize("label, words", [
+    ('<param name="t" value="abc"/>', "<param name='t'>: value='abc' is not a number"),
+    ('<param name="t" value="0.5" min="low" max="1"/>', "min='low' is not a number"),
+    ('<data name="x" key="x" low="1" high="[2]"/>', "high='[2]' is not a number"),
+])
+def test_a_malformed_number_in_our_toolspecific_block_is_a_one_line_error(label, words):
+    head, tail = to_pnml(load(EXAMPLES / "mutex.yaml")).split("<toolspecific", 1)
+    attrs, rest = tail.split(">", 1)  # the net's own block, which holds its choice
+    assert not attrs.endswith("/")
+    broken = f"{head}<toolspecific{attrs}>{label}{rest}"
+    with pytest.raises(LoadError, match=words.replace("[", r"\[").replace("]", r"\]")) as err:
+        from_pnml(broken, filename="bad.pnml")
+    assert str(err.value).startswith("bad.pnml: ") and "\n" not in str(err.value)
+
+
 def test_a_file_that_is_not_xml_or_not_pnml_is_one_line(tmp_path):
     bad = tmp_path / "x.pnml"
     bad.write_text("<pnml><net id='n'>" + "<place id='p'/>" * 2000 + "\n<oops")
