@@ -248,7 +248,7 @@ def discount_source(k: int, name: str = "discount") -> str:
 # ----------------------------------------------------------------------------- numba
 _LOOP = """
 @njit(cache=True, error_model='numpy', nogil=True, inline='always')
-def observe(truths, i, o, rel, c_total, c_pair, observers):
+def observe(truths, i, o, rel, c_total, c_pair, observers, s):
     # c_total, c_pair < 0: their exact reciprocals, negated (see dsmt.kernels.neutro_source)
 @LOADS@
     if @INSIDE@:
@@ -268,18 +268,18 @@ def observe(truths, i, o, rel, c_total, c_pair, observers):
 
 
 @njit(cache=True, error_model='numpy', nogil=True, inline='always')
-def decide(truths, i, rel, c_total, c_pair, p, observers, fused, outcome, path):
+def decide(truths, i, rel, c_total, c_pair, p, observers, fused, j, outcome, path):
     # frame i: masses, fusion, the net; -1, or the flat index i * count + o of a bad truth;
-    # fused is (E, F), one row per element (the caller's column-major (F, E) array)
+    # the masses go to row j of observers (*, count, k) and column j of fused (E, *)
     count = truths.shape[1]
-    st, m = observe(truths, i, 0, rel, c_total, c_pair, observers)
+    st, m = observe(truths, i, 0, rel, c_total, c_pair, observers, j)
     if st:
         return i * count
     if count == 1:
         f = lift(m)
 @FINISH1@
         return -1
-    st, m1 = observe(truths, i, 1, rel, c_total, c_pair, observers)
+    st, m1 = observe(truths, i, 1, rel, c_total, c_pair, observers, j)
     if st:
         return i * count + 1
     f = fuse(m, m1)
@@ -287,7 +287,7 @@ def decide(truths, i, rel, c_total, c_pair, p, observers, fused, outcome, path):
 @FINISH2@
         return -1
     for o in range(2, count):
-        st, m1 = observe(truths, i, o, rel, c_total, c_pair, observers)
+        st, m1 = observe(truths, i, o, rel, c_total, c_pair, observers, j)
         if st:
             return i * count + o
         f = fold(f, m1)
@@ -296,16 +296,45 @@ def decide(truths, i, rel, c_total, c_pair, p, observers, fused, outcome, path):
 
 
 @njit(cache=True, error_model='numpy', nogil=True, parallel=True)
-def run(truths, rel, c_total, c_pair, p, observers, fused, outcome, path, bad, chunk):
-    frames = truths.shape[0]
+def run(truths, rel, c_total, c_pair, p, observers, fused, outcome, path, bad, chunk, columns):
+    # eight frames at a time: their masses gather in scratch lines (line: a row of eight per
+    # element, oline: the eight frames' observer rows), then go out as whole cache lines
+    # with non-temporal stores (cli.pipeline.streams): the 44 fused columns of n = 4 each
+    # a stream of their own; columns: the rows of fused (E, F) this observer count writes
+    frames, count = truths.shape[0], truths.shape[1]
+    base, stride, obase = fused.ctypes.data, fused.strides[0], observers.ctypes.data
+    olines = count * @K@ if observers.shape[0] else 0  # lines of eight frames' observers
     for c in prange((frames + chunk - 1) // chunk):
         a = c * chunk
         b = min(frames, a + chunk)
-        for i in range(a, b):
-            err = decide(truths, i, rel, c_total, c_pair, p, observers, fused, outcome, path)
+        line = np.empty((fused.shape[0], 8))
+        oline = np.empty((8, count, @K@))
+        at, oat = line.ctypes.data, oline.ctypes.data
+        for g in range(a, b, 8):
+            h = min(b, g + 8)
+            err = -1
+            for i in range(g, h):
+                err = decide(truths, i, rel, c_total, c_pair, p, oline, line, i - g, outcome,
+                             path)
+                if err >= 0:
+                    break
             if err >= 0:
                 bad[c] = err
                 break
+            for e in columns:
+                to = base + e * stride + g * 8
+                if h - g == 8 and to % 64 == 0:
+                    line_store(to, at + e * 64)
+                else:  # a chunk's or a column's unaligned edge
+                    for j in range(h - g):
+                        fused[e, g + j] = line[e, j]
+            to = obase + g * olines * 8
+            if h - g == 8 and to % 64 == 0:
+                for j in range(olines):
+                    line_store(to + j * 64, oat + j * 64)
+            elif olines:
+                observers[g:h] = oline[:h - g]
+        store_fence()
 
 
 @njit(cache=True, error_model='numpy', nogil=True)
@@ -322,7 +351,8 @@ def decide_one(work, count, n_params):
     observers = work[b:c].reshape((1, count, @K@))
     fused = work[c:c + @E@].reshape((@E@, 1))
     codes = np.empty(2, dtype=np.int32)
-    err = decide(truths, 0, rel, work[0], work[1], p, observers, fused, codes[:1], codes[1:])
+    err = decide(truths, 0, rel, work[0], work[1], p, observers, fused, 0, codes[:1],
+                 codes[1:])
     return err, codes[0], codes[1]
 """
 
@@ -330,10 +360,11 @@ def decide_one(work, count, n_params):
 #: the decision-only variant (``masses=False``), whose masses stay in registers.
 _OBS_STORE = """\
         for j in range(@K@):
-            observers[i, o, j] = m[j]"""
+            observers[s, o, j] = m[j]"""
 _OBS_NAN = """\
         for j in range(@K@):
-            observers[i, o, j] = math.nan"""
+            observers[s, o, j] = math.nan"""
+
 
 
 def written(supports: Sequence[Sequence[int]], count: int) -> tuple[int, ...]:
@@ -354,10 +385,10 @@ def _finish_source(stores: Sequence[int], indent: int, masses: bool, with_net: b
     ``(E, F)``), then the net step (``@READS@`` filled in later).
 
     >>> print(_finish_source((0, 2), 4, True, False))
-        fused[0, i] = f[0]
-        fused[2, i] = f[2]
+        fused[0, j] = f[0]
+        fused[2, j] = f[2]
     """
-    lines = [f"fused[{e}, i] = f[{e}]" for e in stores] if masses else []
+    lines = [f"fused[{e}, j] = f[{e}]" for e in stores] if masses else []
     if with_net:
         lines += ["oc, pc = net((@READS@), p)", "outcome[i] = oc", "path[i] = pc"]
     return "\n".join(" " * indent + line for line in lines or ["pass"])
@@ -395,7 +426,7 @@ def _loop_source(n: int, k: int, n_out: int, read_index: Sequence[int | None],
         "@READS@": ", ".join(f"f[{int(i)}]" if i is not None else "0.0" for i in read_index)
                    + ("," if len(read_index) == 1 else ""),
     }
-    loop = _LOOP
+    loop = "from cli.pipeline.streams import line_store, store_fence\n" + _LOOP
     for key, value in values.items():
         loop = loop.replace(key, value)
     return loop
@@ -535,7 +566,9 @@ class NumbaProgram:
         empty = self.outputs.empty
         observers = empty((rows, count, self.n_obs), np.float64)
         # column-major, only the columns this observer count can make non-zero written
-        fused = self.outputs.columns(rows, self.n_out, written(decider.kernels.supports, count))
+        stored = written(decider.kernels.supports, count)
+        fused = self.outputs.columns(rows, self.n_out, stored)
+        columns = np.array(stored if masses else (), dtype=np.int64)
         outcome = empty((frames,), np.int32)
         path = empty((frames,), np.int32)
         bad = np.full((frames + chunk - 1) // chunk, -1, dtype=np.int64)
@@ -547,8 +580,8 @@ class NumbaProgram:
             # the chunks go to whichever thread is free (a thread that loses its core to
             # another process does not hold up the run: the 2 cores here are shared)
             with parallel_chunksize(1):
-                module.run(t, rel, c_total, c_pair, self.params,
-                           observers, fused.T, outcome, path, bad, chunk)  # (E, F): C order
+                module.run(t, rel, c_total, c_pair, self.params, observers, fused.T,
+                           outcome, path, bad, chunk, columns)  # (E, F): C order
         return outcome, path, observers, fused, bad
 
 
@@ -581,8 +614,13 @@ class Recycled:
         self._lock = threading.Lock()  # one pipeline may run on several threads (Dask)
 
     def empty(self, shape: tuple[int, ...], dtype: Any) -> np.ndarray:
-        """An array like ``np.empty(shape, dtype)``: a kept one nobody else holds, or new."""
-        return self._take((shape, dtype), lambda: np.empty(shape, dtype), None)
+        """An array like ``np.empty(shape, dtype)``: a kept one nobody else holds, or new;
+        its data starts at a cache line (64 bytes), so the loop can store it in whole lines.
+
+        >>> Recycled().empty((3, 5), np.float64).__array_interface__["data"][0] % 64
+        0
+        """
+        return self._take((shape, dtype), lambda: _aligned(shape, dtype), None)
 
     def columns(self, frames: int, width: int, written: Sequence[int]) -> np.ndarray:
         """A ``(frames, width)`` float64 array in column-major order whose columns not in
@@ -652,6 +690,15 @@ class Recycled:
             while total > self.LIMIT and len(kept) > 1:
                 total -= kept.pop(0).nbytes
             return fresh
+
+
+def _aligned(shape: tuple[int, ...], dtype: Any, line: int = 64) -> np.ndarray:
+    """``np.empty(shape, dtype)`` starting at a multiple of ``line`` bytes."""
+    dtype = np.dtype(dtype)
+    size = math.prod(shape) * dtype.itemsize
+    raw = np.empty(size + line, np.uint8)
+    at = -raw.ctypes.data % line
+    return raw[at:at + size].view(dtype).reshape(shape)
 
 
 def _runs(indices: Sequence[int]) -> Iterator[tuple[int, int]]:
