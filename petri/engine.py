@@ -343,12 +343,15 @@ class Machine:
                                  f"expected values for: {', '.join(self.inputs)}") from None
         return env
 
-    def _guard(self, t: TransitionTable, env: Mapping[str, float]) -> bool:
+    def _guard(self, t: TransitionTable, env: Mapping[str, float], failed: bool | None = None
+               ) -> bool:
         if t.evaluate is None:
             return True
         try:
             return bool(t.evaluate(env))
         except (ArithmeticError, ValueError) as exc:  # a function's domain (sqrt of -1 ...)
+            if failed is not None:
+                return failed
             what = ("division by zero" if isinstance(exc, ZeroDivisionError) else
                     "numeric overflow" if isinstance(exc, OverflowError) else str(exc))
             raise RunError(f"{what} in the guard of transition {t.path!r}{t.where}: "
@@ -366,11 +369,14 @@ class Machine:
                        f"{', '.join(n for n, _ in marked)}; expected exactly one")
 
     def guard_values(self, values: Mapping[str, Any] | None = None,
-                     params: Mapping[str, Any] | None = None) -> tuple[bool, ...]:
+                     params: Mapping[str, Any] | None = None, *, failed: bool | None = None
+                     ) -> tuple[bool, ...]:
         """Each transition's guard at ``values`` and ``params``, in file order (a constant for
-        given inputs: guards read only data places and params)."""
+        given inputs: guards read only data places and params). A guard that fails to
+        evaluate (division by zero, a function's domain) is a RunError, or ``failed`` if given.
+        """
         env = self._env(values, params)
-        return tuple(self._guard(t, env) for t in self._transitions)
+        return tuple(self._guard(t, env, failed) for t in self._transitions)
 
 
 def _limit_error(machine: Machine, exc: BaseException) -> RunError:

@@ -21,7 +21,8 @@ import numpy as np
 from petri._common import as_flat
 from petri.engine import compile as compile_machine
 from petri.errors import ConflictError, RunError, StepBoundError
-from petri.model import FlatNet, Marking, Net
+from petri.model import FlatNet, Net
+from petri.semantics import capacities, is_enabled
 
 __all__ = ["Sampler", "UniformSampler", "SamplingResult", "sample_net", "input_ranges",
            "short_inputs", "conflict_pair", "EXPLORE_STATES"]
@@ -99,37 +100,6 @@ class SamplingResult:
     stopped: str | None = None
 
 
-class _Guards:
-    """Each transition's guard on a sample (one that fails counts false), and the transitions
-    a marking enables under them (:func:`petri.semantics.is_enabled`; every priority)."""
-
-    def __init__(self, flat: FlatNet, params: Mapping[str, float]) -> None:
-        from petri.semantics import capacities
-
-        self.flat = flat
-        self.params = {k: float(v) for k, v in params.items()}
-        self.capacity = capacities(flat)
-        self.checks = [(t, None if t.guard is None else t.guard.compile(dict(t.names)))
-                       for t in flat.transitions]
-
-    def mask(self, values: Mapping[str, float]) -> tuple[int, ...]:
-        env = {name: float(values.get(d.key, 0.0)) for name, d in self.flat.data.items()}
-        env.update(self.params)
-        out = []
-        for _, fn in self.checks:
-            try:
-                out.append(int(fn is None or bool(fn(env))))
-            except (ArithmeticError, KeyError, ValueError):
-                out.append(0)
-        return tuple(out)
-
-    def enabled(self, marking: Marking, mask: Sequence[int]) -> list[str]:
-        from petri.semantics import is_enabled
-
-        return [t.path for (t, _), g in zip(self.checks, mask)
-                if g and is_enabled(t, marking, self.capacity)]
-
-
 def conflict_pair(machine: Any, counts: Sequence[int], values: Mapping[str, float] | None = None,
                   params: Mapping[str, float] | None = None) -> list[str]:
     """The first two transitions that may fire at the marking ``counts`` (token counts in
@@ -204,19 +174,21 @@ def sample_net(
     flat: FlatNet = machine.net
     keys = tuple(machine.inputs)
     sampler = sampler if sampler is not None else UniformSampler(keys, ranges=input_ranges(flat))
-    rule = _Guards(flat, {**machine.params, **(params or {})})
     rng = np.random.default_rng(seed)
     edge = list(getattr(sampler, "edge_cases", ()))
     drawn = chain(edge, (sampler(rng) for _ in range(samples))) if keys else ({},)  # lazily
     inputs = ({k: float(d.get(k, 0.0)) for k in keys} for d in drawn)
     if not flat.outcome_places:
-        return _explore_samples(machine, rule, inputs, params)
-    return _run_samples(machine, rule, inputs, params, seed, len(edge) + samples if keys else 1)
+        return _explore_samples(machine, inputs, params)
+    return _run_samples(machine, inputs, params, seed, len(edge) + samples if keys else 1)
 
 
-def _run_samples(machine, rule, samples, params, seed, total) -> SamplingResult:
+def _run_samples(machine, samples, params, seed, total) -> SamplingResult:
+    """Samples of a net with outcome places: each run, and the transitions enabled at every
+    marking it passed (:func:`petri.semantics.is_enabled`, every priority) under its guards."""
     from petri.analysis import Finding
 
+    capacity = capacities(machine.net)
     out = SamplingResult()
     seen_kinds: set[str] = set()
     for values in samples:
@@ -244,9 +216,10 @@ def _run_samples(machine, rule, samples, params, seed, total) -> SamplingResult:
                                "the step bound, and further samples would only repeat that "
                                "finding at the same cost (no never-enabled finding is drawn "
                                "from so few samples)")
-        mask = rule.mask(values)
+        mask = machine.guard_values(values, params, failed=False)
         for m in markings:
-            now = rule.enabled(m, mask)
+            now = [t.path for t, g in zip(machine.net.transitions, mask)
+                   if g and is_enabled(t, m, capacity)]
             out.enabled.update(now)
             for a, b in combinations(now, 2):
                 out.together.setdefault(frozenset((a, b)), values)
@@ -255,7 +228,7 @@ def _run_samples(machine, rule, samples, params, seed, total) -> SamplingResult:
     return out
 
 
-def _explore_samples(machine, rule, samples, params) -> SamplingResult:
+def _explore_samples(machine, samples, params) -> SamplingResult:
     """Samples of a net without outcome places: one bounded state space per guard mask."""
     from petri.statespace import statespace
 
@@ -263,7 +236,7 @@ def _explore_samples(machine, rule, samples, params) -> SamplingResult:
     fired_by_mask: dict[tuple[int, ...], tuple[str, ...]] = {}
     for values in samples:
         out.count += 1
-        mask = rule.mask(values)
+        mask = machine.guard_values(values, params, failed=False)
         if mask not in fired_by_mask:
             space = statespace(machine.net, mask=mask, max_states=EXPLORE_STATES)
             fired_by_mask[mask] = tuple(t for t in space.transitions

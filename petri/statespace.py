@@ -195,23 +195,6 @@ class StateSpace:
             out["unbounded_places"] = list(self.unbounded_places)
         return out
 
-    def lines(self) -> list[str]:
-        """A short human-readable summary."""
-        cut = len(self.net) + 1
-        if self.bounded is False:
-            head = f"{self.net}: unbounded: {', '.join(self.unbounded_places)} grow without bound"
-        else:
-            lower = "" if self.complete else " (at least: --max-states cut the search)"
-            head = f"{self.net}: {self.states:,} states, {self.edges:,} edges{lower}"
-        out = [head, f"deadlocks: {self.deadlocks:,}", "dead transitions: "
-               + (", ".join(t[cut:] for t in self.dead_transitions) or "none")]
-        if self.bounded is not False:
-            out.append(f"bounded: {_word(self.bounded)}, safe: {_word(self.safe)}, "
-                       f"reversible: {_word(self.reversible)}")
-        out.append("bounds: " + ", ".join(f"{p[cut:]} {'ω' if b is None else b}"
-                                           for p, b in self.bounds.items()))
-        return out
-
     # -- the graph (keep_graph=True) -------------------------------------------
 
     def _kept(self) -> tuple[Any, ...]:
@@ -277,10 +260,6 @@ class StateSpace:
             return "\n".join(nx.generate_graphml(self.graph())) + "\n"
         raise StateSpaceError(f"graph file {path}: unknown format {suffix or '(no suffix)'!r}; "
                               "expected .dot, .json or .graphml")
-
-
-def _word(value: bool | None) -> str:
-    return "unknown" if value is None else ("yes" if value else "no")
 
 
 def _label(places: Sequence[str], row: Sequence[int]) -> str:

@@ -12,10 +12,14 @@ from __future__ import annotations
 
 import argparse
 import json
+from typing import TYPE_CHECKING
 
 from cli.argtypes import number_flag
 from cli.errors import EXIT_OK, CliError, UsageError
 from cli.netref import add_net_run_arguments
+
+if TYPE_CHECKING:
+    from petri.statespace import StateSpace
 
 __all__ = ["NAME", "HELP", "EXAMPLE", "add_arguments", "run"]
 
@@ -44,6 +48,28 @@ def _values(items: list[str]) -> dict[str, float]:
         return parse_assignments(items)
     except CliError as exc:
         raise UsageError(str(exc).replace("param", "value", 1)) from None
+
+
+def _word(value: bool | None) -> str:
+    return "unknown" if value is None else ("yes" if value else "no")
+
+
+def _summary(space: StateSpace) -> list[str]:
+    """The text form of a state space (names without the net's), before the invariants."""
+    cut = len(space.net) + 1
+    if space.bounded is False:
+        head = f"{space.net}: unbounded: {', '.join(space.unbounded_places)} grow without bound"
+    else:
+        lower = "" if space.complete else " (at least: --max-states cut the search)"
+        head = f"{space.net}: {space.states:,} states, {space.edges:,} edges{lower}"
+    out = [head, f"deadlocks: {space.deadlocks:,}", "dead transitions: "
+           + (", ".join(t[cut:] for t in space.dead_transitions) or "none")]
+    if space.bounded is not False:
+        out.append(f"bounded: {_word(space.bounded)}, safe: {_word(space.safe)}, "
+                   f"reversible: {_word(space.reversible)}")
+    out.append("bounds: " + ", ".join(f"{p[cut:]} {'ω' if b is None else b}"
+                                       for p, b in space.bounds.items()))
+    return out
 
 
 def run(args: argparse.Namespace) -> int:
@@ -95,7 +121,7 @@ def run(args: argparse.Namespace) -> int:
         out["t_invariants"] = tinv
         print(json.dumps(out))
     else:
-        lines = space.lines()
+        lines = _summary(space)
         if pinv is None:
             lines.append(f"invariants: not computed ({note})")
         else:
