@@ -24,7 +24,7 @@ def guard_text(transition: FlatTransition) -> str | None:
 
 
 def local_name(flat: FlatNet, path: str) -> str:
-    """A transition path without the root net's name (``decision/sub_p2/x`` -> ``sub_p2/x``)."""
+    """A path without the root net's name (``decision/sub_p2/x`` -> ``sub_p2/x``)."""
     prefix = flat.name + "/"
     return path[len(prefix):] if path.startswith(prefix) else path
 

@@ -17,7 +17,7 @@ from typing import Any
 
 import networkx as nx
 
-from petri._common import as_flat
+from petri._common import as_flat, local_name
 from petri.engine import compile as compile_machine
 from petri.errors import PetriError
 from petri.invariants import InvariantLimit, invariant_text, p_invariants
@@ -226,8 +226,7 @@ def skeleton(flat: FlatNet, *, max_markings: int = MAX_MARKINGS) -> Skeleton:
     """
     mask = [1 if t.guard is None else MAYBE for t in flat.transitions]
     space = statespace(flat, mask=mask, max_states=max_markings, keep_graph=True)
-    prefix = len(flat.name) + 1
-    grown = tuple(p[prefix:] for p in space.unbounded_places) or None
+    grown = tuple(local_name(flat, p) for p in space.unbounded_places) or None
     return Skeleton(space, flat, space.complete, grown)
 
 

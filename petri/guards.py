@@ -39,8 +39,8 @@ if TYPE_CHECKING:  # pragma: no cover
 
 __all__ = ["Num", "Bool", "Name", "KeyedRead", "Apply", "Compare", "Node", "Guard", "Token", "Op",
            "OPERATORS", "FUNCTIONS", "BACKENDS", "Printer", "RESERVED", "tokenize", "parse_guard",
-           "compile_guard", "walk", "default_key", "split_keyed_read", "argmax_floor",
-           "argmax_chain", "MAX_GUARD_DEPTH", "MAX_GUARD_CHARS", "MAX_CALL_ARGS"]
+           "compile_guard", "walk", "default_key", "input_key", "split_keyed_read",
+           "argmax_floor", "argmax_chain", "MAX_GUARD_DEPTH", "MAX_GUARD_CHARS", "MAX_CALL_ARGS"]
 
 Locate = Callable[[int], Location]
 
@@ -579,6 +579,14 @@ def default_key(func: str, arg: str) -> str:
     return f"{func}({''.join(arg.split())})"
 
 
+def input_key(binder: "Binder | None", func: str, arg: str) -> str:
+    """The input key of the keyed read ``func(arg)``: the binder's spelling when it knows
+    ``func`` (its ``ValueError`` passes through), else :func:`default_key`."""
+    if binder is not None and func in binder.functions:
+        return binder.key(func, arg)
+    return default_key(func, arg)
+
+
 def split_keyed_read(text: str) -> tuple[str, str] | None:
     """Split ``"m(Sp&Pa)"`` into ``("m", "Sp&Pa")``; ``None`` when it is not one keyed read.
 
@@ -621,12 +629,10 @@ def _check(ctx: _Ctx, node: Node, names: Collection[str], functions: Collection[
             if func not in known:
                 valid = ", ".join(sorted(known | set(FUNCTIONS)))
                 raise ctx.error(f"unknown function {func!r} in guard: expected one of {valid}", pos)
-            key = node.key
-            if binder is not None and func in binder.functions:
-                try:
-                    key = binder.key(func, arg)
-                except ValueError as exc:
-                    raise ctx.error(f"invalid keyed read {func}({arg}): {exc}", arg_pos) from None
+            try:
+                key = input_key(binder, func, arg)
+            except ValueError as exc:
+                raise ctx.error(f"invalid keyed read {func}({arg}): {exc}", arg_pos) from None
             return KeyedRead(func, arg, key, pos, arg_pos), "num"
         case Compare(operands=xs, ops=ops, pos=pos):
             return Compare(tuple(need(x, "num", "a comparison") for x in xs), ops, pos), "bool"

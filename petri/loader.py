@@ -21,14 +21,14 @@ import jsonschema
 
 from petri.binders import Binder
 from petri.errors import LoadError, describe
-from petri.guards import RESERVED, compile_guard, default_key, split_keyed_read
+from petri.guards import RESERVED, compile_guard, input_key, split_keyed_read
 from petri.model import (DataPlace, Location, Net, ParamRange, Place, Substitution, Transition,
                           format_number, frozen_map)
 from petri.yamlio import (DEFAULT_LIMITS, Limits, YMap, has_top_key, load_yaml, loc_of,
                           locate_in, read_yaml_file)
 
 __all__ = ["load", "load_schema", "schema_path", "validate_schema", "schema_problems",
-           "input_key", "finite"]
+           "input_key", "finite", "optional_text"]
 
 _SUBSTITUTION_ONLY = frozenset({"subnet", "bind"})
 _TYPE_NAMES = {"integer": "an integer", "number": "a number", "string": "text",
@@ -151,14 +151,6 @@ def validate_schema(doc: Any, kind: str = "net") -> None:
     problems = schema_problems(doc, kind)
     if problems:
         raise problems[0][1]
-
-
-def input_key(binder: Binder | None, func: str, arg: str) -> str:
-    """The input key of the keyed read ``func(arg)``: the binder's spelling when it knows
-    ``func`` (its ``ValueError`` passes through), else :func:`~petri.guards.default_key`."""
-    if binder is not None and func in binder.functions:
-        return binder.key(func, arg)
-    return default_key(func, arg)
 
 
 # --------------------------------------------------------------------------- loading
@@ -347,7 +339,8 @@ def _bounds(spec: Mapping[str, Any], what: str) -> tuple[float | None, float | N
     return low, high
 
 
-def _text(spec: Mapping[str, Any], key: str) -> str | None:
+def optional_text(spec: Mapping[str, Any], key: str) -> str | None:
+    """``spec[key]`` as text, ``None`` when absent or null."""
     return None if spec.get(key) is None else str(spec[key])
 
 
@@ -454,8 +447,8 @@ class _NetBuilder:
                 raise LoadError.at(f"place {name!r} starts with {tokens} tokens, above its "
                                    f"capacity {capacity}; expected at most {capacity}",
                                    loc_of(spec, "tokens"))
-            out[name] = Place(name, tokens, _text(spec, "outcome"), str(spec.get("doc", "")),
-                              kloc, capacity)
+            out[name] = Place(name, tokens, optional_text(spec, "outcome"),
+                              str(spec.get("doc", "")), kloc, capacity)
         return out
 
     def ports(self, places: Mapping[str, Place]) -> dict[str, tuple[str, ...]]:
@@ -534,7 +527,7 @@ class _NetBuilder:
                         data[kr.key] = DataPlace(kr.key, kr.text, kr.key, gloc)
             transitions.append(Transition(
                 tid, frozen_map(inputs), frozen_map(outputs), guard, t.get("priority", 0),
-                _text(t, "stage"), str(t.get("doc", "")), iloc, frozen_map(inhibit)))
+                optional_text(t, "stage"), str(t.get("doc", "")), iloc, frozen_map(inhibit)))
         return transitions, subs
 
     def substitution(self, t: YMap, places: Mapping[str, Place]) -> Substitution:

@@ -29,7 +29,7 @@ from petri import binders
 from petri.engine import compile as compile_machine
 from petri.errors import LoadError, PetriError, describe
 from petri.guards import split_keyed_read
-from petri.loader import finite, input_key, load, schema_problems
+from petri.loader import finite, input_key, load, optional_text, schema_problems
 from petri.model import Location
 from petri.yamlio import load_yaml, loc_of, read_yaml_file
 
@@ -232,10 +232,6 @@ def _numbers(doc: Mapping, key: str, what: str) -> dict[str, float]:
             for k, v in value.items()}
 
 
-def _text(doc: Mapping, key: str) -> str | None:
-    return None if doc.get(key) is None else str(doc[key])
-
-
 def _case(doc: Any, index: int, loc: Location | None, error: str | None,
           defaults: Mapping[str, float]) -> Case:
     """Case ``index``; a broken one (``error``: the schema's first word on it, or a number
@@ -252,10 +248,10 @@ def _case(doc: Any, index: int, loc: Location | None, error: str | None,
     if error is not None:
         return Case(name=name, inputs={}, params={}, outcome="", loc=loc, error=error)
     inputs_doc = doc.get("inputs") or {}
-    return Case(name, inputs, params, _text(doc, "outcome"),
+    return Case(name, inputs, params, optional_text(doc, "outcome"),
                 None if doc.get("fired") is None else tuple(map(str, doc["fired"])), loc,
                 input_locs={str(k): loc_of(inputs_doc, k, of_key=True) for k in inputs_doc},
-                end=_text(doc, "end"), steps=doc.get("steps"))
+                end=optional_text(doc, "end"), steps=doc.get("steps"))
 
 
 def load_test_file(path: str | os.PathLike[str], *, resolve_net: NetResolver | None = None,
