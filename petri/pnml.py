@@ -9,6 +9,7 @@ Contest write them; what cannot be represented is a one-line error.
 """
 from __future__ import annotations
 
+import math
 import os
 import re
 import stat
@@ -266,10 +267,22 @@ class _Reader:
         """The number attribute ``key`` of one of our toolspecific labels (None if absent)."""
         text = node.get(key, default)
         try:
-            return None if text is None else float(text)
+            number = None if text is None else float(text)
         except ValueError:
+            number = math.nan
+        if number is not None and not math.isfinite(number):  # as the YAML loader's finite()
             raise self.error(f"<{_local(node.tag)} name={node.get('name')!r}>: {key}="
-                             f"{describe(text)} is not a number") from None
+                             f"{describe(text)} is not a finite number")
+        return number
+
+    def bounds(self, node: ET.Element, low: str, high: str) -> tuple[float | None, float | None]:
+        """The range ``low``..``high`` of a param or data label (None where absent), low <= high."""
+        a, b = self.number(node, low), self.number(node, high)
+        if a is not None and b is not None and a > b:
+            raise self.error(f"<{_local(node.tag)} name={node.get('name')!r}>: {high}="
+                             f"{describe(node.get(high))} is below {low}={describe(node.get(low))}; "
+                             f"expected {low} <= {high}")
+        return a, b
 
     def marking(self, node: ET.Element, pid: str) -> int:
         """A place's initial marking: ``<initialMarking><text>N`` (PNML), or a SNAKES-style
@@ -362,11 +375,13 @@ def from_pnml(text: str | bytes, *, filename: str = "<pnml>", binder: Any = None
         or reader.name(net.get("id") or _text_of(net, "name", "text") or "net", "net")
     num = reader.number
     params = {n.get("name", ""): num(n, "value", "0") for n in _children(extra, "param")}
-    ranges = {n.get("name", ""): ParamRange(num(n, "min"), num(n, "max"))
+    ranges = {n.get("name", ""): ParamRange(*reader.bounds(n, "min", "max"))
               for n in _children(extra, "param") if n.get("min") is not None}
-    data = {n.get("name", ""): DataPlace(
-        n.get("name", ""), n.get("read"), n.get("key", n.get("name", "")),
-        low=num(n, "low"), high=num(n, "high")) for n in _children(extra, "data")}
+    data = {}
+    for n in _children(extra, "data"):
+        low, high = reader.bounds(n, "low", "high")
+        data[n.get("name", "")] = DataPlace(n.get("name", ""), n.get("read"),
+                                            n.get("key", n.get("name", "")), low=low, high=high)
     functions = {split_keyed_read(d.read)[0] for d in data.values()
                  if d.read is not None and split_keyed_read(d.read) is not None}
     nodes = list(_nodes(net))
