@@ -332,10 +332,16 @@ def _finite(spec: Mapping[str, Any], key: str, what: str, label: str | None = No
 
 def _bounds(spec: Mapping[str, Any], what: str) -> tuple[float | None, float | None]:
     """The declared ``min`` and ``max`` of a param or a data place (None when absent)."""
-    low, high = _finite(spec, "min", what), _finite(spec, "max", what)
+    return ordered(_finite(spec, "min", what), _finite(spec, "max", what), what,
+                   loc_of(spec, "max"))
+
+
+def ordered(low: float | None, high: float | None, what: str, loc: Location | None,
+            names: tuple[str, str] = ("min", "max")) -> tuple[float | None, float | None]:
+    """A declared range (either end may be open, ``None``), refused when reversed."""
     if low is not None and high is not None and low > high:
-        raise LoadError.at(f"{what}: max {format_number(high)} is below min "
-                           f"{format_number(low)}; expected min <= max", loc_of(spec, "max"))
+        raise LoadError.at(f"{what}: {names[1]} {format_number(high)} is below {names[0]} "
+                           f"{format_number(low)}; expected {names[0]} <= {names[1]}", loc)
     return low, high
 
 

@@ -9,7 +9,6 @@ Contest write them; what cannot be represented is a one-line error.
 """
 from __future__ import annotations
 
-import math
 import os
 import re
 import stat
@@ -22,6 +21,7 @@ from typing import Any
 from petri._common import as_flat, guard_text, tool_version
 from petri.errors import LoadError, describe
 from petri.guards import compile_guard, split_keyed_read
+from petri.loader import finite, ordered
 from petri.model import DataPlace, FlatNet, FlatTransition, Net, ParamRange, Place, frozen_map
 from petri.yamlio import decode_utf8
 
@@ -264,25 +264,23 @@ class _Reader:
         return _unique(base, self.taken.setdefault(prefix, set()), "_")
 
     def number(self, node: ET.Element, key: str, default: str | None = None) -> Any:
-        """The number attribute ``key`` of one of our toolspecific labels (None if absent)."""
-        text = node.get(key, default)
+        """The number attribute ``key`` of one of our toolspecific labels (None if absent),
+        finite as in a YAML net (:func:`petri.loader.finite`)."""
+        text, where = node.get(key, default), f"<{_local(node.tag)} name={node.get('name')!r}>"
         try:
-            number = None if text is None else float(text)
+            return None if text is None else finite(float(text), f"{where}: {key}", None)
+        except LoadError as exc:
+            raise self.error(exc.message) from None
         except ValueError:
-            number = math.nan
-        if number is not None and not math.isfinite(number):  # as the YAML loader's finite()
-            raise self.error(f"<{_local(node.tag)} name={node.get('name')!r}>: {key}="
-                             f"{describe(text)} is not a finite number")
-        return number
+            raise self.error(f"{where}: {key}={describe(text)} is not a number") from None
 
     def bounds(self, node: ET.Element, low: str, high: str) -> tuple[float | None, float | None]:
-        """The range ``low``..``high`` of a param or data label (None where absent), low <= high."""
-        a, b = self.number(node, low), self.number(node, high)
-        if a is not None and b is not None and a > b:
-            raise self.error(f"<{_local(node.tag)} name={node.get('name')!r}>: {high}="
-                             f"{describe(node.get(high))} is below {low}={describe(node.get(low))}; "
-                             f"expected {low} <= {high}")
-        return a, b
+        """The range ``low``..``high`` of a param or data label (None where absent)."""
+        try:
+            return ordered(self.number(node, low), self.number(node, high),
+                           f"<{_local(node.tag)} name={node.get('name')!r}>", None, (low, high))
+        except LoadError as exc:
+            raise self.error(exc.message) from None
 
     def marking(self, node: ET.Element, pid: str) -> int:
         """A place's initial marking: ``<initialMarking><text>N`` (PNML), or a SNAKES-style

@@ -71,14 +71,14 @@ def test_what_a_p_t_net_cannot_say_is_a_one_line_error(name, words):
 
 
 @pytest.mark.parametrize("label, words", [
-    ('<param name="t" value="abc"/>', "<param name='t'>: value='abc' is not a finite number"),
-    ('<param name="t" value="0.5" min="low" max="1"/>', "min='low' is not a finite number"),
-    ('<data name="x" key="x" low="1" high="[2]"/>', "high='[2]' is not a finite number"),
-    # what the YAML loader refuses (a param or a range must be finite, min <= max) PNML refuses
-    ('<param name="t" value="inf"/>', "<param name='t'>: value='inf' is not a finite number"),
-    ('<data name="x" key="x" low="0" high="nan"/>', "high='nan' is not a finite number"),
-    ('<data name="x" key="x" low="2" high="1"/>', "high='1' is below low='2'; expected low <= high"),
-    ('<param name="t" value="0.5" min="1" max="0"/>', "max='0' is below min='1'"),
+    ('<param name="t" value="abc"/>', "<param name='t'>: value='abc' is not a number"),
+    ('<param name="t" value="0.5" min="low" max="1"/>', "min='low' is not a number"),
+    ('<data name="x" key="x" low="1" high="[2]"/>', "high='[2]' is not a number"),
+    # what the YAML loader refuses (a param or a range must be finite, min <= max), in its words
+    ('<param name="t" value="inf"/>', "<param name='t'>: value must be a finite number, got inf"),
+    ('<data name="x" key="x" low="0" high="nan"/>', "<data name='x'>: high must be a finite number, got nan"),
+    ('<data name="x" key="x" low="2" high="1"/>', "<data name='x'>: high 1 is below low 2; expected low <= high"),
+    ('<param name="t" value="0.5" min="1" max="0"/>', "<param name='t'>: max 0 is below min 1; expected min <= max"),
 ])
 def test_a_malformed_number_in_our_toolspecific_block_is_a_one_line_error(label, words):
     head, tail = to_pnml(load(EXAMPLES / "mutex.yaml")).split("<toolspecific", 1)
