@@ -10,8 +10,10 @@ fusion) and the generated code of the net (``petri.Machine.bind``, ``petri.batch
 - :func:`run_batch` decides ``(F, O, n)`` truths in chunks and returns the per-frame outcome
   and path indices plus the observer and fused masses, on one of two backends that give the
   same results: ``numba`` (one generated ``prange`` loop over the frames stitching
-  :func:`dsmt.kernels.numba_source` and :func:`petri.jit.net_source`) or ``numpy`` (column
-  kernels and :class:`petri.batch.BatchMachine` on a thread pool over both cores).
+  :func:`dsmt.kernels.numba_source` and :func:`petri.jit.net_source`, which writes the masses
+  eight frames at a time as whole cache lines with :mod:`cli.pipeline.nontemporal`'s
+  stores) or ``numpy`` (column kernels and :class:`petri.batch.BatchMachine` on a thread
+  pool over both cores).
 
 The rules of meaning are written once: a valid truth (:func:`dsmt.neutro.is_truth`, the array
 form :func:`dsmt.neutro.truth_rows`: a row all NaN is a missing observer), the
@@ -299,7 +301,7 @@ def decide(truths, i, rel, c_total, c_pair, p, observers, fused, j, outcome, pat
 def run(truths, rel, c_total, c_pair, p, observers, fused, outcome, path, bad, chunk, columns):
     # eight frames at a time: their masses gather in scratch lines (line: a row of eight per
     # element, oline: the eight frames' observer rows), then go out as whole cache lines
-    # with non-temporal stores (cli.pipeline.streams): the 44 fused columns of n = 4 each
+    # with non-temporal stores (cli.pipeline.nontemporal): the 44 fused columns of n = 4 each
     # a stream of their own; columns: the rows of fused (E, F) this observer count writes
     frames, count = truths.shape[0], truths.shape[1]
     base, stride, obase = fused.ctypes.data, fused.strides[0], observers.ctypes.data
@@ -426,7 +428,7 @@ def _loop_source(n: int, k: int, n_out: int, read_index: Sequence[int | None],
         "@READS@": ", ".join(f"f[{int(i)}]" if i is not None else "0.0" for i in read_index)
                    + ("," if len(read_index) == 1 else ""),
     }
-    loop = "from cli.pipeline.streams import line_store, store_fence\n" + _LOOP
+    loop = "from cli.pipeline.nontemporal import line_store, store_fence\n" + _LOOP
     for key, value in values.items():
         loop = loop.replace(key, value)
     return loop

@@ -1,5 +1,5 @@
 """The batch loop writes its masses eight frames at a time as whole cache lines
-(:mod:`cli.pipeline.streams`, issue 10): the values are the numpy backend's to the bit at
+(:mod:`cli.pipeline.nontemporal`, issue 10): the values are the numpy backend's to the bit at
 every edge (a chunk or a frame count that is not a multiple of eight, columns that do not
 start on a cache line), and the line store itself copies its eight numbers exactly."""
 from __future__ import annotations
@@ -25,7 +25,7 @@ def _bits(a: np.ndarray) -> np.ndarray:
 def test_a_line_store_copies_eight_numbers_to_the_bit_and_nothing_else():
     from numba import njit
 
-    from cli.pipeline.streams import LINE, line_store, store_fence
+    from cli.pipeline.nontemporal import LINE, line_store, store_fence
 
     @njit
     def copy(dst, at, src):
