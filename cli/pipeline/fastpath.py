@@ -368,7 +368,6 @@ _OBS_NAN = """\
             observers[s, o, j] = math.nan"""
 
 
-
 def written(supports: Sequence[Sequence[int]], count: int) -> tuple[int, ...]:
     """The fused outputs the batch loop stores for ``count`` observers: those it can make
     non-zero (:meth:`dsmt.kernels.Kernels.support`) for one and two observers, the closure
