@@ -65,10 +65,11 @@ def test_run_frames_without_masses_has_the_same_labels(frame, rule, n):
 def test_the_decision_only_loop_is_the_template_without_the_stores():
     with_masses = _loop_source(3, 7, 18, [0, 1, None])
     without = _loop_source(3, 7, 18, [0, 1, None], masses=False)
-    assert "observers[i, o, j] = m[j]" in with_masses and "fused[0, i] = f[0]" in with_masses
-    assert "observers[i, o, j]" not in without and "fused[" not in without
+    # the per-frame stores (into the loop's scratch lines, which it writes out whole)
+    assert "observers[s, o, j] = m[j]" in with_masses and "fused[0, j] = f[0]" in with_masses
+    assert "observers[s, o, j]" not in without and "] = f[" not in without
     kept = [line for line in with_masses.splitlines()
-            if "observers[i, o, j]" not in line and "fused[" not in line
+            if "observers[s, o, j]" not in line and "] = f[" not in line
             and line.strip() not in ("for j in range(7):", "")]
     assert [line for line in without.splitlines() if line.strip()] == kept
     with pytest.raises(ValueError, match="needs the net"):
