@@ -299,21 +299,21 @@ def decide(truths, i, rel, c_total, c_pair, p, observers, fused, j, outcome, pat
 
 @njit(cache=True, error_model='numpy', nogil=True, parallel=True)
 def run(truths, rel, c_total, c_pair, p, observers, fused, outcome, path, bad, chunk, columns):
-    # eight frames at a time: their masses gather in scratch lines (line: a row of eight per
-    # element, oline: the eight frames' observer rows), then go out as whole cache lines
+    # @G@ frames at a time: their masses gather in scratch rows (line: @G@ frames of each
+    # element, oline: the @G@ frames' observer rows), then go out as whole cache lines
     # with non-temporal stores (cli.pipeline.nontemporal): the 44 fused columns of n = 4 each
     # a stream of their own; columns: the rows of fused (E, F) this observer count writes
     frames, count = truths.shape[0], truths.shape[1]
     base, stride, obase = fused.ctypes.data, fused.strides[0], observers.ctypes.data
-    olines = count * @K@ if observers.shape[0] else 0  # lines of eight frames' observers
+    olines = count * @K@ * @G@ // 8 if observers.shape[0] else 0  # lines of a group's observers
     for c in prange((frames + chunk - 1) // chunk):
         a = c * chunk
         b = min(frames, a + chunk)
-        line = np.empty((fused.shape[0], 8))
-        oline = np.empty((8, count, @K@))
+        line = np.empty((fused.shape[0], @G@))
+        oline = np.empty((@G@, count, @K@))
         at, oat = line.ctypes.data, oline.ctypes.data
-        for g in range(a, b, 8):
-            h = min(b, g + 8)
+        for g in range(a, b, @G@):
+            h = min(b, g + @G@)
             err = -1
             for i in range(g, h):
                 err = decide(truths, i, rel, c_total, c_pair, p, oline, line, i - g, outcome,
@@ -325,13 +325,14 @@ def run(truths, rel, c_total, c_pair, p, observers, fused, outcome, path, bad, c
                 break
             for e in columns:
                 to = base + e * stride + g * 8
-                if h - g == 8 and to % 64 == 0:
-                    line_store(to, at + e * 64)
+                if h - g == @G@ and to % 64 == 0:
+                    for j in range(@G@ // 8):
+                        line_store(to + j * 64, at + e * @G@ * 8 + j * 64)
                 else:  # a chunk's or a column's unaligned edge
                     for j in range(h - g):
                         fused[e, g + j] = line[e, j]
-            to = obase + g * olines * 8
-            if h - g == 8 and to % 64 == 0:
+            to = obase + g * count * @K@ * 8
+            if h - g == @G@ and to % 64 == 0:
                 for j in range(olines):
                     line_store(to + j * 64, oat + j * 64)
             elif olines:
@@ -357,6 +358,10 @@ def decide_one(work, count, n_params):
                  codes[1:])
     return err, codes[0], codes[1]
 """
+
+#: Frames the batch loop decides before it writes their masses out, as whole cache lines
+#: (a multiple of eight: a line holds eight float64; see docs/performance.md, session 5).
+GROUP = 16
 
 #: The stores of the observer masses (a present observer, then a missing one), left out of
 #: the decision-only variant (``masses=False``), whose masses stay in registers.
@@ -420,6 +425,7 @@ def _loop_source(n: int, k: int, n_out: int, read_index: Sequence[int | None],
         "@ALLNAN@": " and ".join(f"math.isnan({t})" for t in ts),
         "@TRUTHS@": ", ".join(ts),
         "@K@": str(k),
+        "@G@": str(GROUP),
         "@N@": str(n),
         "@E@": str(n_out),
         "@VACUOUS@": "(" + "0.0, " * (k - 1) + "1.0)",

@@ -42,10 +42,12 @@ def test_a_line_store_copies_eight_numbers_to_the_bit_and_nothing_else():
 
 
 @pytest.mark.parametrize("n", sorted(PIPES))
-@pytest.mark.parametrize("frames, chunk", [(331, 8192), (331, 13), (96, 8), (1, 8192)])
+@pytest.mark.parametrize("frames, chunk", [(331, 8192), (331, 13), (96, 8), (100, 24),
+                                           (1, 8192)])
 def test_the_line_edges_store_what_the_numpy_backend_computes(n, frames, chunk):
     # 331 frames: each fused column starts 331 * 8 bytes after the last, on a cache line
-    # only every eighth time; chunk 13: groups of eight frames that straddle lines
+    # only every eighth time; chunk 13: groups that straddle lines; 8 and 24: groups
+    # shorter than fastpath.GROUP
     p = PIPES[n]
     rng = np.random.default_rng(frames + chunk + n)
     t = rng.random((frames, 2, n))
