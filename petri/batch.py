@@ -33,68 +33,88 @@ DEFAULT_CHUNK = 8192
 _MAX_PATHS = 1 << 16
 
 
-@dataclass(frozen=True)
-class BatchResult:
-    """The columns of :meth:`BatchMachine.run`: per row, ``outcome`` indexes :attr:`outcomes`,
-    ``stage`` indexes :attr:`stages` (which may hold ``None``), ``path`` indexes
-    :attr:`paths` (fired transition paths)."""
+@dataclass(frozen=True, eq=False)
+class Runs(Sequence):
+    """Many runs of one net, as columns (:meth:`BatchMachine.run`, :func:`run_many`).
+
+    Per row, ``outcome`` indexes :attr:`outcome_labels` (-1: none, a failed run or a net
+    without outcome places), ``stage`` :attr:`stage_labels` (which may hold ``None``), ``path``
+    :attr:`path_labels` (fired transition paths). ``runs[i]`` is row ``i``'s
+    :class:`~petri.engine.RunResult` (replayed from its path) or its
+    :class:`~petri.errors.RunError`; ``backend`` is the one that ran them.
+    """
 
     outcome: np.ndarray
     stage: np.ndarray
     path: np.ndarray
-    outcomes: tuple[str, ...]
-    stages: tuple[str | None, ...]
-    paths: tuple[tuple[str, ...], ...]
-    errors: Mapping[int, RunError] = field(default_factory=dict)
-    """The rows whose run failed, by index (their codes are -1)."""
-    machine: Machine | None = field(default=None, repr=False, compare=False)
+    outcome_labels: tuple[str, ...]
+    stage_labels: tuple[str | None, ...]
+    path_labels: tuple[tuple[str, ...], ...]
+    errors: Mapping[int, RunError]
+    """The rows whose run failed, by index."""
+    machine: Machine = field(repr=False)
+    backend: str = "numpy"
+    results: tuple[RunResult | RunError, ...] | None = field(default=None, repr=False)
+    """Each row's own result where the backend built one (``interpreter``, ``compiled``)."""
 
     def __len__(self) -> int:
         return len(self.outcome)
 
-    def result(self, i: int) -> RunResult:
-        """Row ``i`` as a :class:`~petri.engine.RunResult` (final marking replayed from the
-        fired path), or its :class:`~petri.errors.RunError` raised."""
-        if i in self.errors:
-            raise self.errors[i]
-        assert self.machine is not None
-        return self.machine.replay(self.paths[self.path[i]])
-
-    def row(self, i: int) -> tuple[str, tuple[str, ...], str | None]:
-        """Row ``i`` as ``Machine.run_vector`` gives it: ``(outcome, fired, stage)``."""
-        return (self.outcomes[self.outcome[i]], self.paths[self.path[i]],
-                self.stages[self.stage[i]])
-
-
-@dataclass(frozen=True)
-class Runs(Sequence):
-    """Many runs of one net (:func:`run_many`): ``runs[i]`` is row ``i``'s
-    :class:`~petri.engine.RunResult` or its :class:`~petri.errors.RunError`; ``backend``
-    the one that ran them; :attr:`outcomes` and :attr:`paths` are the columns."""
-
-    results: tuple[RunResult | RunError, ...]
-    backend: str
-
-    def __len__(self) -> int:
-        return len(self.results)
-
     def __getitem__(self, i):  # type: ignore[override]
-        return self.results[i]
+        if self.results is not None:
+            return self.results[i]
+        if isinstance(i, slice):
+            return tuple(self[j] for j in range(len(self))[i])
+        i = range(len(self))[i]
+        return self.errors[i] if i in self.errors else \
+            self.machine.replay(self.path_labels[self.path[i]])
+
+    def result(self, i: int) -> RunResult:
+        """Row ``i``'s :class:`~petri.engine.RunResult`, or its RunError raised."""
+        r = self[i]
+        if isinstance(r, RunError):
+            raise r
+        return r
+
+    def row(self, i: int) -> tuple[str | None, tuple[str, ...], str | None]:
+        """Row ``i`` as ``Machine.run_vector`` gives it: ``(outcome, fired, stage)``."""
+        code = self.outcome[i]
+        return (None if code < 0 else self.outcome_labels[code], self.path_labels[self.path[i]],
+                self.stage_labels[self.stage[i]])
 
     @property
     def outcomes(self) -> tuple[str | None, ...]:
         """Each row's outcome label (``None`` for a failed run or a run without one)."""
-        return tuple(getattr(r, "outcome", None) for r in self.results)
+        return tuple(None if c < 0 else self.outcome_labels[c] for c in self.outcome.tolist())
 
     @property
     def paths(self) -> tuple[tuple[str, ...] | None, ...]:
         """Each row's fired transition paths (``None`` for a failed run)."""
-        return tuple(getattr(r, "fired", None) for r in self.results)
+        return tuple(None if i in self.errors else self.path_labels[c]
+                     for i, c in enumerate(self.path.tolist()))
 
-    @property
-    def errors(self) -> dict[int, RunError]:
-        """The failed rows, by index."""
-        return {i: r for i, r in enumerate(self.results) if isinstance(r, RunError)}
+
+BatchResult = Runs
+"""The old name of :class:`Runs` (what :meth:`BatchMachine.run` returned)."""
+
+
+def _runs_of(machine: Machine, labels: tuple[str, ...], outcome: np.ndarray, path: np.ndarray,
+             sequences: Sequence[Sequence[int]], errors: Mapping[int, RunError] | None = None,
+             backend: str = "numpy", results: tuple[RunResult | RunError, ...] | None = None
+             ) -> Runs:
+    """The :class:`Runs` of outcome codes (into ``labels``) and path codes, ``sequences[code]``
+    being a fired sequence of transition indices (its stage: its last transition's with one)."""
+    ts = machine.net.transitions
+    stages: list[str | None] = [None]
+    of = []
+    for fired in sequences:
+        s = next((ts[k].stage for k in reversed(fired) if ts[k].stage is not None), None)
+        if s not in stages:
+            stages.append(s)
+        of.append(stages.index(s))
+    return Runs(outcome, np.array(of, dtype=np.int16)[path], path, labels, tuple(stages),
+                tuple(tuple(ts[k].path for k in f) for f in sequences), dict(errors or {}),
+                machine, backend, results)
 
 
 # ----------------------------------------------------------------------------- guards
@@ -189,8 +209,7 @@ class BatchMachine:
                 self._paths.append(fired)
             return i
 
-    def run(self, values: np.ndarray, *, errors: dict[int, RunError] | None = None
-            ) -> BatchResult:
+    def run(self, values: np.ndarray, *, errors: dict[int, RunError] | None = None) -> Runs:
         """Decide every row of ``values`` (shape ``(N, len(inputs))``, ``inputs`` order).
 
         A row whose run fails raises its :class:`~petri.errors.RunError` (naming the row),
@@ -222,19 +241,10 @@ class BatchMachine:
         return tuple(self._paths)
 
     def result_of(self, outcome: np.ndarray, path: np.ndarray,
-                  errors: Mapping[int, RunError] | None = None) -> BatchResult:
-        """The :class:`BatchResult` of outcome and path indices from :meth:`run_columns`."""
-        ts = self.machine.net.transitions
-        stages: list[str | None] = [None]
-        of = []
-        for fired in self._paths:
-            s = next((ts[k].stage for k in reversed(fired) if ts[k].stage is not None), None)
-            if s not in stages:
-                stages.append(s)
-            of.append(stages.index(s))
-        return BatchResult(outcome, np.array(of, dtype=np.int16)[path], path, self.outcomes,
-                           tuple(stages), tuple(tuple(ts[k].path for k in f) for f in self._paths),
-                           dict(errors or {}), self.machine)
+                  errors: Mapping[int, RunError] | None = None) -> Runs:
+        """The :class:`Runs` of outcome and path indices from :meth:`run_columns`."""
+        return _runs_of(self.machine, self.outcomes, outcome, path, self.fired_sequences,
+                        errors)
 
     def run_columns(self, cols: Sequence[np.ndarray], *, offset: int = 0,
                     rows: np.ndarray | None = None,
@@ -371,7 +381,6 @@ def run_many(machine: Machine, rows: Any, *, params: Mapping[str, Any] | None = 
             return run_many(machine, v, params=params, backend="numpy")
         except BackendError:
             backend = "compiled"
-    errors: dict[int, RunError] = {}
     if backend in ("interpreter", "compiled"):
         run = machine.interpret if backend == "interpreter" else machine.run
         out: list[RunResult | RunError] = []
@@ -380,17 +389,32 @@ def run_many(machine: Machine, rows: Any, *, params: Mapping[str, Any] | None = 
                 out.append(run(dict(zip(machine.inputs, x.tolist())), params))
             except RunError as exc:
                 out.append(exc)
-        return Runs(tuple(out), backend)
+        return _runs_of_results(machine, tuple(out), backend)
+    errors: dict[int, RunError] = {}
     if backend == "numpy":
-        batch = BatchMachine(machine, params).run(v, errors=errors)
-        paths, codes = batch.paths, batch.path
-    else:
-        from petri import jit
+        return BatchMachine(machine, params).run(v, errors=errors)
+    from petri import jit
 
-        if not jit.available():
-            raise BackendError("the numba backend needs numba, which is not installed")
-        net = jit.JitNet(machine)
-        codes = net.run(v, params, errors=errors)[1]
-        paths = tuple(tuple(machine.net.transitions[k].path for k in f) for f in net.paths)
-    return Runs(tuple(errors[i] if i in errors else machine.replay(paths[codes[i]])
-                      for i in range(len(v))), backend)
+    if not jit.available():
+        raise BackendError("the numba backend needs numba, which is not installed")
+    net = jit.JitNet(machine)
+    outcome, path = net.run(v, params, errors=errors)
+    return _runs_of(machine, net.outcomes, outcome, path, net.paths, errors, backend)
+
+
+def _runs_of_results(machine: Machine, results: tuple[RunResult | RunError, ...], backend: str
+                     ) -> Runs:
+    """The :class:`Runs` of each row's own result, their columns coded as a fast backend's."""
+    labels = outcome_table([machine.net.places[p].outcome for p in machine.places])[0]
+    k_of = {t.path: k for k, t in enumerate(machine.net.transitions)}
+    sequences: dict[tuple[int, ...], int] = {}
+    outcome = np.full(len(results), -1, dtype=np.int32)
+    path = np.zeros(len(results), dtype=np.int32)
+    for i, r in enumerate(results):
+        fired = () if isinstance(r, RunError) else tuple(k_of[p] for p in r.fired)
+        path[i] = sequences.setdefault(fired, len(sequences))
+        if isinstance(r, RunResult) and r.outcome is not None:
+            outcome[i] = labels.index(r.outcome)
+    errors = {i: r for i, r in enumerate(results) if isinstance(r, RunError)}
+    return _runs_of(machine, labels, outcome, path, tuple(sequences), errors, backend,
+                    results)

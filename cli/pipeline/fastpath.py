@@ -715,8 +715,8 @@ class FrameKernel:
             self.call = self.call.overloads[signatures[0]].entry_point
         paths = np.arange(len(batch.fired_sequences), dtype=np.int32)
         table = batch.result_of(np.zeros(len(paths), dtype=np.int32), paths)
-        self.outcomes = table.outcomes
-        self.rows = tuple((table.paths[p], table.stages[s])
+        self.outcomes = table.outcome_labels
+        self.rows = tuple((table.path_labels[p], table.stage_labels[s])
                           for p, s in zip(paths.tolist(), table.stage.tolist()))
         scope = {"nan": math.nan, "store": self._store, "work": self.work, "at": self._at,
                  "call": self.call, "n_params": self.n_params, "n_rows": len(self.rows),

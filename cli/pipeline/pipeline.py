@@ -551,15 +551,15 @@ class Pipeline:
         result = self._batch.result_of(out.outcome, out.path)  # type: ignore[union-attr]
         obs, fused_elements = self._obs_elements, self._fused_elements
         names = self._names
-        stages = [result.stages[s] for s in result.stage.tolist()]
+        stages = [result.stage_labels[s] for s in result.stage.tolist()]
         decisions = []
         for code, path, stage, masses, fused in zip(out.outcome.tolist(), out.path.tolist(), stages,
                                                     out.observers.tolist(), out.fused.tolist()):
-            outcome = result.outcomes[code]
+            outcome = result.outcome_labels[code]
             shape = names.get(outcome)
             decisions.append(Decision(
                 outcome, outcome if shape else None, shape,
-                dict(self._grasp_json[outcome]) if shape else None, stage, result.paths[path],
+                dict(self._grasp_json[outcome]) if shape else None, stage, result.path_labels[path],
                 tuple(None if m[0] != m[0] else dict(zip(obs, m)) for m in masses),
                 dict(zip(fused_elements, fused))))
         return decisions
@@ -608,12 +608,12 @@ class Pipeline:
             return self._run_frames_single(array, dwell)
         out = self._run_batch(array, masses)
         result = self._batch.result_of(out.outcome, out.path)  # type: ignore[union-attr]
-        labels = result.outcomes
+        labels = result.outcome_labels
         shape = np.array([self.is_shape(x) for x in labels], dtype=bool)
         decision = DeferredLabels(lambda: forward_fill(out.outcome, shape, labels, dwell))
         return FrameResults(LabelColumn(out.outcome, labels), decision,
-                            LabelColumn(result.stage, result.stages),
-                            LabelColumn(out.path, result.paths), out.observers, out.fused,
+                            LabelColumn(result.stage, result.stage_labels),
+                            LabelColumn(out.path, result.path_labels), out.observers, out.fused,
                             self._obs_elements, self._fused_elements)
 
     def prepare_batch(self, observers: int | None = None, masses: bool = True) -> None:

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import functools
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -13,6 +14,7 @@ import petri
 from petri.batch import BatchMachine
 from fast_nets import EDGES, MACHINES
 
+EXAMPLES = Path(__file__).parents[2] / "docs" / "examples" / "nets"
 CELL = st.one_of(st.sampled_from(EDGES), st.floats(0.0, 1.0), st.floats(-2.0, 2.0))
 
 
@@ -73,8 +75,8 @@ def test_the_path_table_and_stage_table_describe_the_rows():
     rows[0, 0] = 1.0  # total ignorance: the gate holds
     rows[1, 1] = 1.0  # all on Sp
     r = BatchMachine(machine).run(rows)
-    assert r.outcomes[r.outcome[0]] == "hold" and r.stages[r.stage[0]] == "gate"
-    assert r.paths[r.path[1]][-1] == "decision/D_Sp" and r.stages[r.stage[1]] == "D"
+    assert r.outcome_labels[r.outcome[0]] == "hold" and r.stage_labels[r.stage[0]] == "gate"
+    assert r.path_labels[r.path[1]][-1] == "decision/D_Sp" and r.stage_labels[r.stage[1]] == "D"
     with pytest.raises(petri.InputError, match="shape"):
         BatchMachine(machine).run(np.zeros((2, 3)))
 
@@ -102,3 +104,32 @@ def _run(machine, row):
         return machine.interpret(dict(zip(machine.inputs, row.tolist())))
     except petri.RunError as exc:
         return exc
+
+
+def test_one_runs_type_holds_columns_for_every_backend_and_keeps_the_old_name():
+    machine = MACHINES["ext_conflict.yaml"]
+    rows = np.array([[0.1], [0.9], [0.5]])  # the last is a conflict
+    assert petri.BatchResult is petri.Runs
+    columns = BatchMachine(machine).run(rows, errors={})
+    assert isinstance(columns, petri.Runs) and columns.backend == "numpy"
+    for runs in [columns] + [petri.run_many(machine, rows, backend=b)
+                             for b in ("interpreter", "compiled", "numpy")]:
+        assert [runs.row(i) for i in range(3)] == [
+            ("lo", ("ext_conflict/low",), None), ("hi", ("ext_conflict/high",), None),
+            (None, (), None)]
+        assert list(runs.outcome) == [runs.outcome_labels.index("lo"),
+                                      runs.outcome_labels.index("hi"), -1]
+        assert runs[-1] is runs.errors[2] and isinstance(runs[2], petri.ConflictError)
+        assert runs[0:2] == (runs[0], runs[1]) and runs.result(1).outcome == "hi"
+        with pytest.raises(petri.ConflictError):
+            runs.result(2)
+        with pytest.raises(IndexError):
+            runs[3]
+
+
+def test_the_columns_of_a_net_without_outcome_places_keep_each_runs_end():
+    machine = petri.compile(petri.load(EXAMPLES / "thermostat.yaml"), max_steps=2)
+    runs = petri.run_many(machine, [[15.0], [21.0]])
+    assert [r.end for r in runs] == ["steps", "dead"] and runs.backend == "compiled"
+    assert runs.outcomes == (None, None) and list(runs.outcome) == [-1, -1]
+    assert runs.row(0)[1] == ("thermostat/heat", "thermostat/heat_done") and runs.errors == {}
