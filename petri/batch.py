@@ -190,9 +190,8 @@ class BatchMachine:
                                f"{flat.name!r} has none")
         self._tables: NetTables = self.machine.codegen_tables()
         self._guards = _compile_guards(self._tables, tuple(self.bound.params.values()))
-        self.outcomes, outcome_of = outcome_table([flat.places[p].outcome
-                                                   for p in self.machine.places])
-        self._outcome_of = outcome_of
+        self.outcomes, self._outcome_of = outcome_table([flat.places[p].outcome
+                                                         for p in self.machine.places])
         self._lock = threading.Lock()
         self._paths: list[tuple[int, ...]] = []
         self._path_index: dict[tuple[int, ...], int] = {}
