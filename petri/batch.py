@@ -65,9 +65,10 @@ class Runs(Sequence):
             return self.results[i]
         if isinstance(i, slice):
             return tuple(self[j] for j in range(len(self))[i])
-        i = range(len(self))[i]
-        return self.errors[i] if i in self.errors else \
-            self.machine.replay(self.path_labels[self.path[i]])
+        i = range(len(self))[i]  # an IndexError past the end, as a tuple gives
+        if i in self.errors:
+            return self.errors[i]
+        return self.machine.replay(self.path_labels[self.path[i]])
 
     def result(self, i: int) -> RunResult:
         """Row ``i``'s :class:`~petri.engine.RunResult`, or its RunError raised."""
