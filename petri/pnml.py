@@ -21,6 +21,7 @@ from typing import Any
 from petri._common import as_flat, guard_text, tool_version
 from petri.errors import LoadError, describe
 from petri.guards import compile_guard, split_keyed_read
+from petri.loader import finite, ordered
 from petri.model import DataPlace, FlatNet, FlatTransition, Net, ParamRange, Place, frozen_map
 from petri.yamlio import decode_utf8
 
@@ -263,13 +264,23 @@ class _Reader:
         return _unique(base, self.taken.setdefault(prefix, set()), "_")
 
     def number(self, node: ET.Element, key: str, default: str | None = None) -> Any:
-        """The number attribute ``key`` of one of our toolspecific labels (None if absent)."""
-        text = node.get(key, default)
+        """The number attribute ``key`` of one of our toolspecific labels (None if absent),
+        finite as in a YAML net (:func:`petri.loader.finite`)."""
+        text, where = node.get(key, default), f"<{_local(node.tag)} name={node.get('name')!r}>"
         try:
-            return None if text is None else float(text)
+            return None if text is None else finite(float(text), f"{where}: {key}", None)
+        except LoadError as exc:
+            raise self.error(exc.message) from None
         except ValueError:
-            raise self.error(f"<{_local(node.tag)} name={node.get('name')!r}>: {key}="
-                             f"{describe(text)} is not a number") from None
+            raise self.error(f"{where}: {key}={describe(text)} is not a number") from None
+
+    def bounds(self, node: ET.Element, low: str, high: str) -> tuple[float | None, float | None]:
+        """The range ``low``..``high`` of a param or data label (None where absent)."""
+        try:
+            return ordered(self.number(node, low), self.number(node, high),
+                           f"<{_local(node.tag)} name={node.get('name')!r}>", None, (low, high))
+        except LoadError as exc:
+            raise self.error(exc.message) from None
 
     def marking(self, node: ET.Element, pid: str) -> int:
         """A place's initial marking: ``<initialMarking><text>N`` (PNML), or a SNAKES-style
@@ -362,11 +373,13 @@ def from_pnml(text: str | bytes, *, filename: str = "<pnml>", binder: Any = None
         or reader.name(net.get("id") or _text_of(net, "name", "text") or "net", "net")
     num = reader.number
     params = {n.get("name", ""): num(n, "value", "0") for n in _children(extra, "param")}
-    ranges = {n.get("name", ""): ParamRange(num(n, "min"), num(n, "max"))
+    ranges = {n.get("name", ""): ParamRange(*reader.bounds(n, "min", "max"))
               for n in _children(extra, "param") if n.get("min") is not None}
-    data = {n.get("name", ""): DataPlace(
-        n.get("name", ""), n.get("read"), n.get("key", n.get("name", "")),
-        low=num(n, "low"), high=num(n, "high")) for n in _children(extra, "data")}
+    data = {}
+    for n in _children(extra, "data"):
+        low, high = reader.bounds(n, "low", "high")
+        data[n.get("name", "")] = DataPlace(n.get("name", ""), n.get("read"),
+                                            n.get("key", n.get("name", "")), low=low, high=high)
     functions = {split_keyed_read(d.read)[0] for d in data.values()
                  if d.read is not None and split_keyed_read(d.read) is not None}
     nodes = list(_nodes(net))
