@@ -36,7 +36,7 @@ _EXPORTS: dict[str, str] = {name: module for module, names in {
     "binders": "Binder",
     "engine": "compile Machine RunResult Simulator DEFAULT_MAX_STEPS",  # running
     "codegen": "BoundMachine",
-    "batch": "BatchMachine BatchResult Runs run_many",
+    "batch": "BatchMachine BatchResult Runs run_many",  # BatchResult: the old name of Runs
     "trace": "Trace Step",
     "semantics": "is_enabled fire CHOICES",
     "analysis": "check check_path Report Finding",  # tools
