@@ -322,12 +322,10 @@ class BatchMachine:
         bad |= count != 1
         if self._trie is not None:
             return outcome, node
-        if not history:
-            return outcome, np.full(n, self._path_id(()), dtype=np.int32)
-        fired = np.stack(history, axis=1)
+        fired = np.stack(history or [np.full(n, -1, dtype=np.int32)], axis=1)  # -1: none
         base = len(tables.transitions) + 1
-        if base ** len(history) < 2 ** 63:  # each sequence as one number: a 1-D unique
-            digits = base ** np.arange(len(history), dtype=np.int64)
+        if base ** fired.shape[1] < 2 ** 63:  # each sequence as one number: a 1-D unique
+            digits = base ** np.arange(fired.shape[1], dtype=np.int64)
             _, first, inverse = np.unique((fired + 1) @ digits, return_index=True,
                                           return_inverse=True)
             uniq = fired[first]
