@@ -106,14 +106,11 @@ def _runs_of(machine: Machine, labels: tuple[str, ...], outcome: np.ndarray, pat
     """The :class:`Runs` of outcome codes (into ``labels``) and path codes, ``sequences[code]``
     being a fired sequence of transition indices (its stage: its last transition's with one)."""
     ts = machine.net.transitions
-    stages: list[str | None] = [None]
-    of = []
-    for fired in sequences:
-        s = next((ts[k].stage for k in reversed(fired) if ts[k].stage is not None), None)
-        if s not in stages:
-            stages.append(s)
-        of.append(stages.index(s))
-    return Runs(outcome, np.array(of, dtype=np.int16)[path], path, labels, tuple(stages),
+    last = [next((ts[k].stage for k in reversed(f) if ts[k].stage is not None), None)
+            for f in sequences]
+    stages = tuple(dict.fromkeys([None, *last]))
+    of = np.array([stages.index(s) for s in last], dtype=np.int16)
+    return Runs(outcome, of[path], path, labels, stages,
                 tuple(tuple(ts[k].path for k in f) for f in sequences), dict(errors or {}),
                 machine, backend, results)
 
@@ -404,15 +401,11 @@ def _runs_of_results(machine: Machine, results: tuple[RunResult | RunError, ...]
                      ) -> Runs:
     """The :class:`Runs` of each row's own result, their columns coded as a fast backend's."""
     labels = outcome_table([machine.net.places[p].outcome for p in machine.places])[0]
+    label_code = {label: i for i, label in enumerate(labels)} | {None: -1}
     k_of = {t.path: k for k, t in enumerate(machine.net.transitions)}
-    sequences: dict[tuple[int, ...], int] = {}
-    outcome = np.full(len(results), -1, dtype=np.int32)
-    path = np.zeros(len(results), dtype=np.int32)
-    for i, r in enumerate(results):
-        fired = () if isinstance(r, RunError) else tuple(k_of[p] for p in r.fired)
-        path[i] = sequences.setdefault(fired, len(sequences))
-        if isinstance(r, RunResult) and r.outcome is not None:
-            outcome[i] = labels.index(r.outcome)
+    fired = [tuple(k_of[p] for p in getattr(r, "fired", ())) for r in results]
+    code = {f: i for i, f in enumerate(dict.fromkeys(fired))}
+    outcome = np.array([label_code[getattr(r, "outcome", None)] for r in results], dtype=np.int32)
     errors = {i: r for i, r in enumerate(results) if isinstance(r, RunError)}
-    return _runs_of(machine, labels, outcome, path, tuple(sequences), errors, backend,
-                    results)
+    return _runs_of(machine, labels, outcome, np.array([code[f] for f in fired], dtype=np.int32),
+                    tuple(code), errors, backend, results)
