@@ -3,9 +3,9 @@
 The n = 4 batch writes 44 fused columns a frame; a plain store first reads each line it
 writes (a read for ownership), so the DRAM traffic is about twice the bytes stored. A
 non-temporal store of a whole 64-byte line goes to memory without that read and without
-evicting the caches' other lines. The loop gathers eight frames of each column in a
-one-line scratch row (:mod:`cli.pipeline.fastpath`, ``_LOOP``) and writes the row with
-:func:`line_store`; :func:`store_fence` at the end of each chunk makes the stores visible
+evicting the caches' other lines. The loop gathers ``fastpath.GROUP`` (16) frames of each
+column in a scratch row of two lines (:mod:`cli.pipeline.fastpath`, ``_LOOP``) and writes
+each line with :func:`line_store`; :func:`store_fence` at the end of each chunk makes the stores visible
 to the other threads and to the caller in order (they are weakly ordered).
 
 Imported only by the generated module (numba must be installed).
