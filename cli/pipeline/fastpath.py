@@ -11,7 +11,7 @@ fusion) and the generated code of the net (``petri.Machine.bind``, ``petri.batch
   and path indices plus the observer and fused masses, on one of two backends that give the
   same results: ``numba`` (one generated ``prange`` loop over the frames stitching
   :func:`dsmt.kernels.numba_source` and :func:`petri.jit.net_source`, which writes the masses
-  eight frames at a time as whole cache lines with :mod:`cli.pipeline.nontemporal`'s
+  :data:`GROUP` frames at a time as whole cache lines with :mod:`cli.pipeline.nontemporal`'s
   stores) or ``numpy`` (column kernels and :class:`petri.batch.BatchMachine` on a thread
   pool over both cores).
 
