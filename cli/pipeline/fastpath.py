@@ -336,7 +336,10 @@ def run(truths, rel, c_total, c_pair, p, observers, fused, outcome, path, bad, c
                 for j in range(olines):
                     line_store(to + j * 64, oat + j * 64)
             elif olines:
-                observers[g:h] = oline[:h - g]
+                for j in range(h - g):
+                    for o in range(count):
+                        for q in range(@K@):
+                            observers[g + j, o, q] = oline[j, o, q]
         store_fence()
 
 
