@@ -52,7 +52,7 @@ FAST_RULES = KERNEL_RULES
 #: Frames per chunk of the batch path.
 CHUNK = 8192
 #: The largest frame whose numba program also runs the net (:func:`petri.jit.net_source`;
-#: the n = 4 program compiles in about 20 s of CPU, cached after); larger frames stop at the fused
+#: the n = 4 program compiles in about 25 s of CPU, cached after); larger frames stop at the fused
 #: masses and the numpy net decides them (the n = 5 program takes numba minutes).
 NUMBA_NET_MAX_N = 4
 #: The batch backends (``auto`` takes numba when it can).
