@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from petri.codegen import NetTables, cascade, outcome_table
-from petri.engine import Machine, RunResult, compile as compile_net
+from petri.engine import Machine, RunResult, compile as compile_net, run_stage
 from petri.errors import BackendError, InputError, RunError
 from petri.guards import Printer
 from petri.model import FlatNet, Net
@@ -106,8 +106,7 @@ def _runs_of(machine: Machine, labels: tuple[str, ...], outcome: np.ndarray, pat
     """The :class:`Runs` of outcome codes (into ``labels``) and path codes, ``sequences[code]``
     being a fired sequence of transition indices (its stage: its last transition's with one)."""
     ts = machine.net.transitions
-    last = [next((ts[k].stage for k in reversed(f) if ts[k].stage is not None), None)
-            for f in sequences]
+    last = [run_stage([ts[k] for k in f]) for f in sequences]
     stages = tuple(dict.fromkeys([None, *last]))
     of = np.array([stages.index(s) for s in last], dtype=np.int16)
     return Runs(outcome, of[path], path, labels, stages,

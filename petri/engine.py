@@ -22,7 +22,8 @@ from petri.model import FlatNet, FlatTransition, Marking, Net, ParamRange, forma
 from petri.semantics import CHOICES, TOKEN_TESTS, capacities, choose, conditions
 from petri.trace import Step, Trace
 
-__all__ = ["compile", "Machine", "BoundMachine", "RunResult", "Simulator", "DEFAULT_MAX_STEPS"]
+__all__ = ["compile", "Machine", "BoundMachine", "RunResult", "Simulator", "DEFAULT_MAX_STEPS",
+           "run_stage"]
 
 DEFAULT_MAX_STEPS = 10_000
 """Default bound on the number of firings of one run."""
@@ -67,6 +68,11 @@ class RunResult:
         ``fired``, ``marking`` (non-zero places only), ``steps``."""
         return {"end": self.end, "outcome": self.outcome, "fired": list(self.fired),
                 "marking": self.marking.to_dict(), "steps": self.steps}
+
+
+def run_stage(fired: Sequence[Any]) -> str | None:
+    """A run's stage: that of its last fired transition with one (``None`` if none has)."""
+    return next((t.stage for t in reversed(fired) if t.stage is not None), None)
 
 
 def _rekey(flat: FlatNet, binder: Binder) -> FlatNet:
@@ -195,8 +201,7 @@ class Machine:
         end = end or ("outcome" if self._outcomes else "dead")
         place, label = self._outcome(list(marking), final) if end == "outcome" else (None, None)
         ts = [self._transitions[k] for k in fired]
-        stage = next((t.stage for t in reversed(ts) if t.stage is not None), None)
-        return RunResult(label, place, final, tuple(t.path for t in ts), stage, None, end)
+        return RunResult(label, place, final, tuple(t.path for t in ts), run_stage(ts), None, end)
 
     def replay(self, fired: Sequence[str]) -> RunResult:
         """The :class:`RunResult` of firing the paths ``fired`` from the initial marking."""
