@@ -28,8 +28,8 @@ from typing import Any
 from petri import binders
 from petri.engine import compile as compile_machine
 from petri.errors import LoadError, PetriError, describe
-from petri.guards import split_keyed_read
-from petri.loader import finite, input_key, load, optional_text, schema_problems
+from petri.guards import input_key, split_keyed_read
+from petri.loader import finite, load, optional_text, schema_problems
 from petri.model import Location
 from petri.yamlio import load_yaml, loc_of, read_yaml_file
 
